@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The README's commands. Run as root on Debian 12 from the repository root:
+#   scripts/setup.sh demo   install what is missing, build, run the main job (results/)
+#   scripts/setup.sh test   install what is missing, build, run every test
+#   scripts/setup.sh deps | build   the first steps alone
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${ECHELON_BUILD_DIR:-build}
+JOBS=${ECHELON_JOBS:-$(nproc)}
+
+deps() {
+  local missing=()
+  while read -r pkg; do
+    [[ -z "$pkg" || "$pkg" == \#* ]] && continue
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" ||
+      missing+=("$pkg")
+  done < scripts/packages.txt
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+build() {
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+case "${1:-}" in
+  deps) deps ;;
+  build) deps; build ;;
+  demo)
+    deps; build
+    scripts/netns-run "$BUILD_DIR/services/echelon" validate --out results/validation
+    echo "results in results/validation"
+    ;;
+  test)
+    deps; build
+    scripts/netns-run ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
+    ;;
+  *) echo "usage: $0 demo|test|deps|build" >&2; exit 2 ;;
+esac

@@ -1,0 +1,42 @@
+// echelon: one executable, one subcommand per tool or service.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "echelon/common/error.hpp"
+#include "echelon/common/log.hpp"
+#include "echelon/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "echelon: leader-follower formation control of wheeled robots over DDS.\n"
+      "Dynamics and fuzzy torque control after Alipour, Ghiasvand and Tarvirdizadeh (2017).",
+      "echelon"};
+  app.set_version_flag("--version", std::string("echelon ") + echelon::kVersion);
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->capture_default_str();
+  app.parse_complete_callback([&] { echelon::log::init(log_level, "echelon"); });
+
+  echelon::cli::add_simulate(app);
+  echelon::cli::add_validate(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const echelon::InputError& e) {
+    std::fprintf(stderr, "echelon: error: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "echelon: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "echelon: failed: %s\n", e.what());
+    return 1;
+  }
+  return echelon::cli::exit_status();
+}

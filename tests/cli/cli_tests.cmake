@@ -1,0 +1,29 @@
+# The command line as a user meets it: help, version, outputs and error messages.
+set(ECHELON $<TARGET_FILE:echelon>)
+set(DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+file(MAKE_DIRECTORY ${OUT})
+
+add_test(NAME cli.version COMMAND ${ECHELON} --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^echelon [0-9]+\\.[0-9]+\\.[0-9]+")
+
+add_test(NAME cli.help_lists_subcommands COMMAND ${ECHELON} --help)
+set_tests_properties(cli.help_lists_subcommands PROPERTIES PASS_REGULAR_EXPRESSION "simulate.*validate")
+
+add_test(NAME cli.simulate_writes_the_documented_columns
+         COMMAND ${CMAKE_COMMAND} -DECHELON=${ECHELON} -DOUT=${OUT} -DDATA=${DATA}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_columns.cmake)
+
+add_test(NAME cli.simulate_names_the_bad_torque_file_line
+         COMMAND ${ECHELON} simulate --torque-file ${DATA}/bad-torque.csv --duration 1
+                 --out ${OUT}/never.csv)
+set_tests_properties(cli.simulate_names_the_bad_torque_file_line PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad-torque.csv:3: column 'tau_l': 'abc' is not a number")
+
+add_test(NAME cli.simulate_needs_exactly_one_input
+         COMMAND ${ECHELON} simulate --torque 1,1 --wheel-speed 1,1 --duration 1 --out ${OUT}/x.csv)
+set_tests_properties(cli.simulate_needs_exactly_one_input PROPERTIES WILL_FAIL TRUE)
+
+add_test(NAME cli.simulate_refuses_unknown_model
+         COMMAND ${ECHELON} simulate --torque 1,1 --duration 1 --model lagrange --out ${OUT}/x.csv)
+set_tests_properties(cli.simulate_refuses_unknown_model PROPERTIES WILL_FAIL TRUE)

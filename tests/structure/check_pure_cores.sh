@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The pure cores (simulator/, controllers/) include only the standard library and Eigen:
+# no Fast DDS, fastcdr, yaml-cpp, spdlog, CLI11, MuJoCo or fuzzylite.
+set -euo pipefail
+root=${1:?usage: check_pure_cores.sh PROJECT_ROOT}
+cd "$root"
+files=$(find simulator controllers -name '*.hpp' -o -name '*.cpp' -o -name '*.h' 2>/dev/null)
+[ -n "$files" ] || { echo "no sources found under simulator/ or controllers/"; exit 1; }
+pattern='#[[:space:]]*include[[:space:]]*[<"](fastdds|fastrtps|fastcdr|yaml-cpp|spdlog|fmt|CLI|mujoco|fl)/'
+if bad=$(grep -nE "$pattern" $files); then
+  echo "middleware, config, logging or reference-engine includes in the pure cores:"
+  echo "$bad"
+  exit 1
+fi
+echo "pure cores: $(echo "$files" | wc -w) files, standard library and Eigen only"
