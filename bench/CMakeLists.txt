@@ -1,1 +1,4 @@
+find_package(benchmark REQUIRED)
 
+add_executable(bench_simulator bench_simulator.cpp)
+target_link_libraries(bench_simulator PRIVATE echelon_validation benchmark::benchmark)

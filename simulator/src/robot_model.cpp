@@ -84,8 +84,18 @@ RobotModel::RobotModel(const RobotParams& params, ModelVariant variant)
   reduced_.mass_u = mc + 2.0 * mw + 2.0 * iw / (r * r);
   reduced_.inertia_w = lagrangian_yaw_inertia_ + mc * d * d + 2.0 * iw * b * b / (r * r);
   reduced_.mcd = mc * d;
-  inv_mass_u_ = 1.0 / reduced_.mass_u;
-  inv_inertia_w_ = 1.0 / reduced_.inertia_w;
+  coefficients_ = StepCoefficients{
+      .half_r = 0.5 * r,
+      .r_over_2b = r / (2.0 * b),
+      .inv_r = 1.0 / r,
+      .b_over_r = b / r,
+      .inv_mass_u = 1.0 / reduced_.mass_u,
+      .inv_inertia_w = 1.0 / reduced_.inertia_w,
+      .mcd = reduced_.mcd,
+      .b = b,
+      .d = d,
+      .viscous = params.wheel_viscous_nms,
+  };
 }
 
 double RobotModel::kinetic_energy(double wl, double wr) const {

@@ -70,12 +70,20 @@ void World::step(double dt) {
     for (std::size_t i = 0; i < n; ++i)
       step_wheel_speed(models_[i], states_[i], rates_[i].left_radps, rates_[i].right_radps, dt);
   } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const TorqueSegment seg{profile_ == TorqueProfile::kLinear ? previous_[i] : commands_[i],
-                              commands_[i]};
-      step_torque(models_[i], states_[i], seg, disturbances_[i], time_s_, dt);
-      previous_[i] = commands_[i];
+    // In chunks, so the requests live on the stack (no allocation per step).
+    constexpr std::size_t kChunk = 8;
+    StepRequest requests[kChunk];
+    for (std::size_t first = 0; first < n; first += kChunk) {
+      const std::size_t count = std::min(kChunk, n - first);
+      for (std::size_t j = 0; j < count; ++j) {
+        const std::size_t i = first + j;
+        const WheelTorque begin =
+            profile_ == TorqueProfile::kLinear ? previous_[i] : commands_[i];
+        requests[j] = {&models_[i], &states_[i], {begin, commands_[i]}, disturbances_[i]};
+      }
+      step_torque(std::span<const StepRequest>(requests, count), time_s_, dt);
     }
+    previous_ = commands_;
   }
   time_s_ += dt;
 }

@@ -82,6 +82,16 @@ Wrench total_wrench(std::span<const Disturbance> disturbances, double t);
 void step_torque(const RobotModel& model, RobotState& state, const TorqueSegment& torque,
                  std::span<const Disturbance> disturbances, double t, double dt);
 
+// Many robots, one RK4 step each: bit for bit what step_torque does to each, but faster, since
+// independent robots are interleaved in blocks.
+struct StepRequest {
+  const RobotModel* model;
+  RobotState* state;
+  TorqueSegment torque;
+  std::span<const Disturbance> disturbances;
+};
+void step_torque(std::span<const StepRequest> robots, double t, double dt);
+
 // One step at the kinematic level: the wheel rates are prescribed and held over the step; the
 // pose follows the exact arc (no integration error).
 void step_wheel_speed(const RobotModel& model, RobotState& state, double wl, double wr, double dt);

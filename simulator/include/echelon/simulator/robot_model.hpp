@@ -52,6 +52,20 @@ struct ReducedConstants {
   double mcd;          // m_c d, the only velocity coupling
 };
 
+// Products and inverses the integrator uses on every stage (no divisions in the hot path).
+struct StepCoefficients {
+  double half_r;         // r / 2:       u = half_r (wl + wr)
+  double r_over_2b;      // r / (2b):    w = r_over_2b (wr - wl)
+  double inv_r;
+  double b_over_r;
+  double inv_mass_u;
+  double inv_inertia_w;
+  double mcd;
+  double b;
+  double d;
+  double viscous;
+};
+
 class RobotModel {
  public:
   // Throws std::invalid_argument listing every invalid parameter.
@@ -61,6 +75,7 @@ class RobotModel {
   const RobotParams& params() const { return params_; }
   ModelVariant variant() const { return variant_; }
   const ReducedConstants& reduced() const { return reduced_; }
+  const StepCoefficients& coefficients() const { return coefficients_; }
 
   double r() const { return params_.wheel_radius_m; }
   double b() const { return params_.half_track_m; }
@@ -78,11 +93,8 @@ class RobotModel {
   RobotParams params_;
   ModelVariant variant_;
   ReducedConstants reduced_{};
+  StepCoefficients coefficients_{};
   double lagrangian_yaw_inertia_ = 0.0;
-  // Precomputed for the hot path.
-  double inv_mass_u_ = 0.0;
-  double inv_inertia_w_ = 0.0;
-  friend struct Dynamics;
 };
 
 }  // namespace echelon::sim
