@@ -32,6 +32,7 @@ find_package(fastrtps REQUIRED)
 
 # Pure cores: standard library and Eigen only (tests/structure checks the includes).
 add_subdirectory(simulator)
+add_subdirectory(controllers)
 # Reference models used to check the cores (MuJoCo).
 add_subdirectory(validation)
 # Processes, adapters and the command line.

@@ -11,5 +11,7 @@ target_link_libraries(echelon_common PUBLIC echelon_simulator spdlog::spdlog)
 add_executable(echelon
   cli/main.cpp
   cli/simulate.cpp
-  cli/validate.cpp)
-target_link_libraries(echelon PRIVATE echelon_common echelon_validation CLI11::CLI11)
+  cli/validate.cpp
+  cli/fis.cpp)
+target_link_libraries(echelon PRIVATE echelon_common echelon_validation echelon_controllers
+                                      CLI11::CLI11)

@@ -13,5 +13,6 @@ void set_exit_status(int status);
 
 void add_simulate(CLI::App& app);
 void add_validate(CLI::App& app);
+void add_fis(CLI::App& app);
 
 }  // namespace echelon::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
 
   echelon::cli::add_simulate(app);
   echelon::cli::add_validate(app);
+  echelon::cli::add_fis(app);
 
   try {
     app.parse(argc, argv);
