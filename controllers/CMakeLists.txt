@@ -1,4 +1,9 @@
 add_library(echelon_controllers
-  src/fuzzy.cpp)
+  src/fuzzy.cpp
+  src/planner.cpp
+  src/follower.cpp
+  src/paths.cpp
+  src/tracking.cpp
+  src/baselines.cpp)
 target_include_directories(echelon_controllers PUBLIC include)
 target_link_libraries(echelon_controllers PUBLIC Eigen3::Eigen)

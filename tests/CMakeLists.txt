@@ -14,7 +14,9 @@ target_link_libraries(test_simulator PRIVATE echelon_simulator)
 echelon_gtest(test_validation validation/test_mujoco.cpp)
 target_link_libraries(test_validation PRIVATE echelon_validation)
 
-echelon_gtest(test_controllers controllers/test_fuzzy.cpp controllers/alloc_counter.cpp)
+echelon_gtest(test_controllers controllers/test_fuzzy.cpp controllers/test_follower.cpp
+              controllers/test_tracking.cpp
+              controllers/alloc_counter.cpp)
 target_link_libraries(test_controllers PRIVATE echelon_controllers echelon_simulator)
 target_compile_definitions(test_controllers PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
