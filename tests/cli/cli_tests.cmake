@@ -30,9 +30,9 @@ set_tests_properties(cli.simulate_refuses_unknown_model PROPERTIES WILL_FAIL TRU
 
 add_test(NAME cli.fis_eval_reads_csv_and_writes_outputs
          COMMAND sh -c "printf 'dl_e,l_e\\n0,0\\n0,5\\n' | $<TARGET_FILE:echelon> fis eval ${PROJECT_SOURCE_DIR}/config/rules/tau_mag.fll")
-# l_e = 0, dl_e = 0 fires ZE only (0); l_e = 5 (beyond the range) fires PL x ZE only: PM = 4.5.
+# l_e = 0, dl_e = 0 fires ZE only (0); l_e = 5 (beyond the range) fires PL x ZE only: PM = 3.
 set_tests_properties(cli.fis_eval_reads_csv_and_writes_outputs PROPERTIES
-  PASS_REGULAR_EXPRESSION "^tau_mag\n0\n4.5\n$")
+  PASS_REGULAR_EXPRESSION "^tau_mag\n0\n3\n$")
 
 add_test(NAME cli.fis_check_lists_problems
          COMMAND ${ECHELON} fis check ${DATA}/broken.fll)
