@@ -2,3 +2,11 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_simulator bench_simulator.cpp)
 target_link_libraries(bench_simulator PRIVATE echelon_validation benchmark::benchmark)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
+add_executable(bench_controllers bench_controllers.cpp)
+target_link_libraries(bench_controllers PRIVATE echelon_controllers benchmark::benchmark
+                                                PkgConfig::FUZZYLITE)
+target_compile_definitions(bench_controllers PRIVATE
+  ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -29,20 +29,34 @@ fuzzy::SugenoSystem load_rules(const std::string& folder, const char* file,
   return fis;
 }
 
-VirtualFollower virtual_follower(const RobotMeasurement& ref, const FormationOffset& offset,
-                                 double blend_speed) {
+namespace {
+
+VirtualFollower place(const RobotMeasurement& ref, double ox, double oy, double blend_speed) {
   const double c = std::cos(ref.heading_rad);
   const double s = std::sin(ref.heading_rad);
-  const double ox = offset.distance_m * std::cos(offset.angle_rad);
-  const double oy = offset.distance_m * std::sin(offset.angle_rad);
   // Velocity of the point rigidly attached to the reference robot, in its frame.
   const double vx = ref.speed_mps - ref.yaw_rate_radps * oy;
   const double vy = ref.yaw_rate_radps * ox;
   // A nonholonomic robot can sit on that point only with its axis along that velocity, forward
   // or backward: delta = atan(vy / vx), which fades to 0 as the point stops (|vx| << blend).
-  const double delta = std::atan2(vy * vx, vx * vx + blend_speed * blend_speed);
-  return {ref.x_m + c * ox - s * oy, ref.y_m + s * ox + c * oy, ref.heading_rad + delta,
-          vx * std::cos(delta) + vy * std::sin(delta)};
+  const double num = vy * vx, den = vx * vx + blend_speed * blend_speed;
+  const double delta = num == 0.0 ? 0.0 : std::atan2(num, den);  // den > 0
+  const double norm = 1.0 / std::sqrt(num * num + den * den);
+  const double cd = den * norm, sd = num * norm;
+  return {ref.x_m + c * ox - s * oy,
+          ref.y_m + s * ox + c * oy,
+          ref.heading_rad + delta,
+          vx * cd + vy * sd,
+          c * cd - s * sd,
+          s * cd + c * sd};
+}
+
+}  // namespace
+
+VirtualFollower virtual_follower(const RobotMeasurement& ref, const FormationOffset& offset,
+                                 double blend_speed) {
+  return place(ref, offset.distance_m * std::cos(offset.angle_rad),
+               offset.distance_m * std::sin(offset.angle_rad), blend_speed);
 }
 
 HeadingPlanner::HeadingPlanner(const PlannerParams& params, fuzzy::SugenoSystem co_md,
@@ -59,7 +73,14 @@ void HeadingPlanner::reset() {
 Plan HeadingPlanner::plan(const RobotMeasurement& own, const RobotMeasurement& ref,
                           const FormationOffset& offset, double dt) {
   Plan g;
-  const VirtualFollower vf = virtual_follower(ref, offset, params_.heading_blend_speed_mps);
+  if (!(offset == cached_offset_)) {
+    cached_offset_ = offset;
+    cached_cos_ = std::cos(offset.angle_rad);
+    cached_sin_ = std::sin(offset.angle_rad);
+  }
+  const VirtualFollower vf = place(ref, offset.distance_m * cached_cos_,
+                                   offset.distance_m * cached_sin_,
+                                   params_.heading_blend_speed_mps);
   g.x_d = vf.x_m;
   g.y_d = vf.y_m;
   g.theta_ref = vf.heading_rad;
@@ -68,21 +89,23 @@ Plan HeadingPlanner::plan(const RobotMeasurement& own, const RobotMeasurement& r
   // Geometry, Eqs. (11)-(13) (alpha with atan2(y, x), NOTES erratum 5).
   const double dx = vf.x_m - own.x_m;
   const double dy = vf.y_m - own.y_m;
-  g.K = std::hypot(dx, dy);
-  g.alpha = std::atan2(dy, dx);
+  g.K = std::sqrt(dx * dx + dy * dy);
   g.l_e = dx * std::cos(own.heading_rad) + dy * std::sin(own.heading_rad);
+  // The bearing of the target seen from the virtual follower's heading, alpha - theta_ref.
+  const double along_track = vf.cos_heading * dx + vf.sin_heading * dy;
+  double bearing = std::atan2(vf.cos_heading * dy - vf.sin_heading * dx, along_track);
+  g.alpha = wrap_angle(vf.heading_rad + bearing);
 
   // Two-stage heading planner, Eqs. (14)-(16), blended on the circle (NOTES erratum 6).
   const double v_r[] = {std::abs(vf.speed_mps)};
   g.co_md = co_md_.evaluate(v_r);
-  double bearing = wrap_angle(g.alpha - vf.heading_rad);
   if (params_.approach_backward) {
     // Approach the target backward when the robot has to travel backward to reach it: the
     // along-track velocity it needs is the virtual follower's speed plus the along-track
     // error taken up in kCatchUpTime. Hysteresis keeps the plan from flipping at every tick.
     constexpr double kCatchUpTime = 2.0;  // s
     constexpr double kHysteresis = 0.05;  // m/s
-    const double needed = vf.speed_mps + g.K * std::cos(bearing) / kCatchUpTime;
+    const double needed = vf.speed_mps + along_track / kCatchUpTime;
     if (needed < -kHysteresis) backward_ = true;
     if (needed > kHysteresis) backward_ = false;
     if (backward_) bearing = wrap_angle(bearing + M_PI);

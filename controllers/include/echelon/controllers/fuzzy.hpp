@@ -28,6 +28,13 @@ struct Term {
   double height;
 };
 
+// Outside [lo, hi] a term's membership is exactly 0 (fuzzylite's tolerant comparisons already
+// say "outside" there): evaluation skips the term. Infinite for ramps and Gaussians.
+struct Support {
+  double lo, hi;
+};
+Support support_of(const Term& term);
+
 // Membership with fuzzylite 6.0's semantics (open-ended edges through -inf/inf vertices or a
 // Ramp; note that, like fuzzylite, a triangle just outside a vertex may return a membership of
 // order -1e-6).
@@ -115,6 +122,33 @@ class SugenoSystem {
   std::vector<Rule> rules_;
   std::vector<Antecedent> antecedents_;
   std::vector<Consequent> consequents_;
+  // Grid rule bases (each rule names every input once, without 'not', one rule per cell, and
+  // terms no higher than 1) index their rules by cell: a rule can fire only if every one of its
+  // terms is at least the threshold, so evaluation visits the few cells whose terms are active
+  // instead of every rule. Rules are still summed in file order, so results are unchanged.
+  struct GridCell {
+    std::uint16_t rule;  // rule index + 1; 0: no rule in this cell
+    std::uint16_t output;  // of the rule's first consequent
+    double weight, value;
+    bool single;  // one consequent: accumulate from the cell without touching the rule
+  };
+  std::vector<GridCell> grid_;  // empty if the rule base is not a grid
+  void build_grid();
+  void fire(const Rule& rule, const double* mu, double* sum, double* weights) const noexcept;
+  void evaluate_grid(const double* mu, const std::uint16_t (*active)[kMaxTerms],
+                     const std::size_t* count, double* sum, double* weights) const noexcept;
+  // What evaluate() reads, packed together (the named structs above carry strings).
+  struct HotInput {
+    double min, max;
+    std::uint16_t first_term, term_count;
+    bool lock_range;
+  };
+  struct HotTerm {
+    Support support;
+    Term term;
+  };
+  std::vector<HotInput> hot_inputs_;
+  std::vector<HotTerm> hot_terms_;
 
   friend class FllParser;
 };

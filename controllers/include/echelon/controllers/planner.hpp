@@ -26,6 +26,7 @@ struct VirtualFollower {
   double x_m, y_m;
   double heading_rad;  // feasible heading for a nonholonomic robot at that point
   double speed_mps;    // signed along heading_rad
+  double cos_heading, sin_heading;
 };
 VirtualFollower virtual_follower(const RobotMeasurement& reference, const FormationOffset& offset,
                                  double heading_blend_speed_mps);
@@ -58,6 +59,8 @@ class HeadingPlanner {
   bool backward_ = false;      // approaching the target backward (with hysteresis)
   double last_smooth_error_ = 0.0;
   FormationOffset last_offset_{};
+  FormationOffset cached_offset_{0.0, 0.0};  // and its cosine and sine
+  double cached_cos_ = 1.0, cached_sin_ = 0.0;
 };
 
 // Checks that a rule base has exactly these inputs (in order) and this single output;

@@ -43,6 +43,9 @@ const char* to_string(CommandStatus status);
 // Angle wrapped to (-pi, pi].
 inline double wrap_angle(double a) {
   constexpr double kTwoPi = 2.0 * M_PI;
+  if (a > -M_PI && a <= M_PI) return a;  // the common cases, without a division
+  if (a > M_PI && a <= 3.0 * M_PI) return a - kTwoPi;
+  if (a > -3.0 * M_PI && a <= -M_PI) return a + kTwoPi;
   a = std::fmod(a + M_PI, kTwoPi);
   if (a <= 0.0) a += kTwoPi;
   return a - M_PI;
@@ -60,8 +63,12 @@ class DirtyDerivative {
   void reset() { primed_ = false, rate_ = 0.0; }
   // `delta` is x_k - x_{k-1} (wrapped by the caller for angles).
   double update_delta(double delta, double dt, double tau) {
-    const double a = tau / (tau + dt);
-    rate_ = a * rate_ + (1.0 - a) * delta / dt;
+    if (dt != dt_ || tau != tau_) {  // the coefficients change only with dt or tau
+      dt_ = dt, tau_ = tau;
+      a_ = tau / (tau + dt);
+      b_ = (1.0 - a_) / dt;
+    }
+    rate_ = a_ * rate_ + b_ * delta;
     return rate_;
   }
   double update(double x, double dt, double tau) {
@@ -80,6 +87,7 @@ class DirtyDerivative {
   bool primed_ = false;
   double last_ = 0.0;
   double rate_ = 0.0;
+  double dt_ = 0.0, tau_ = 0.0, a_ = 0.0, b_ = 0.0;
 };
 
 }  // namespace echelon::control
