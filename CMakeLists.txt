@@ -33,9 +33,11 @@ find_package(fastrtps REQUIRED)
 # Pure cores: standard library and Eigen only (tests/structure checks the includes).
 add_subdirectory(simulator)
 add_subdirectory(controllers)
+add_subdirectory(formation)
 # Reference models used to check the cores (MuJoCo).
 add_subdirectory(validation)
-# Processes, adapters and the command line.
+# DDS types (generated) and the processes, adapters and command line.
+add_subdirectory(idl)
 add_subdirectory(services)
 
 if(ECHELON_BUILD_TESTS)

@@ -31,9 +31,12 @@ case "${1:-}" in
   deps) deps ;;
   build) deps; build ;;
   demo)
+    # The main job: a formation scenario over DDS, one process per robot, on this machine.
     deps; build
-    scripts/netns-run "$BUILD_DIR/services/echelon" validate --out results/validation
-    echo "results in results/validation"
+    scripts/netns-run "$BUILD_DIR/services/echelon" run scenarios/circle-column.yaml \
+      --out results/circle-column
+    tools/plot_run.py results/circle-column
+    echo "results and plots in results/circle-column"
     ;;
   test)
     deps; build

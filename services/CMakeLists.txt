@@ -3,15 +3,31 @@ configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/echel
 # The only code that sees spdlog, yaml-cpp, CLI11 and (later) Fast DDS.
 add_library(echelon_common
   common/src/log.cpp
-  common/src/csv.cpp)
+  common/src/csv.cpp
+  common/src/scenario.cpp
+  common/src/results.cpp)
 target_include_directories(echelon_common PUBLIC common/include
                                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(echelon_common PUBLIC echelon_simulator spdlog::spdlog)
+target_link_libraries(echelon_common PUBLIC echelon_formation spdlog::spdlog yaml-cpp)
+
+# The DDS adapters.
+add_library(echelon_dds
+  common/src/dds.cpp
+  common/src/convert.cpp)
+target_link_libraries(echelon_dds PUBLIC echelon_common echelon_idl fastrtps fastcdr)
+target_compile_definitions(echelon_dds PRIVATE
+  ECHELON_DEFAULT_QOS="${PROJECT_SOURCE_DIR}/deploy/qos/loopback.xml")
 
 add_executable(echelon
   cli/main.cpp
   cli/simulate.cpp
   cli/validate.cpp
-  cli/fis.cpp)
-target_link_libraries(echelon PRIVATE echelon_common echelon_validation echelon_controllers
+  cli/fis.cpp
+  cli/services.cpp
+  run/launcher.cpp
+  sim/sim_service.cpp
+  robot/robot_service.cpp
+  manager/manager_service.cpp
+  record/record_service.cpp)
+target_link_libraries(echelon PRIVATE echelon_dds echelon_common echelon_validation echelon_controllers
                                       CLI11::CLI11)

@@ -33,3 +33,23 @@ echelon_gtest(test_fuzzy_differential controllers/test_fuzzy_differential.cpp)
 target_link_libraries(test_fuzzy_differential PRIVATE echelon_controllers PkgConfig::FUZZYLITE)
 target_compile_definitions(test_fuzzy_differential PRIVATE
   ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# Multi-process runs over DDS: each test has its own domain id (and the suite runs inside a
+# private network namespace, scripts/netns-run).
+add_test(NAME integration.lockstep_dds_equals_in_process
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/lockstep_equals_in_process.sh
+                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/integration-equal 41)
+set_tests_properties(integration.lockstep_dds_equals_in_process PROPERTIES TIMEOUT 120)
+
+add_test(NAME integration.malformed_scenario_lists_every_problem
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
+                 "bad-scenario.yaml:2: duration_s: must be > 0"
+                 "bad-scenario.yaml:4: timing.mode: must be lockstep or realtime"
+                 "bad-scenario.yaml:7: formation.initial: unknown formation 'hexagon'"
+                 "bad-scenario.yaml:10: leader.path.geometry.radius_m: must be non-zero"
+                 "bad-scenario.yaml:13: followers[1].id: robot 1 is defined twice"
+                 "bad-scenario.yaml:13: followers[1].controller: unknown controller 'telepathy'"
+                 "bad-scenario.yaml:15: colour: unknown key"
+                 -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-scenario.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/never --in-process)

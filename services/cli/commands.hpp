@@ -14,5 +14,6 @@ void set_exit_status(int status);
 void add_simulate(CLI::App& app);
 void add_validate(CLI::App& app);
 void add_fis(CLI::App& app);
+void add_services(CLI::App& app);
 
 }  // namespace echelon::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   echelon::cli::add_simulate(app);
   echelon::cli::add_validate(app);
   echelon::cli::add_fis(app);
+  echelon::cli::add_services(app);
 
   try {
     app.parse(argc, argv);

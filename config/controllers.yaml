@@ -1,0 +1,29 @@
+# Controller parameters (docs/controller-design.md). Rule bases are FLL files in rules_dir.
+rules_dir: rules
+follower:
+  max_reference_age_s: 0.5
+  brake_speed_gain: 20.0        # N m per m/s
+  brake_yaw_gain: 20.0          # N m per rad/s
+  derivative_time_constant_s: 0.1
+  heading_blend_speed_mps: 0.05
+  approach_backward: true
+kinematic:                      # reconstruction of the paper's ref. [12]
+  derivative_time_constant_s: 0.1
+  heading_blend_speed_mps: 0.05
+  approach_backward: false      # the literal Eq. (14)
+  feedforward: true
+  max_wheel_speed_radps: 30.0
+desai:
+  lookahead_m: 0.5
+  heading_blend_speed_mps: 0.05
+  distance_gain_per_s: 1.0
+  bearing_gain_per_s: 1.0
+  max_wheel_speed_radps: 30.0
+tracker:                        # the leader
+  k_x_per_s: 1.0
+  k_y_per_m2: 2.0
+  k_theta_per_m: 3.0
+  min_heading_speed_mps: 0.1
+velocity_loop:                  # tracker and kinematic baselines
+  speed_gain_per_s: 4.0
+  yaw_gain_per_s: 4.0

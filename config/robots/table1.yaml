@@ -1,0 +1,13 @@
+# The paper's Table 1 platform, with the wheel radius it leaves out (NOTES erratum 1) and the
+# actuator limit chosen in docs/dynamics.md.
+half_track_m: 0.75          # b
+com_offset_m: 0.30          # d
+platform_mass_kg: 30.0      # m_c
+wheel_mass_kg: 1.0          # m_w
+platform_inertia_kgm2: 15.625
+wheel_spin_inertia_kgm2: 0.005
+wheel_yaw_inertia_kgm2: 0.0025
+wheel_radius_m: 0.1
+max_torque_nm: 5.0
+wheel_viscous_nms: 0.0
+model: first-principles     # or: paper (Eq. (5) as printed)

@@ -1,0 +1,7 @@
+# Pure core: formations, the per-robot decision logic and the in-process lockstep run.
+add_library(echelon_formation
+  src/plan.cpp
+  src/agent.cpp
+  src/run.cpp)
+target_include_directories(echelon_formation PUBLIC include)
+target_link_libraries(echelon_formation PUBLIC echelon_controllers echelon_simulator)

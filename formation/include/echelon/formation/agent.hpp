@@ -1,0 +1,81 @@
+// One robot's decision logic, shared by the DDS robot agent (services/robot) and the in-process
+// runner, so that a lockstep run over DDS and in process compute the same torques bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "echelon/controllers/baselines.hpp"
+#include "echelon/controllers/follower.hpp"
+#include "echelon/controllers/tracking.hpp"
+#include "echelon/formation/plan.hpp"
+
+namespace echelon::formation {
+
+enum class ControllerKind { kFuzzy, kKinematicFuzzy, kDesai };
+const char* to_string(ControllerKind kind);
+ControllerKind parse_controller_kind(const std::string& name);  // throws std::invalid_argument
+
+// Gaussian noise on the reference robot's state as a follower receives it (one draw per tick).
+struct LinkNoise {
+  double position_m = 0.0;
+  double heading_rad = 0.0;
+  double speed_mps = 0.0;
+  double yaw_rate_radps = 0.0;
+};
+
+// Everything a robot's agent needs, already loaded and validated.
+struct AgentSpec {
+  std::uint32_t id = 0;
+  ControllerKind controller = ControllerKind::kFuzzy;
+  std::shared_ptr<const control::ReferencePath> path;  // the leader's
+  control::TrackerParams tracker{};
+  control::FollowerParams follower{};
+  control::KinematicParams kinematic{};
+  control::DesaiParams desai{};
+  control::VelocityLoopParams loop{};
+  std::shared_ptr<const control::FollowerRules> follower_rules;
+  std::shared_ptr<const control::KinematicRules> kinematic_rules;
+  LinkNoise noise;
+  std::uint64_t seed = 0;
+};
+
+enum class Role : std::uint8_t { kLeader, kFollower, kUnassigned };
+
+struct Decision {
+  control::WheelTorqueCommand torque;
+  control::CommandStatus status = control::CommandStatus::kOk;
+  Role role = Role::kUnassigned;
+  std::uint32_t reference_id = 0;
+  double error_m = 0.0;  // to the desired pose, as this robot sees it
+};
+
+// Looks a robot's state up by id (nullptr when unknown or not received for this tick).
+using StateLookup = std::function<const control::RobotMeasurement*(std::uint32_t)>;
+
+class RobotAgent {
+ public:
+  explicit RobotAgent(AgentSpec spec);
+  std::uint32_t id() const { return spec_.id; }
+
+  // One control tick at sim time t (dt: the control period).
+  Decision decide(double t, double dt, const control::RobotMeasurement& own,
+                  const StateLookup& states, const Plan* plan);
+
+ private:
+  AgentSpec spec_;
+  std::unique_ptr<control::PathTracker> tracker_;
+  std::unique_ptr<control::FollowerController> fuzzy_;
+  std::unique_ptr<control::KinematicFuzzyFollower> kinematic_;
+  std::unique_ptr<control::DesaiFollower> desai_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  // The assignment the controller state belongs to; a change resets it.
+  std::uint32_t last_reference_ = UINT32_MAX;
+  control::FormationOffset last_offset_{};
+};
+
+}  // namespace echelon::formation

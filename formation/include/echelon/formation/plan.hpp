@@ -1,0 +1,57 @@
+// Formations as data: shapes (slots relative to the leader or to the robot ahead), resolved
+// into plans (who keeps station on whom, at what offset) that take effect at a switch time.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "echelon/controllers/types.hpp"
+
+namespace echelon::formation {
+
+struct Slot {
+  enum class Reference { kLeader, kPrevious };  // previous: the robot in the slot before
+  Reference reference = Reference::kLeader;
+  double distance_m = 0.0;
+  double angle_rad = 0.0;  // in the reference robot's frame; pi = straight behind
+};
+
+struct Shape {
+  std::string name;
+  std::string description;
+  std::vector<Slot> slots;  // filled in follower order
+};
+
+struct Assignment {
+  std::uint32_t follower_id = 0;
+  std::uint32_t reference_id = 0;
+  control::FormationOffset offset;
+};
+
+struct Plan {
+  std::string shape;
+  std::uint32_t epoch = 0;
+  double switch_time_s = 0.0;  // sim time from which it holds
+  std::uint32_t leader_id = 0;
+  std::vector<Assignment> assignments;
+
+  const Assignment* find(std::uint32_t follower_id) const;
+};
+
+// Shape + robots -> plan. Returns an error message instead when the shape has fewer slots than
+// there are followers, or a robot appears twice.
+struct Resolved {
+  std::optional<Plan> plan;
+  std::string error;
+};
+Resolved resolve(const Shape& shape, std::uint32_t leader_id,
+                 const std::vector<std::uint32_t>& follower_ids, std::uint32_t epoch,
+                 double switch_time_s);
+
+// The plan in force at time t: the one with the latest switch time not after t (a later
+// epoch wins a tie). nullptr when none has started.
+const Plan* plan_at(const std::vector<Plan>& plans, double t_s);
+
+}  // namespace echelon::formation

@@ -1,0 +1,92 @@
+// A formation run: the lockstep loop that the DDS services distribute over processes, here in
+// one process (echelon run --in-process), and what both write: trajectory rows and metrics.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "echelon/formation/agent.hpp"
+#include "echelon/simulator/world.hpp"
+
+namespace echelon::formation {
+
+struct RobotSetup {
+  std::uint32_t id = 0;
+  sim::RobotModel model{sim::RobotParams::table1()};
+  sim::RobotState initial;
+  std::vector<sim::Disturbance> disturbances;
+};
+
+struct RunSpec {
+  std::vector<RobotSetup> robots;  // the simulator's order
+  std::vector<AgentSpec> agents;   // same order and ids
+  std::vector<Plan> plans;         // the schedule
+  std::uint32_t leader_id = 0;
+  std::shared_ptr<const control::ReferencePath> path;
+  double duration_s = 0.0;
+  double control_period_s = 0.02;
+  int physics_substeps = 20;  // integration step = control_period / substeps
+  sim::TorqueProfile torque_profile = sim::TorqueProfile::kHeld;
+};
+
+// One row per robot per control tick: the state at tick k and the torque commanded at tick k
+// (applied over [t_k, t_k+1]).
+struct TrajectoryRow {
+  std::uint64_t tick = 0;
+  double t_s = 0.0;
+  std::uint32_t robot = 0;
+  double x_m = 0, y_m = 0, phi_rad = 0, speed_mps = 0, yaw_rate_radps = 0;
+  double wl_radps = 0, wr_radps = 0;
+  double x_d_m = 0, y_d_m = 0, error_m = 0;  // desired pose and the true distance to it
+  double tau_l_nm = 0, tau_r_nm = 0;
+  std::uint8_t status = 0;
+};
+
+// What the simulator tells the agents about a robot (and the DDS state message carries).
+control::RobotMeasurement measure(const sim::RobotModel& model, const sim::RobotState& state);
+
+// Where a robot should be at tick k: the leader on its path, a follower on its virtual
+// follower computed from the true state of its reference robot. false when it has no target.
+bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint32_t leader_id,
+                      const control::ReferencePath* path, const StateLookup& states,
+                      double& x_d, double& y_d);
+
+// Runs the whole scenario in lockstep in this process. `progress` (may be empty) is called
+// with the sim time now and then.
+std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
+                                          const std::function<void(double)>& progress = {});
+
+struct RobotMetrics {
+  std::uint32_t robot = 0;
+  bool leader = false;
+  double rms_error_m = 0;         // whole run
+  double rms_error_after_m = 0;   // from window_start_s
+  double max_error_after_m = 0;
+  double final_error_m = 0;
+  double settling_time_s = 0;     // last time the error exceeded the threshold
+  double control_effort = 0;      // integral of tau_l^2 + tau_r^2, N^2 m^2 s
+  double energy_j = 0;            // integral of |tau_l wl| + |tau_r wr|
+  std::uint64_t braking_ticks = 0;
+};
+
+struct MetricsOptions {
+  double window_start_s = 20.0;
+  double settling_threshold_m = 0.1;
+  double control_period_s = 0.02;
+};
+
+std::vector<RobotMetrics> compute_metrics(const std::vector<TrajectoryRow>& rows,
+                                          std::uint32_t leader_id, const MetricsOptions& options);
+
+// Smallest distance between two robots' axle midpoints over the run (and when), for collision
+// checks.
+struct Closest {
+  double distance_m = 0.0;
+  double t_s = 0.0;
+  std::uint32_t a = 0, b = 0;
+};
+Closest closest_approach(const std::vector<TrajectoryRow>& rows, double from_s = 0.0);
+
+}  // namespace echelon::formation

@@ -1,0 +1,116 @@
+#include "echelon/formation/agent.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace echelon::formation {
+
+const char* to_string(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kFuzzy: return "fuzzy";
+    case ControllerKind::kKinematicFuzzy: return "kinematic-fuzzy";
+    case ControllerKind::kDesai: return "desai";
+  }
+  return "?";
+}
+
+ControllerKind parse_controller_kind(const std::string& name) {
+  if (name == "fuzzy") return ControllerKind::kFuzzy;
+  if (name == "kinematic-fuzzy") return ControllerKind::kKinematicFuzzy;
+  if (name == "desai") return ControllerKind::kDesai;
+  throw std::invalid_argument("unknown controller '" + name +
+                              "' (fuzzy, kinematic-fuzzy or desai)");
+}
+
+RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)), rng_(spec_.seed) {
+  if (spec_.path) tracker_ = std::make_unique<control::PathTracker>(spec_.tracker);
+  switch (spec_.controller) {
+    case ControllerKind::kFuzzy:
+      if (!spec_.follower_rules) throw std::invalid_argument("fuzzy follower without rules");
+      fuzzy_ = std::make_unique<control::FollowerController>(spec_.follower, *spec_.follower_rules);
+      break;
+    case ControllerKind::kKinematicFuzzy:
+      if (!spec_.kinematic_rules) throw std::invalid_argument("kinematic follower without rules");
+      kinematic_ =
+          std::make_unique<control::KinematicFuzzyFollower>(spec_.kinematic, *spec_.kinematic_rules);
+      break;
+    case ControllerKind::kDesai:
+      desai_ = std::make_unique<control::DesaiFollower>(spec_.desai);
+      break;
+  }
+}
+
+Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement& own,
+                            const StateLookup& states, const Plan* plan) {
+  Decision d;
+  // The link noise is drawn every tick whatever the role, so the random sequence depends on
+  // the tick alone.
+  const double n[4] = {gauss_(rng_), gauss_(rng_), gauss_(rng_), gauss_(rng_)};
+  const control::RobotMeasurement brake_state = own;
+  auto brake = [&](control::CommandStatus status) {
+    d.status = status;
+    d.torque = control::velocity_loop(spec_.loop, brake_state, {});
+    return d;
+  };
+  if (!plan) return brake(control::CommandStatus::kBrakingStaleInput);
+  if (plan->leader_id == spec_.id) {
+    d.role = Role::kLeader;
+    if (!tracker_) return brake(control::CommandStatus::kBrakingInvalidInput);
+    const control::PathSample ref = spec_.path->sample(t);
+    const control::TrackerCommand cmd = tracker_->update(own, ref);
+    d.torque = cmd.torque;
+    d.status = cmd.status;
+    d.error_m = std::hypot(cmd.e_x, cmd.e_y);
+    return d;
+  }
+  const Assignment* a = plan->find(spec_.id);
+  if (!a) return brake(control::CommandStatus::kOk);  // not in the formation: hold still
+  d.role = Role::kFollower;
+  d.reference_id = a->reference_id;
+  const control::RobotMeasurement* reference = states(a->reference_id);
+  if (!reference) return brake(control::CommandStatus::kBrakingStaleInput);
+  control::RobotMeasurement received = *reference;
+  received.x_m += spec_.noise.position_m * n[0];
+  received.y_m += spec_.noise.position_m * n[1];
+  received.heading_rad += spec_.noise.heading_rad * n[2];
+  received.speed_mps += spec_.noise.speed_mps * n[3];
+  if (a->reference_id != last_reference_ || !(a->offset == last_offset_)) {
+    // A new assignment: the filtered rates belong to the old one.
+    if (fuzzy_) fuzzy_->reset();
+    if (kinematic_) kinematic_->reset();
+    last_reference_ = a->reference_id;
+    last_offset_ = a->offset;
+  }
+  switch (spec_.controller) {
+    case ControllerKind::kFuzzy: {
+      const auto cmd = fuzzy_->update(own, received, 0.0, a->offset, dt);
+      d.torque = cmd.torque;
+      d.status = cmd.status;
+      d.error_m = cmd.diagnostics.plan.K;
+      return d;
+    }
+    case ControllerKind::kKinematicFuzzy: {
+      const auto plan_out = kinematic_->update(own, received, a->offset, dt);
+      d.torque = control::velocity_loop(
+          spec_.loop, own,
+          control::from_wheel_speeds(plan_out.wheels, spec_.loop.wheel_radius_m,
+                                     spec_.loop.half_track_m));
+      d.status = plan_out.status;
+      d.error_m = plan_out.plan.K;
+      return d;
+    }
+    case ControllerKind::kDesai: {
+      const auto plan_out = desai_->update(own, received, a->offset);
+      d.torque = control::velocity_loop(
+          spec_.loop, own,
+          control::from_wheel_speeds(plan_out.wheels, spec_.loop.wheel_radius_m,
+                                     spec_.loop.half_track_m));
+      d.status = plan_out.status;
+      d.error_m = plan_out.plan.K;
+      return d;
+    }
+  }
+  return d;
+}
+
+}  // namespace echelon::formation

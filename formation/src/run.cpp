@@ -1,0 +1,137 @@
+#include "echelon/formation/run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace echelon::formation {
+
+control::RobotMeasurement measure(const sim::RobotModel& model, const sim::RobotState& s) {
+  return {s.x0_m, s.y0_m, s.phi_rad, sim::forward_speed(model, s), sim::yaw_rate(model, s)};
+}
+
+bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint32_t leader_id,
+                      const control::ReferencePath* path, const StateLookup& states,
+                      double& x_d, double& y_d) {
+  if (robot == leader_id) {
+    if (!path) return false;
+    const auto ref = path->sample(t);
+    x_d = ref.x_m, y_d = ref.y_m;
+    return true;
+  }
+  if (!plan) return false;
+  const Assignment* a = plan->find(robot);
+  if (!a) return false;
+  const control::RobotMeasurement* reference = states(a->reference_id);
+  if (!reference) return false;
+  const auto vf = control::virtual_follower(*reference, a->offset, 0.05);
+  x_d = vf.x_m, y_d = vf.y_m;
+  return true;
+}
+
+std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
+                                          const std::function<void(double)>& progress) {
+  if (spec.robots.size() != spec.agents.size())
+    throw std::invalid_argument("run: robots and agents differ in number");
+  const std::size_t n = spec.robots.size();
+  std::vector<sim::RobotModel> models;
+  std::vector<sim::RobotState> initial;
+  for (const auto& r : spec.robots) {
+    models.push_back(r.model);
+    initial.push_back(r.initial);
+  }
+  sim::World world(models, initial, sim::InputMode::kTorque, spec.torque_profile);
+  for (std::size_t i = 0; i < n; ++i)
+    for (const auto& d : spec.robots[i].disturbances) world.add_disturbance(i, d);
+  std::vector<RobotAgent> agents;
+  for (const auto& a : spec.agents) agents.emplace_back(a);
+
+  std::vector<control::RobotMeasurement> measured(n);
+  std::map<std::uint32_t, std::size_t> index;
+  for (std::size_t i = 0; i < n; ++i) index[spec.robots[i].id] = i;
+  const StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
+    const auto it = index.find(id);
+    return it == index.end() ? nullptr : &measured[it->second];
+  };
+
+  const double period = spec.control_period_s;
+  const double h = period / spec.physics_substeps;
+  const auto ticks = static_cast<std::uint64_t>(std::llround(spec.duration_s / period));
+  std::vector<TrajectoryRow> rows;
+  rows.reserve((ticks + 1) * n);
+  for (std::uint64_t k = 0; k <= ticks; ++k) {
+    const double t = static_cast<double>(k) * period;
+    for (std::size_t i = 0; i < n; ++i) measured[i] = measure(models[i], world.state(i));
+    const Plan* plan = plan_at(spec.plans, t);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Decision d = agents[i].decide(t, period, measured[i], lookup, plan);
+      const sim::RobotState& s = world.state(i);
+      TrajectoryRow row{k, t, spec.robots[i].id, s.x0_m, s.y0_m, s.phi_rad,
+                        measured[i].speed_mps, measured[i].yaw_rate_radps, s.wl_radps,
+                        s.wr_radps, 0, 0, 0, d.torque.left_nm, d.torque.right_nm,
+                        static_cast<std::uint8_t>(d.status)};
+      if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), lookup, row.x_d_m,
+                           row.y_d_m))
+        row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
+      rows.push_back(row);
+      world.set_torque(i, {d.torque.left_nm, d.torque.right_nm});
+    }
+    if (k == ticks) break;
+    for (int j = 0; j < spec.physics_substeps; ++j) world.step(h);
+    if (progress && k % 500 == 0) progress(t);
+  }
+  return rows;
+}
+
+std::vector<RobotMetrics> compute_metrics(const std::vector<TrajectoryRow>& rows,
+                                          std::uint32_t leader_id, const MetricsOptions& o) {
+  std::map<std::uint32_t, RobotMetrics> m;
+  std::map<std::uint32_t, std::pair<double, int>> all, after;
+  for (const TrajectoryRow& r : rows) {
+    RobotMetrics& x = m[r.robot];
+    x.robot = r.robot;
+    x.leader = r.robot == leader_id;
+    all[r.robot].first += r.error_m * r.error_m;
+    ++all[r.robot].second;
+    if (r.t_s >= o.window_start_s) {
+      after[r.robot].first += r.error_m * r.error_m;
+      ++after[r.robot].second;
+      x.max_error_after_m = std::max(x.max_error_after_m, r.error_m);
+    }
+    if (r.error_m > o.settling_threshold_m) x.settling_time_s = r.t_s;
+    x.final_error_m = r.error_m;
+    // Rectangle rule over the control period: the commanded torque holds over [t_k, t_k+1].
+    x.control_effort += (r.tau_l_nm * r.tau_l_nm + r.tau_r_nm * r.tau_r_nm) * o.control_period_s;
+    x.energy_j += (std::abs(r.tau_l_nm * r.wl_radps) + std::abs(r.tau_r_nm * r.wr_radps)) *
+                  o.control_period_s;
+    if (r.status != 0) ++x.braking_ticks;
+  }
+  std::vector<RobotMetrics> out;
+  for (auto& [id, x] : m) {
+    x.rms_error_m = std::sqrt(all[id].first / std::max(1, all[id].second));
+    x.rms_error_after_m = std::sqrt(after[id].first / std::max(1, after[id].second));
+    out.push_back(x);
+  }
+  return out;
+}
+
+Closest closest_approach(const std::vector<TrajectoryRow>& rows, double from_s) {
+  Closest best{std::numeric_limits<double>::infinity(), 0.0, 0, 0};
+  std::size_t i = 0;
+  while (i < rows.size()) {
+    std::size_t j = i;
+    while (j < rows.size() && rows[j].tick == rows[i].tick) ++j;
+    if (rows[i].t_s >= from_s)
+      for (std::size_t a = i; a < j; ++a)
+        for (std::size_t b = a + 1; b < j; ++b) {
+          const double d = std::hypot(rows[a].x_m - rows[b].x_m, rows[a].y_m - rows[b].y_m);
+          if (d < best.distance_m) best = {d, rows[a].t_s, rows[a].robot, rows[b].robot};
+        }
+    i = j;
+  }
+  return best;
+}
+
+}  // namespace echelon::formation

@@ -1,0 +1,82 @@
+// The service subcommands (sim, robot, manager, record) and the main job (run).
+#include <CLI/CLI.hpp>
+
+#include <memory>
+
+#include "../run/launcher.hpp"
+#include "commands.hpp"
+#include "echelon/common/dds.hpp"
+#include "echelon/common/service.hpp"
+
+namespace echelon::cli {
+
+namespace {
+
+void common_options(CLI::App* cmd, service::Options& o) {
+  cmd->add_option("--scenario", o.scenario, "resolved scenario file (echelon run writes one)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--domain", o.domain, "DDS domain id")->required();
+  cmd->add_option("--qos", o.qos, "QoS profiles file (default: $ECHELON_QOS or deploy/qos/loopback.xml)");
+  cmd->add_option("--startup-timeout", o.startup_timeout_s, "s to wait for the other services")
+      ->capture_default_str();
+}
+
+}  // namespace
+
+void add_services(CLI::App& app) {
+  auto o = std::make_shared<service::Options>();
+  auto* sim = app.add_subcommand("sim", "Service: the simulator of every robot's dynamics");
+  common_options(sim, *o);
+  sim->add_flag("!--no-recorder", o->wait_for_recorder, "do not wait for a recorder");
+  sim->add_option("--dead-after", o->dead_robot_timeout_s,
+                  "lockstep: s without a torque before a robot is declared dead")
+      ->capture_default_str();
+  sim->callback([o] {
+    dds::install_stop_handlers();
+    set_exit_status(service::run_sim(*o));
+  });
+
+  auto* robot = app.add_subcommand("robot", "Service: one robot's agent (leader or follower)");
+  common_options(robot, *o);
+  robot->add_option("--id", o->robot_id, "robot id")->required();
+  robot->add_option("--torque-readers", o->torque_readers,
+                    "readers of this robot's torques to wait for before the first tick")
+      ->capture_default_str();
+  robot->callback([o] {
+    dds::install_stop_handlers();
+    set_exit_status(service::run_robot(*o));
+  });
+
+  auto* manager = app.add_subcommand("manager", "Service: the formation manager");
+  common_options(manager, *o);
+  manager->callback([o] {
+    dds::install_stop_handlers();
+    set_exit_status(service::run_manager(*o));
+  });
+
+  auto* record = app.add_subcommand("record", "Service: writes trajectory.csv and metrics.json");
+  common_options(record, *o);
+  record->add_option("--out", o->out, "results folder")->required();
+  record->callback([o] {
+    dds::install_stop_handlers();
+    set_exit_status(service::run_record(*o));
+  });
+
+  auto r = std::make_shared<run::Options>();
+  auto* run = app.add_subcommand(
+      "run", "Run a scenario: simulator, manager, recorder and one process per robot over DDS "
+             "(or --in-process), results in --out");
+  run->add_option("scenario", r->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", r->out, "results folder")->required();
+  run->add_flag("--in-process", r->in_process, "compose the same cores in this process, no DDS");
+  run->add_option("--domain", r->domain, "DDS domain id (default: picked from the process id)");
+  run->add_option("--qos", r->qos, "QoS profiles file");
+  run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)");
+  run->callback([r, &app] {
+    r->log_level = app.get_option("--log-level")->as<std::string>();
+    set_exit_status(run::run(*r));
+  });
+}
+
+}  // namespace echelon::cli

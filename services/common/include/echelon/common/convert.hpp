@@ -1,0 +1,16 @@
+// Adapters between the pure cores' values and the DDS messages (the only place that knows both).
+#pragma once
+
+#include "echelon.h"
+#include "echelon/formation/run.hpp"
+
+namespace echelon::convert {
+
+msg::RobotState to_msg(std::uint32_t id, std::uint64_t tick, double t, const sim::RobotModel& model,
+                       const sim::RobotState& state, const sim::CommandCounters& counters);
+control::RobotMeasurement to_measurement(const msg::RobotState& m);
+
+msg::FormationPlan to_msg(const formation::Plan& plan);
+formation::Plan from_msg(const msg::FormationPlan& m);
+
+}  // namespace echelon::convert

@@ -1,0 +1,145 @@
+// The one place that sets up Fast DDS: participants come from the project's XML profiles
+// (never the library's built-in default), topics and endpoints from named profiles, and
+// samples reach the services through inboxes (the listener stores; the service's loop computes).
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace echelon::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+// Topic names (one keyed topic per kind).
+inline constexpr const char* kStateTopic = "echelon/robot_state";
+inline constexpr const char* kTorqueTopic = "echelon/wheel_torque";
+inline constexpr const char* kPlanTopic = "echelon/formation_plan";
+inline constexpr const char* kRequestTopic = "echelon/formation_request";
+inline constexpr const char* kStatusTopic = "echelon/formation_status";
+
+// The profiles file: --qos, else $ECHELON_QOS, else the project's deploy/qos/loopback.xml.
+std::string profiles_file(const std::string& flag);
+
+// Set by SIGINT/SIGTERM (install_stop_handlers); every service loop polls it.
+extern std::atomic<bool> g_stop;
+void install_stop_handlers();
+
+class Participant {
+ public:
+  // Throws std::runtime_error when the profiles file does not load or lacks the profile:
+  // the library default (multicast on every interface) is never a fallback.
+  Participant(std::uint32_t domain, const std::string& profiles_file, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  template <class PubSubType>
+  fdds::Topic* topic(const std::string& name) {
+    fdds::TypeSupport type(new PubSubType());
+    type.register_type(participant_);
+    return make_topic(name, type.get_type_name());
+  }
+  fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
+                           fdds::DataWriterListener* listener = nullptr);
+  fdds::DataReader* reader(fdds::Topic* topic, const std::string& profile,
+                           fdds::DataReaderListener* listener = nullptr);
+
+  // Blocks until `writer` has matched at least `count` readers (false on timeout or stop).
+  static bool wait_for_readers(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout);
+
+ private:
+  fdds::Topic* make_topic(const std::string& name, const std::string& type);
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+};
+
+// Takes every sample in the listener thread into a queue and wakes the service's loop.
+template <class T>
+class Inbox : public fdds::DataReaderListener {
+ public:
+  struct Item {
+    T data;
+    fdds::InstanceHandle_t publication;
+  };
+
+  void on_data_available(fdds::DataReader* reader) override {
+    T sample;
+    fdds::SampleInfo info;
+    std::vector<Item> got;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK)
+      if (info.valid_data) got.push_back({sample, info.publication_handle});
+    if (got.empty()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (auto& g : got) queue_.push_back(std::move(g));
+    }
+    cv_.notify_all();
+  }
+
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& status) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      matched_ = status.current_count;
+      if (status.current_count_change < 0) lost_.push_back(status.last_publication_handle);
+    }
+    cv_.notify_all();
+  }
+
+  // Moves everything queued into `out`; waits up to `timeout` for the first item.
+  bool drain(std::vector<Item>& out, std::chrono::microseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (queue_.empty())
+      cv_.wait_for(lock, timeout, [&] { return !queue_.empty() || g_stop.load(); });
+    if (queue_.empty()) return false;
+    while (!queue_.empty()) {
+      out.push_back(std::move(queue_.front()));
+      queue_.pop_front();
+    }
+    return true;
+  }
+
+  // Publications that went away since the last call (their writers unmatched).
+  std::vector<fdds::InstanceHandle_t> lost() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::exchange(lost_, {});
+  }
+  int matched() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return matched_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Item> queue_;
+  std::vector<fdds::InstanceHandle_t> lost_;
+  int matched_ = 0;
+};
+
+// A domain id for a run that nothing else on this machine uses at the same time: from the
+// process id, within Fast DDS's range.
+std::uint32_t pick_domain();
+
+}  // namespace echelon::dds

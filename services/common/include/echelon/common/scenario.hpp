@@ -1,0 +1,42 @@
+// Scenario files (YAML): loaded once, validated with every problem listed (file, key, line,
+// what), and turned into the plain structs of the pure cores. A run writes the resolved
+// scenario (files inlined, random poses drawn) beside its results; the services load that.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "echelon/formation/run.hpp"
+
+namespace echelon {
+
+enum class TimingMode { kLockstep, kRealtime };
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 0;
+  TimingMode mode = TimingMode::kLockstep;
+  double realtime_factor = 1.0;   // realtime mode: sim seconds per wall second
+  double torque_lifespan_s = 0.1; // realtime mode: older torques are not applied
+  formation::RunSpec run;
+  std::vector<std::uint32_t> follower_ids;
+  std::map<std::string, formation::Shape> shapes;  // every shape in shapes_dir
+  formation::MetricsOptions metrics;
+  std::string resolved_yaml;  // the scenario with everything inlined, poses drawn
+};
+
+// Throws InputError listing every problem ("file:line: key: what").
+Scenario load_scenario(const std::string& path);
+
+// Formation shape files (config/formations/*.yaml); throws InputError.
+formation::Shape load_shape(const std::string& path);
+std::map<std::string, formation::Shape> load_shapes(const std::string& folder);
+
+// The robot model file (config/robots/*.yaml); throws InputError.
+sim::RobotModel load_robot_model(const std::string& path);
+
+}  // namespace echelon

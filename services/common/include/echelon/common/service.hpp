@@ -1,0 +1,26 @@
+// What every service process takes on its command line, and the entry points of the services.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace echelon::service {
+
+struct Options {
+  std::string scenario;      // a resolved scenario (echelon run writes one)
+  std::uint32_t domain = 0;
+  std::string qos;           // profiles file; empty: $ECHELON_QOS or the project default
+  std::uint32_t robot_id = 0;          // robot
+  int torque_readers = 2;              // robot: simulator and recorder
+  std::string out;                     // record: results folder
+  bool wait_for_recorder = true;       // sim: the recorder must be there before tick 0
+  double startup_timeout_s = 30.0;     // discovery
+  double dead_robot_timeout_s = 5.0;   // sim, lockstep: a robot silent this long is dead
+};
+
+int run_sim(const Options& o);
+int run_robot(const Options& o);
+int run_manager(const Options& o);
+int run_record(const Options& o);
+
+}  // namespace echelon::service

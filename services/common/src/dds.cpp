@@ -1,0 +1,88 @@
+#include "echelon/common/dds.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <csignal>
+#include <cstdlib>
+#include <stdexcept>
+#include <thread>
+#include <unistd.h>
+
+namespace echelon::dds {
+
+std::atomic<bool> g_stop{false};
+
+namespace {
+void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+void install_stop_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+std::string profiles_file(const std::string& flag) {
+  if (!flag.empty()) return flag;
+  if (const char* env = std::getenv("ECHELON_QOS"); env && *env) return env;
+  return ECHELON_DEFAULT_QOS;
+}
+
+std::uint32_t pick_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) % 200; }
+
+Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK)
+    throw std::runtime_error("dds: cannot load the QoS profiles file " + file);
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile("echelon.participant", qos) !=
+      ReturnCode::RETCODE_OK)
+    throw std::runtime_error("dds: " + file + " has no participant profile 'echelon.participant'");
+  qos.name(name);
+  participant_ = factory->create_participant(domain, qos);
+  if (!participant_) throw std::runtime_error("dds: cannot create the participant " + name);
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error("dds: cannot create publisher/subscriber");
+}
+
+Participant::~Participant() {
+  if (!participant_) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::make_topic(const std::string& name, const std::string& type) {
+  fdds::Topic* t = participant_->create_topic(name, type, fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::runtime_error("dds: cannot create topic " + name);
+  return t;
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& profile,
+                                      fdds::DataWriterListener* listener) {
+  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(topic, profile, listener);
+  if (!w) throw std::runtime_error("dds: no writer profile '" + profile + "' for " +
+                                   topic->get_name());
+  return w;
+}
+
+fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& profile,
+                                      fdds::DataReaderListener* listener) {
+  fdds::DataReader* r = subscriber_->create_datareader_with_profile(topic, profile, listener);
+  if (!r) throw std::runtime_error("dds: no reader profile '" + profile + "' for " +
+                                   topic->get_name());
+  return r;
+}
+
+bool Participant::wait_for_readers(fdds::DataWriter* writer, int count,
+                                   std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end && !g_stop.load()) {
+    fdds::PublicationMatchedStatus status;
+    writer->get_publication_matched_status(status);
+    if (status.current_count >= count) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+}  // namespace echelon::dds

@@ -1,0 +1,83 @@
+#include "echelon/common/results.hpp"
+
+#include <cinttypes>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "echelon/common/csv.hpp"
+#include "echelon/common/error.hpp"
+
+namespace echelon::results {
+
+namespace {
+const std::vector<std::string> kHeader = {"tick", "t",       "robot", "x",     "y",   "phi",
+                                          "speed", "yaw_rate", "wl",    "wr",    "x_d", "y_d",
+                                          "error", "tau_l",   "tau_r", "status"};
+
+struct File {
+  std::FILE* f;
+  ~File() {
+    if (f) std::fclose(f);
+  }
+};
+}  // namespace
+
+void write_trajectory(const std::string& path, const std::vector<formation::TrajectoryRow>& rows) {
+  File out{std::fopen(path.c_str(), "w")};
+  if (!out.f) throw InputError(path + ": cannot write file");
+  for (std::size_t i = 0; i < kHeader.size(); ++i)
+    std::fprintf(out.f, "%s%s", i ? "," : "", kHeader[i].c_str());
+  std::fprintf(out.f, "\n");
+  // %.17g: the file holds the doubles exactly, so two runs can be compared byte for byte.
+  for (const auto& r : rows)
+    std::fprintf(out.f,
+                 "%" PRIu64 ",%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                 "%.17g,%.17g,%.17g,%u\n",
+                 r.tick, r.t_s, r.robot, r.x_m, r.y_m, r.phi_rad, r.speed_mps, r.yaw_rate_radps,
+                 r.wl_radps, r.wr_radps, r.x_d_m, r.y_d_m, r.error_m, r.tau_l_nm, r.tau_r_nm,
+                 static_cast<unsigned>(r.status));
+  if (std::ferror(out.f)) throw InputError(path + ": write failed");
+}
+
+std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path) {
+  const csv::Table t = csv::read_numeric(path, kHeader);
+  std::vector<formation::TrajectoryRow> rows;
+  for (const auto& v : t.rows)
+    rows.push_back({static_cast<std::uint64_t>(v[0]), v[1], static_cast<std::uint32_t>(v[2]), v[3],
+                    v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], v[12], v[13], v[14],
+                    static_cast<std::uint8_t>(v[15])});
+  return rows;
+}
+
+void write_metrics(const std::string& path, const Scenario& sc,
+                   const std::vector<formation::TrajectoryRow>& rows, const std::string& mode) {
+  const auto metrics = formation::compute_metrics(rows, sc.run.leader_id, sc.metrics);
+  const auto closest = formation::closest_approach(rows);
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot write file");
+  out.precision(9);
+  out << "{\n  \"scenario\": \"" << sc.name << "\",\n  \"mode\": \"" << mode << "\",\n"
+      << "  \"duration_s\": " << sc.run.duration_s << ",\n"
+      << "  \"window_start_s\": " << sc.metrics.window_start_s << ",\n"
+      << "  \"settling_threshold_m\": " << sc.metrics.settling_threshold_m << ",\n"
+      << "  \"closest_approach\": {\"distance_m\": " << closest.distance_m
+      << ", \"t_s\": " << closest.t_s << ", \"robots\": [" << closest.a << ", " << closest.b
+      << "]},\n  \"robots\": [\n";
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    const auto& m = metrics[i];
+    out << "    {\"robot\": " << m.robot << ", \"role\": \"" << (m.leader ? "leader" : "follower")
+        << "\", \"rms_error_m\": " << m.rms_error_m
+        << ", \"rms_error_after_window_m\": " << m.rms_error_after_m
+        << ", \"max_error_after_window_m\": " << m.max_error_after_m
+        << ", \"final_error_m\": " << m.final_error_m
+        << ", \"settling_time_s\": " << m.settling_time_s
+        << ", \"control_effort_n2m2s\": " << m.control_effort
+        << ", \"energy_j\": " << m.energy_j << ", \"braking_ticks\": " << m.braking_ticks << "}"
+        << (i + 1 < metrics.size() ? "," : "") << "\n";
+  }
+  out << "  ]\n}\n";
+}
+
+}  // namespace echelon::results

@@ -1,0 +1,687 @@
+#include "echelon/common/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <random>
+#include <set>
+
+#include "echelon/common/error.hpp"
+
+namespace echelon {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Reads values out of a YAML tree, collecting every problem as "file:line: key: what".
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  void problem(const YAML::Node& at, const std::string& key, const std::string& what) {
+    const int line = at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 0;
+    problems_.push_back(file_ + (line ? ":" + std::to_string(line) : "") + ": " + key + ": " +
+                        what);
+  }
+  void problem_at(const std::string& where, const std::string& what) {
+    problems_.push_back(file_ + ": " + where + ": " + what);
+  }
+
+  static std::string join(const std::string& prefix, const std::string& key) {
+    return prefix.empty() ? key : prefix + "." + key;
+  }
+
+  YAML::Node child(const YAML::Node& parent, const std::string& prefix, const std::string& key,
+                   bool required) {
+    if (!parent.IsDefined() || !parent.IsMap()) {
+      if (required && parent.IsDefined()) problem(parent, join(prefix, key), "missing");
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+    YAML::Node n = parent[key];
+    if (!n.IsDefined() && required) problem(parent, join(prefix, key), "missing");
+    return n;
+  }
+
+  std::optional<double> number(const YAML::Node& parent, const std::string& prefix,
+                               const std::string& key, bool required) {
+    const YAML::Node n = child(parent, prefix, key, required);
+    if (!n.IsDefined()) return std::nullopt;
+    try {
+      const double v = n.as<double>();
+      if (!std::isfinite(v)) {
+        problem(n, join(prefix, key), "must be a finite number");
+        return std::nullopt;
+      }
+      return v;
+    } catch (const YAML::Exception&) {
+      problem(n, join(prefix, key), "'" + scalar(n) + "' is not a number");
+      return std::nullopt;
+    }
+  }
+
+  double positive(const YAML::Node& parent, const std::string& prefix, const std::string& key,
+                  std::optional<double> fallback = std::nullopt) {
+    const auto v = number(parent, prefix, key, !fallback);
+    if (!v) return fallback.value_or(1.0);
+    if (*v <= 0.0) problem(parent[key], join(prefix, key), "must be > 0");
+    return *v;
+  }
+
+  double non_negative(const YAML::Node& parent, const std::string& prefix,
+                      const std::string& key, std::optional<double> fallback = std::nullopt) {
+    const auto v = number(parent, prefix, key, !fallback);
+    if (!v) return fallback.value_or(0.0);
+    if (*v < 0.0) problem(parent[key], join(prefix, key), "must be >= 0");
+    return *v;
+  }
+
+  double any(const YAML::Node& parent, const std::string& prefix, const std::string& key,
+             std::optional<double> fallback = std::nullopt) {
+    return number(parent, prefix, key, !fallback).value_or(fallback.value_or(0.0));
+  }
+
+  std::string text(const YAML::Node& parent, const std::string& prefix, const std::string& key,
+                   std::optional<std::string> fallback = std::nullopt) {
+    const YAML::Node n = child(parent, prefix, key, !fallback);
+    if (!n.IsDefined()) return fallback.value_or("");
+    if (!n.IsScalar()) {
+      problem(n, join(prefix, key), "must be a string");
+      return "";
+    }
+    return n.as<std::string>();
+  }
+
+  bool flag(const YAML::Node& parent, const std::string& prefix, const std::string& key,
+            std::optional<bool> fallback = std::nullopt) {
+    const YAML::Node n = child(parent, prefix, key, !fallback);
+    if (!n.IsDefined()) return fallback.value_or(false);
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      problem(n, join(prefix, key), "must be true or false");
+      return false;
+    }
+  }
+
+  // Keys not in `known` are typos: report them rather than ignore them.
+  void only(const YAML::Node& map, const std::string& prefix, std::set<std::string> known) {
+    if (!map.IsDefined() || !map.IsMap()) return;
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!known.count(k)) problem(kv.first, join(prefix, k), "unknown key");
+    }
+  }
+
+  static std::string scalar(const YAML::Node& n) {
+    return n.IsScalar() ? n.as<std::string>() : std::string("(not a scalar)");
+  }
+
+  bool ok() const { return problems_.empty(); }
+  void throw_if_any() const {
+    if (problems_.empty()) return;
+    std::string m = std::to_string(problems_.size()) + " problem(s):";
+    for (const auto& p : problems_) m += "\n  " + p;
+    throw InputError(m);
+  }
+
+ private:
+  std::string file_;
+  std::vector<std::string> problems_;
+};
+
+YAML::Node load_yaml(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path + ": cannot open file");
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+}
+
+fs::path relative_to(const std::string& file, const std::string& path) {
+  const fs::path p(path);
+  return p.is_absolute() ? p : fs::path(file).parent_path() / p;
+}
+
+sim::RobotParams read_robot(Reader& r, const YAML::Node& n, const std::string& prefix,
+                            sim::ModelVariant& variant) {
+  r.only(n, prefix,
+         {"half_track_m", "com_offset_m", "platform_mass_kg", "wheel_mass_kg",
+          "platform_inertia_kgm2", "wheel_spin_inertia_kgm2", "wheel_yaw_inertia_kgm2",
+          "wheel_radius_m", "max_torque_nm", "wheel_viscous_nms", "model"});
+  sim::RobotParams p{};
+  p.half_track_m = r.positive(n, prefix, "half_track_m");
+  p.com_offset_m = r.non_negative(n, prefix, "com_offset_m");
+  p.platform_mass_kg = r.positive(n, prefix, "platform_mass_kg");
+  p.wheel_mass_kg = r.non_negative(n, prefix, "wheel_mass_kg");
+  p.platform_inertia_kgm2 = r.positive(n, prefix, "platform_inertia_kgm2");
+  p.wheel_spin_inertia_kgm2 = r.non_negative(n, prefix, "wheel_spin_inertia_kgm2");
+  p.wheel_yaw_inertia_kgm2 = r.non_negative(n, prefix, "wheel_yaw_inertia_kgm2");
+  p.wheel_radius_m = r.positive(n, prefix, "wheel_radius_m");
+  p.max_torque_nm = r.positive(n, prefix, "max_torque_nm");
+  p.wheel_viscous_nms = r.non_negative(n, prefix, "wheel_viscous_nms", 0.0);
+  const std::string model = r.text(n, prefix, "model", std::string("first-principles"));
+  try {
+    variant = sim::parse_model_variant(model);
+  } catch (const std::invalid_argument& e) {
+    r.problem(n["model"], Reader::join(prefix, "model"), e.what());
+  }
+  return p;
+}
+
+formation::Shape read_shape(Reader& r, const YAML::Node& n) {
+  formation::Shape s;
+  r.only(n, "", {"name", "description", "slots"});
+  s.name = r.text(n, "", "name");
+  s.description = r.text(n, "", "description", std::string());
+  const YAML::Node slots = r.child(n, "", "slots", true);
+  if (slots.IsDefined() && !slots.IsSequence()) r.problem(slots, "slots", "must be a list");
+  if (slots.IsDefined() && slots.IsSequence()) {
+    if (slots.size() == 0) r.problem(slots, "slots", "needs at least one slot");
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      const std::string prefix = "slots[" + std::to_string(i) + "]";
+      const YAML::Node slot = slots[i];
+      r.only(slot, prefix, {"reference", "distance_m", "angle_deg"});
+      formation::Slot out;
+      const std::string ref = r.text(slot, prefix, "reference");
+      if (ref == "previous") out.reference = formation::Slot::Reference::kPrevious;
+      else if (ref != "leader" && !ref.empty())
+        r.problem(slot["reference"], prefix + ".reference", "must be 'leader' or 'previous'");
+      out.distance_m = r.positive(slot, prefix, "distance_m");
+      out.angle_rad = r.any(slot, prefix, "angle_deg") * kDeg;
+      s.slots.push_back(out);
+    }
+  }
+  return s;
+}
+
+control::GeometrySpec read_geometry(Reader& r, const YAML::Node& g, const std::string& prefix) {
+  control::GeometrySpec spec;
+  using K = control::GeometrySpec::Kind;
+  const std::string kind = r.text(g, prefix, "kind");
+  spec.x_m = r.any(g, prefix, "x_m", 0.0);
+  spec.y_m = r.any(g, prefix, "y_m", 0.0);
+  spec.heading_rad = r.any(g, prefix, "heading_deg", 0.0) * kDeg;
+  if (kind == "line") {
+    r.only(g, prefix, {"kind", "x_m", "y_m", "heading_deg", "length_m"});
+    spec.kind = K::kLine;
+    spec.length_m = r.positive(g, prefix, "length_m");
+  } else if (kind == "circle") {
+    r.only(g, prefix, {"kind", "x_m", "y_m", "heading_deg", "radius_m"});
+    spec.kind = K::kCircle;
+    spec.radius_m = r.any(g, prefix, "radius_m");
+    if (spec.radius_m == 0.0)
+      r.problem(g["radius_m"], prefix + ".radius_m", "must be non-zero (> 0 turns left)");
+  } else if (kind == "lemniscate") {
+    r.only(g, prefix, {"kind", "x_m", "y_m", "heading_deg", "amplitude_m"});
+    spec.kind = K::kLemniscate;
+    spec.amplitude_m = r.positive(g, prefix, "amplitude_m");
+  } else if (kind == "sine") {
+    r.only(g, prefix, {"kind", "x_m", "y_m", "heading_deg", "amplitude_m", "wavelength_m",
+                       "length_m"});
+    spec.kind = K::kSine;
+    spec.amplitude_m = r.positive(g, prefix, "amplitude_m");
+    spec.wavelength_m = r.positive(g, prefix, "wavelength_m");
+    spec.length_m = r.positive(g, prefix, "length_m");
+  } else if (kind == "polyline") {
+    r.only(g, prefix, {"kind", "x_m", "y_m", "heading_deg", "points", "fillet_radius_m"});
+    spec.kind = K::kPolyline;
+    spec.radius_m = r.non_negative(g, prefix, "fillet_radius_m", 0.0);
+    const YAML::Node pts = r.child(g, prefix, "points", true);
+    if (pts.IsDefined() && pts.IsSequence()) {
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (!pts[i].IsSequence() || pts[i].size() != 2) {
+          r.problem(pts[i], prefix + ".points[" + std::to_string(i) + "]", "must be [x, y]");
+          continue;
+        }
+        spec.points.emplace_back(pts[i][0].as<double>(), pts[i][1].as<double>());
+      }
+    } else if (pts.IsDefined()) {
+      r.problem(pts, prefix + ".points", "must be a list of [x, y]");
+    }
+  } else if (!kind.empty()) {
+    r.problem(g["kind"], prefix + ".kind",
+              "unknown path '" + kind + "' (line, circle, lemniscate, sine, polyline)");
+  }
+  return spec;
+}
+
+control::SpeedProfile read_speed(Reader& r, const YAML::Node& n, const std::string& prefix) {
+  control::SpeedProfile p;
+  if (!n.IsDefined() || !n.IsSequence() || n.size() == 0) {
+    r.problem(n, prefix, "must be a list of [t_s, v_mps] knots");
+    return p;
+  }
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string key = prefix + "[" + std::to_string(i) + "]";
+    try {
+      if (!n[i].IsSequence() || n[i].size() != 2) throw YAML::Exception({}, "");
+      const double t = n[i][0].as<double>(), v = n[i][1].as<double>();
+      if (!p.knots.empty() && t <= p.knots.back().first)
+        r.problem(n[i], key, "knot times must increase");
+      p.knots.emplace_back(t, v);
+    } catch (const YAML::Exception&) {
+      r.problem(n[i], key, "must be [t_s, v_mps]");
+    }
+  }
+  return p;
+}
+
+void emit_double_precision(YAML::Emitter& out) {
+  out.SetDoublePrecision(17);  // a resolved scenario must reload to the same bits
+  out.SetFloatPrecision(9);
+}
+
+}  // namespace
+
+formation::Shape load_shape(const std::string& path) {
+  const YAML::Node n = load_yaml(path);
+  Reader r(path);
+  formation::Shape s = read_shape(r, n);
+  r.throw_if_any();
+  return s;
+}
+
+std::map<std::string, formation::Shape> load_shapes(const std::string& folder) {
+  std::map<std::string, formation::Shape> shapes;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) throw InputError(folder + ": not a folder of formation files");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    formation::Shape s = load_shape(f.string());
+    if (shapes.count(s.name))
+      throw InputError(f.string() + ": name: formation '" + s.name + "' is defined twice");
+    shapes[s.name] = s;
+  }
+  return shapes;
+}
+
+sim::RobotModel load_robot_model(const std::string& path) {
+  const YAML::Node n = load_yaml(path);
+  Reader r(path);
+  sim::ModelVariant variant = sim::ModelVariant::kFirstPrinciples;
+  const sim::RobotParams p = read_robot(r, n, "", variant);
+  r.throw_if_any();
+  return sim::RobotModel(p, variant);
+}
+
+Scenario load_scenario(const std::string& path) {
+  YAML::Node root = load_yaml(path);
+  Reader r(path);
+  Scenario sc;
+  sc.file = path;
+  r.only(root, "", {"name", "description", "duration_s", "seed", "timing", "robot_model",
+                    "controllers", "formation", "leader", "followers", "initial_poses", "link",
+                    "disturbances", "metrics"});
+  sc.name = r.text(root, "", "name");
+  sc.description = r.text(root, "", "description", std::string());
+  sc.run.duration_s = r.positive(root, "", "duration_s");
+  sc.seed = static_cast<std::uint64_t>(r.non_negative(root, "", "seed"));
+
+  // Timing.
+  const YAML::Node timing = r.child(root, "", "timing", true);
+  r.only(timing, "timing", {"mode", "control_period_s", "physics_substeps", "torque_profile",
+                            "realtime_factor", "torque_lifespan_s"});
+  const std::string mode = r.text(timing, "timing", "mode");
+  if (mode == "realtime") sc.mode = TimingMode::kRealtime;
+  else if (mode != "lockstep" && !mode.empty())
+    r.problem(timing["mode"], "timing.mode", "must be lockstep or realtime");
+  sc.run.control_period_s = r.positive(timing, "timing", "control_period_s");
+  const double substeps = r.positive(timing, "timing", "physics_substeps");
+  sc.run.physics_substeps = static_cast<int>(substeps);
+  if (substeps != std::floor(substeps))
+    r.problem(timing["physics_substeps"], "timing.physics_substeps", "must be a whole number");
+  const std::string profile = r.text(timing, "timing", "torque_profile", std::string("held"));
+  if (profile == "linear") sc.run.torque_profile = sim::TorqueProfile::kLinear;
+  else if (profile != "held")
+    r.problem(timing["torque_profile"], "timing.torque_profile", "must be held or linear");
+  sc.realtime_factor = r.positive(timing, "timing", "realtime_factor", 1.0);
+  sc.torque_lifespan_s = r.positive(timing, "timing", "torque_lifespan_s", 0.1);
+
+  // The robot model (a file, or inline in a resolved scenario).
+  sim::ModelVariant variant = sim::ModelVariant::kFirstPrinciples;
+  sim::RobotParams params = sim::RobotParams::table1();
+  YAML::Node robot_node = r.child(root, "", "robot_model", true);
+  if (robot_node.IsDefined() && robot_node.IsScalar()) {
+    const std::string file = relative_to(path, robot_node.as<std::string>()).string();
+    try {
+      robot_node = load_yaml(file);
+      Reader rr(file);
+      params = read_robot(rr, robot_node, "", variant);
+      rr.throw_if_any();
+    } catch (const InputError& e) {
+      r.problem(root["robot_model"], "robot_model", e.what());
+    }
+  } else if (robot_node.IsDefined() && robot_node.IsMap()) {
+    params = read_robot(r, robot_node, "robot_model", variant);
+  }
+
+  // Controllers (a file, or inline).
+  YAML::Node ctrl = r.child(root, "", "controllers", true);
+  std::string ctrl_file = path;
+  if (ctrl.IsDefined() && ctrl.IsScalar()) {
+    ctrl_file = relative_to(path, ctrl.as<std::string>()).string();
+    try {
+      ctrl = load_yaml(ctrl_file);
+    } catch (const InputError& e) {
+      r.problem(root["controllers"], "controllers", e.what());
+      ctrl = YAML::Node();
+    }
+  }
+  Reader cr(ctrl_file);
+  const std::string cp = ctrl_file == path ? "controllers" : "";
+  cr.only(ctrl, cp, {"rules_dir", "follower", "kinematic", "desai", "tracker", "velocity_loop"});
+  const std::string rules_dir =
+      fs::absolute(relative_to(ctrl_file, cr.text(ctrl, cp, "rules_dir"))).lexically_normal();
+  auto sub = [&](const char* key) { return cr.child(ctrl, cp, key, true); };
+  auto pre = [&](const char* key) { return Reader::join(cp, key); };
+  const YAML::Node fo = sub("follower"), ki = sub("kinematic"), de = sub("desai"),
+                   tr = sub("tracker"), vl = sub("velocity_loop");
+  std::shared_ptr<const control::FollowerRules> follower_rules;
+  std::shared_ptr<const control::KinematicRules> kinematic_rules;
+  try {
+    follower_rules = std::make_shared<control::FollowerRules>(control::FollowerRules::load(rules_dir));
+    kinematic_rules =
+        std::make_shared<control::KinematicRules>(control::KinematicRules::load(rules_dir));
+  } catch (const fuzzy::LoadError& e) {
+    cr.problem(ctrl["rules_dir"], pre("rules_dir"), e.what());
+  }
+
+  std::optional<sim::RobotModel> valid_model;
+  try {
+    valid_model.emplace(params, variant);
+  } catch (const std::invalid_argument& e) {
+    r.problem(root["robot_model"], "robot_model", e.what());
+    r.throw_if_any();
+  }
+  const sim::RobotModel& model = *valid_model;
+  const control::VelocityLoopParams loop{model.reduced().mass_u, model.reduced().inertia_w,
+                                         model.reduced().mcd, model.r(), model.b(),
+                                         model.max_torque_nm(),
+                                         cr.positive(vl, pre("velocity_loop"), "speed_gain_per_s"),
+                                         cr.positive(vl, pre("velocity_loop"), "yaw_gain_per_s")};
+  control::FollowerParams follower{
+      model.max_torque_nm(), cr.positive(fo, pre("follower"), "max_reference_age_s"),
+      cr.non_negative(fo, pre("follower"), "brake_speed_gain"),
+      cr.non_negative(fo, pre("follower"), "brake_yaw_gain"),
+      {cr.positive(fo, pre("follower"), "derivative_time_constant_s"),
+       cr.positive(fo, pre("follower"), "heading_blend_speed_mps"),
+       cr.flag(fo, pre("follower"), "approach_backward")}};
+  control::KinematicParams kinematic{
+      {cr.positive(ki, pre("kinematic"), "derivative_time_constant_s"),
+       cr.positive(ki, pre("kinematic"), "heading_blend_speed_mps"),
+       cr.flag(ki, pre("kinematic"), "approach_backward")},
+      cr.flag(ki, pre("kinematic"), "feedforward"),
+      cr.positive(ki, pre("kinematic"), "max_wheel_speed_radps"), model.r(), model.b()};
+  control::DesaiParams desai{cr.positive(de, pre("desai"), "lookahead_m"),
+                             cr.positive(de, pre("desai"), "heading_blend_speed_mps"),
+                             cr.positive(de, pre("desai"), "distance_gain_per_s"),
+                             cr.positive(de, pre("desai"), "bearing_gain_per_s"),
+                             cr.positive(de, pre("desai"), "max_wheel_speed_radps"), model.r(),
+                             model.b()};
+  control::TrackerParams tracker{cr.positive(tr, pre("tracker"), "k_x_per_s"),
+                                 cr.positive(tr, pre("tracker"), "k_y_per_m2"),
+                                 cr.positive(tr, pre("tracker"), "k_theta_per_m"),
+                                 cr.non_negative(tr, pre("tracker"), "min_heading_speed_mps"),
+                                 loop};
+  if (ctrl_file != path) {
+    try {
+      cr.throw_if_any();
+    } catch (const InputError& e) {
+      r.problem(root["controllers"], "controllers", e.what());
+    }
+  }
+
+  // Formation shapes and schedule.
+  const YAML::Node form = r.child(root, "", "formation", true);
+  r.only(form, "formation", {"shapes_dir", "initial", "schedule"});
+  const std::string shapes_dir =
+      fs::absolute(relative_to(path, r.text(form, "formation", "shapes_dir"))).lexically_normal();
+  try {
+    sc.shapes = load_shapes(shapes_dir);
+  } catch (const InputError& e) {
+    r.problem(form["shapes_dir"], "formation.shapes_dir", e.what());
+  }
+
+  // Leader and path.
+  const YAML::Node leader = r.child(root, "", "leader", true);
+  r.only(leader, "leader", {"id", "path", "start"});
+  sc.run.leader_id = static_cast<std::uint32_t>(r.non_negative(leader, "leader", "id"));
+  const YAML::Node pathn = r.child(leader, "leader", "path", true);
+  r.only(pathn, "leader.path", {"geometry", "speed"});
+  const control::GeometrySpec geometry =
+      read_geometry(r, r.child(pathn, "leader.path", "geometry", true), "leader.path.geometry");
+  const control::SpeedProfile speed =
+      read_speed(r, r.child(pathn, "leader.path", "speed", true), "leader.path.speed");
+  if (r.ok()) {
+    try {
+      sc.run.path = std::make_shared<control::ReferencePath>(geometry, speed);
+    } catch (const std::invalid_argument& e) {
+      r.problem(pathn, "leader.path", e.what());
+    }
+  }
+
+  // Followers.
+  const YAML::Node followers = r.child(root, "", "followers", true);
+  std::set<std::uint32_t> ids = {sc.run.leader_id};
+  struct FollowerEntry {
+    std::uint32_t id;
+    formation::ControllerKind kind;
+    std::optional<sim::RobotState> start;
+  };
+  std::vector<FollowerEntry> entries;
+  auto read_start = [&](const YAML::Node& n, const std::string& prefix) {
+    r.only(n, prefix, {"x_m", "y_m", "heading_deg"});
+    sim::RobotState s;
+    s.x0_m = r.any(n, prefix, "x_m");
+    s.y0_m = r.any(n, prefix, "y_m");
+    s.phi_rad = r.any(n, prefix, "heading_deg") * kDeg;
+    return s;
+  };
+  if (followers.IsDefined() && !followers.IsSequence())
+    r.problem(followers, "followers", "must be a list");
+  if (followers.IsDefined() && followers.IsSequence()) {
+    for (std::size_t i = 0; i < followers.size(); ++i) {
+      const std::string prefix = "followers[" + std::to_string(i) + "]";
+      const YAML::Node f = followers[i];
+      r.only(f, prefix, {"id", "controller", "start"});
+      FollowerEntry e{static_cast<std::uint32_t>(r.non_negative(f, prefix, "id")),
+                      formation::ControllerKind::kFuzzy, std::nullopt};
+      if (!ids.insert(e.id).second)
+        r.problem(f["id"], prefix + ".id", "robot " + std::to_string(e.id) + " is defined twice");
+      try {
+        e.kind = formation::parse_controller_kind(r.text(f, prefix, "controller"));
+      } catch (const std::invalid_argument& ex) {
+        r.problem(f["controller"], prefix + ".controller", ex.what());
+      }
+      if (f["start"].IsDefined()) e.start = read_start(f["start"], prefix + ".start");
+      entries.push_back(e);
+      sc.follower_ids.push_back(e.id);
+    }
+  }
+
+  // Plans: the initial formation at t = 0 and the schedule.
+  const std::string initial = r.text(form, "formation", "initial");
+  auto plan_for = [&](const std::string& shape, double at, const YAML::Node& where,
+                      const std::string& key) -> std::optional<formation::Plan> {
+    const auto it = sc.shapes.find(shape);
+    if (it == sc.shapes.end()) {
+      if (!sc.shapes.empty())
+        r.problem(where, key, "unknown formation '" + shape + "'");
+      return std::nullopt;
+    }
+    auto resolved = formation::resolve(it->second, sc.run.leader_id, sc.follower_ids,
+                                       static_cast<std::uint32_t>(sc.run.plans.size() + 1), at);
+    if (!resolved.plan) r.problem(where, key, resolved.error);
+    return resolved.plan;
+  };
+  if (auto p = plan_for(initial, 0.0, form["initial"], "formation.initial"))
+    sc.run.plans.push_back(*p);
+  const YAML::Node schedule = r.child(form, "formation", "schedule", false);
+  if (schedule.IsDefined() && schedule.IsSequence()) {
+    for (std::size_t i = 0; i < schedule.size(); ++i) {
+      const std::string prefix = "formation.schedule[" + std::to_string(i) + "]";
+      r.only(schedule[i], prefix, {"at_s", "shape"});
+      const double at = r.positive(schedule[i], prefix, "at_s");
+      if (auto p = plan_for(r.text(schedule[i], prefix, "shape"), at, schedule[i]["shape"],
+                            prefix + ".shape"))
+        sc.run.plans.push_back(*p);
+    }
+  }
+
+  // Link model.
+  formation::LinkNoise noise;
+  const YAML::Node link = r.child(root, "", "link", false);
+  r.only(link, "link", {"noise"});
+  if (link.IsDefined() && link["noise"].IsDefined()) {
+    const YAML::Node nn = link["noise"];
+    r.only(nn, "link.noise", {"position_m", "heading_rad", "speed_mps", "yaw_rate_radps"});
+    noise.position_m = r.non_negative(nn, "link.noise", "position_m", 0.0);
+    noise.heading_rad = r.non_negative(nn, "link.noise", "heading_rad", 0.0);
+    noise.speed_mps = r.non_negative(nn, "link.noise", "speed_mps", 0.0);
+    noise.yaw_rate_radps = r.non_negative(nn, "link.noise", "yaw_rate_radps", 0.0);
+  }
+
+  // Metrics.
+  const YAML::Node metrics = r.child(root, "", "metrics", false);
+  r.only(metrics, "metrics", {"window_start_s", "settling_threshold_m"});
+  sc.metrics.window_start_s = r.non_negative(metrics, "metrics", "window_start_s", 20.0);
+  sc.metrics.settling_threshold_m = r.positive(metrics, "metrics", "settling_threshold_m", 0.1);
+  sc.metrics.control_period_s = sc.run.control_period_s;
+
+  r.throw_if_any();  // what follows needs a consistent scenario
+
+  // Robots: the leader at its start (the path's start by default), followers at theirs or
+  // drawn at random around their desired poses in the initial formation.
+  sim::RobotState leader_start;
+  {
+    const control::PathSample s0 = sc.run.path->sample(0.0);
+    leader_start.x0_m = s0.x_m, leader_start.y0_m = s0.y_m, leader_start.phi_rad = s0.heading_rad;
+    if (leader["start"].IsDefined()) leader_start = read_start(leader["start"], "leader.start");
+  }
+  std::map<std::uint32_t, sim::RobotState> starts = {{sc.run.leader_id, leader_start}};
+  const YAML::Node poses = r.child(root, "", "initial_poses", false);
+  r.only(poses, "initial_poses", {"random"});
+  const YAML::Node random = poses.IsDefined() ? poses["random"] : YAML::Node();
+  std::mt19937_64 rng(sc.seed);
+  const formation::Plan& first = sc.run.plans.front();
+  for (const FollowerEntry& e : entries) {
+    if (e.start) {
+      starts[e.id] = *e.start;
+      continue;
+    }
+    if (!random.IsDefined()) {
+      r.problem_at("followers", "robot " + std::to_string(e.id) +
+                                    " has no start and initial_poses.random is not given");
+      continue;
+    }
+    const double radius = r.positive(random, "initial_poses.random", "radius_m");
+    const double separation = r.non_negative(random, "initial_poses.random", "min_separation_m");
+    // Desired pose at t = 0 from its reference's start (references come first in a plan).
+    const formation::Assignment* a = first.find(e.id);
+    const sim::RobotState& ref = starts.at(a->reference_id);
+    const auto vf = control::virtual_follower({ref.x0_m, ref.y0_m, ref.phi_rad, 0, 0}, a->offset,
+                                              0.05);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    bool placed = false;
+    for (int attempt = 0; attempt < 10000 && !placed; ++attempt) {
+      const double rr = radius * std::sqrt(u(rng)), ang = 2.0 * M_PI * u(rng);
+      sim::RobotState s;
+      s.x0_m = vf.x_m + rr * std::cos(ang);
+      s.y0_m = vf.y_m + rr * std::sin(ang);
+      s.phi_rad = M_PI * (2.0 * u(rng) - 1.0);
+      placed = true;
+      for (const auto& [id, other] : starts)
+        if (std::hypot(other.x0_m - s.x0_m, other.y0_m - s.y0_m) < separation) placed = false;
+      if (placed) starts[e.id] = s;
+    }
+    if (!placed)
+      r.problem(random, "initial_poses.random",
+                "cannot place robot " + std::to_string(e.id) + " " + std::to_string(separation) +
+                    " m from the others within " + std::to_string(radius) + " m of its slot");
+  }
+
+  // Disturbances.
+  std::map<std::uint32_t, std::vector<sim::Disturbance>> disturbances;
+  const YAML::Node dist = r.child(root, "", "disturbances", false);
+  if (dist.IsDefined() && dist.IsSequence()) {
+    for (std::size_t i = 0; i < dist.size(); ++i) {
+      const std::string prefix = "disturbances[" + std::to_string(i) + "]";
+      const YAML::Node d = dist[i];
+      r.only(d, prefix, {"robot", "start_s", "end_s", "force_n", "torque_nm"});
+      const auto robot = static_cast<std::uint32_t>(r.non_negative(d, prefix, "robot"));
+      if (!ids.count(robot)) r.problem(d["robot"], prefix + ".robot", "no such robot");
+      sim::Disturbance x;
+      x.start_s = r.non_negative(d, prefix, "start_s");
+      x.end_s = r.positive(d, prefix, "end_s");
+      if (x.end_s <= x.start_s) r.problem(d["end_s"], prefix + ".end_s", "must be after start_s");
+      const YAML::Node f = d["force_n"];
+      if (f.IsDefined()) {
+        if (!f.IsSequence() || f.size() != 2) r.problem(f, prefix + ".force_n", "must be [fx, fy]");
+        else x.wrench.fx_n = f[0].as<double>(), x.wrench.fy_n = f[1].as<double>();
+      }
+      x.wrench.mz_nm = r.any(d, prefix, "torque_nm", 0.0);
+      disturbances[robot].push_back(x);
+    }
+  }
+  r.throw_if_any();
+
+  // The run: the leader first, then the followers in file order.
+  std::vector<std::uint32_t> order = {sc.run.leader_id};
+  order.insert(order.end(), sc.follower_ids.begin(), sc.follower_ids.end());
+  for (std::uint32_t id : order) {
+    sc.run.robots.push_back({id, model, starts.at(id), disturbances[id]});
+    formation::AgentSpec a;
+    a.id = id;
+    a.path = id == sc.run.leader_id ? sc.run.path : nullptr;
+    a.tracker = tracker;
+    a.follower = follower;
+    a.kinematic = kinematic;
+    a.desai = desai;
+    a.loop = loop;
+    a.follower_rules = follower_rules;
+    a.kinematic_rules = kinematic_rules;
+    a.noise = noise;
+    a.seed = sc.seed * 1000003ULL + id;
+    for (const FollowerEntry& e : entries)
+      if (e.id == id) a.controller = e.kind;
+    sc.run.agents.push_back(std::move(a));
+  }
+
+  // The resolved scenario: files inlined, folders absolute, starts explicit.
+  YAML::Node resolved = YAML::Clone(root);
+  resolved["robot_model"] = robot_node;
+  YAML::Node ctrl_inline = YAML::Clone(ctrl);
+  ctrl_inline["rules_dir"] = rules_dir;
+  resolved["controllers"] = ctrl_inline;
+  resolved["formation"]["shapes_dir"] = shapes_dir;
+  resolved.remove("initial_poses");
+  YAML::Node lead = resolved["leader"];
+  auto start_node = [](const sim::RobotState& s) {
+    YAML::Node n;
+    n["x_m"] = s.x0_m;
+    n["y_m"] = s.y0_m;
+    n["heading_deg"] = s.phi_rad / kDeg;
+    return n;
+  };
+  lead["start"] = start_node(leader_start);
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    resolved["followers"][i]["start"] = start_node(starts.at(entries[i].id));
+  YAML::Emitter out;
+  emit_double_precision(out);
+  out << resolved;
+  sc.resolved_yaml = std::string("# resolved from ") + path + "\n" + out.c_str() + "\n";
+  return sc;
+}
+
+}  // namespace echelon

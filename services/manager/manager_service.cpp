@@ -1,0 +1,108 @@
+// echelon manager: the formation manager. Publishes the scenario's plans (reliable, transient
+// local: a robot that joins late receives them), and serves runtime requests: a request naming
+// an unknown shape, or one the robots cannot fill, or a time already past, is refused with the
+// reason.
+#include <chrono>
+#include <set>
+
+#include "echelon.h"
+#include "echelonPubSubTypes.h"
+#include "echelon/common/convert.hpp"
+#include "echelon/common/dds.hpp"
+#include "echelon/common/log.hpp"
+#include "echelon/common/scenario.hpp"
+#include "echelon/common/service.hpp"
+
+namespace echelon::service {
+
+int run_manager(const Options& o) {
+  const Scenario sc = load_scenario(o.scenario);
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.manager");
+  auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
+  auto* request_topic = p.topic<msg::FormationRequestPubSubType>(dds::kRequestTopic);
+  auto* status_topic = p.topic<msg::FormationStatusPubSubType>(dds::kStatusTopic);
+  auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
+  auto* plans = p.writer(plan_topic, "echelon.plan");
+  auto* status = p.writer(status_topic, "echelon.request");
+  dds::Inbox<msg::FormationRequest> requests;
+  dds::Inbox<msg::RobotState> states;
+  p.reader(request_topic, "echelon.request", &requests);
+  p.reader(state_topic, "echelon.state.realtime", &states);
+
+  std::uint32_t epoch = 0;
+  for (const auto& plan : sc.run.plans) {
+    msg::FormationPlan m = convert::to_msg(plan);
+    plans->write(&m);
+    epoch = std::max(epoch, plan.epoch);
+  }
+  log::info("published {} plan(s); shapes: {}", sc.run.plans.size(), sc.shapes.size());
+
+  const double period = sc.run.control_period_s;
+  const double end_time = sc.run.duration_s;
+  double now = 0.0;
+  std::vector<dds::Inbox<msg::FormationRequest>::Item> items;
+  std::vector<dds::Inbox<msg::RobotState>::Item> seen;
+  auto answer = [&](const msg::FormationRequest& r, bool ok, const std::string& reason) {
+    msg::FormationStatus s;
+    s.request_id(r.request_id());
+    s.client(r.client());
+    s.accepted(ok);
+    s.reason(reason.substr(0, 500));
+    s.epoch(epoch);
+    status->write(&s);
+    if (ok) log::info("request {} from {}: {}", r.request_id(), r.client().to_string(), reason);
+    else log::warn("request {} from {}: refused: {}", r.request_id(), r.client().to_string(), reason);
+  };
+  while (!dds::g_stop && now + period < end_time) {
+    states.drain(seen, std::chrono::microseconds(0));
+    for (const auto& s : seen) now = std::max(now, s.data.t());
+    seen.clear();
+    requests.drain(items, std::chrono::milliseconds(50));
+    for (const auto& item : items) {
+      const msg::FormationRequest& r = item.data;
+      const std::string command = r.command().to_string();
+      if (command == "list") {
+        std::string names;
+        for (const auto& [name, shape] : sc.shapes)
+          names += (names.empty() ? "" : "; ") + name + " (" +
+                   std::to_string(shape.slots.size()) + " slots)";
+        answer(r, true, names);
+        continue;
+      }
+      if (command != "set") {
+        answer(r, false, "unknown command '" + command + "' (set or list)");
+        continue;
+      }
+      const std::string shape = r.shape().to_string();
+      const auto it = sc.shapes.find(shape);
+      if (it == sc.shapes.end()) {
+        std::string known;
+        for (const auto& [name, s] : sc.shapes) known += (known.empty() ? "" : ", ") + name;
+        answer(r, false, "unknown formation '" + shape + "' (known: " + known + ")");
+        continue;
+      }
+      // "As soon as possible" is half a second of sim time ahead, on a tick.
+      double at = r.at_time() < 0.0 ? now + 0.5 : r.at_time();
+      at = std::ceil(at / period - 1e-9) * period;
+      if (at < now) {
+        answer(r, false, "time " + std::to_string(r.at_time()) + " s has passed (sim time " +
+                             std::to_string(now) + " s)");
+        continue;
+      }
+      auto resolved = formation::resolve(it->second, sc.run.leader_id, sc.follower_ids, epoch + 1, at);
+      if (!resolved.plan) {
+        answer(r, false, resolved.error);
+        continue;
+      }
+      epoch = resolved.plan->epoch;
+      msg::FormationPlan m = convert::to_msg(*resolved.plan);
+      plans->write(&m);
+      answer(r, true, "formation '" + shape + "' from t = " + std::to_string(at) + " s (epoch " +
+                          std::to_string(epoch) + ")");
+    }
+    items.clear();
+  }
+  return dds::g_stop ? 130 : 0;
+}
+
+}  // namespace echelon::service

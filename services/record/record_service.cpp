@@ -1,0 +1,120 @@
+// echelon record: subscribes to states, torques and plans and writes the trajectory CSV (state
+// at tick k, torque commanded at tick k, desired pose, error) and the metrics JSON.
+#include <chrono>
+#include <filesystem>
+#include <map>
+
+#include "echelon.h"
+#include "echelonPubSubTypes.h"
+#include "echelon/common/convert.hpp"
+#include "echelon/common/dds.hpp"
+#include "echelon/common/log.hpp"
+#include "echelon/common/results.hpp"
+#include "echelon/common/scenario.hpp"
+#include "echelon/common/service.hpp"
+
+namespace echelon::service {
+
+int run_record(const Options& o) {
+  const Scenario sc = load_scenario(o.scenario);
+  const bool lockstep = sc.mode == TimingMode::kLockstep;
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder");
+  auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
+  auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
+  auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
+  dds::Inbox<msg::RobotState> states;
+  dds::Inbox<msg::WheelTorque> torques;
+  dds::Inbox<msg::FormationPlan> plan_inbox;
+  p.reader(state_topic, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
+  p.reader(torque_topic, "echelon.torque", &torques);
+  p.reader(plan_topic, "echelon.plan", &plan_inbox);
+
+  const auto& robots = sc.run.robots;
+  const std::size_t n = robots.size();
+  const double period = sc.run.control_period_s;
+  const auto final_tick = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / period));
+  std::vector<formation::Plan> plans;
+  std::map<std::uint64_t, std::map<std::uint32_t, msg::RobotState>> state_at;
+  std::map<std::uint64_t, std::map<std::uint32_t, msg::WheelTorque>> torque_at;
+  std::vector<formation::TrajectoryRow> rows;
+  std::uint64_t next = 0;  // the first tick not written yet
+  std::vector<dds::Inbox<msg::RobotState>::Item> s_items;
+  std::vector<dds::Inbox<msg::WheelTorque>::Item> t_items;
+  std::vector<dds::Inbox<msg::FormationPlan>::Item> p_items;
+
+  // A tick is written once all its states and torques are in. States and torques come by
+  // different readers, so a torque of tick k may arrive after states of later ticks; only when
+  // states are 100 ticks further on is a missing torque taken as lost (a robot that died):
+  // its row gets zeros and status 255.
+  constexpr std::uint64_t kLostAfterTicks = 100;
+  auto flush = [&](bool everything) {
+    while (state_at.count(next)) {
+      const auto& st = state_at[next];
+      const auto& tq = torque_at[next];
+      const bool complete = st.size() == n && tq.size() == n;
+      const bool lost = state_at.lower_bound(next + kLostAfterTicks) != state_at.end();
+      if (!everything && !complete && !lost) break;
+      const double t = static_cast<double>(next) * period;
+      std::map<std::uint32_t, control::RobotMeasurement> measured;
+      for (const auto& [id, m] : st) measured[id] = convert::to_measurement(m);
+      const formation::StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
+        const auto it = measured.find(id);
+        return it == measured.end() ? nullptr : &it->second;
+      };
+      const formation::Plan* plan = formation::plan_at(plans, t);
+      for (const auto& r : robots) {
+        const auto s = st.find(r.id);
+        if (s == st.end()) continue;
+        const auto& m = s->second;
+        formation::TrajectoryRow row{next,   t,        r.id,       m.x(), m.y(), m.phi(),
+                                     m.speed(), m.yaw_rate(), m.wl(), m.wr(), 0,     0,
+                                     0,      0,        0,          255};
+        if (const auto q = tq.find(r.id); q != tq.end()) {
+          row.tau_l_nm = q->second.tau_l();
+          row.tau_r_nm = q->second.tau_r();
+          row.status = q->second.status();
+        }
+        if (formation::desired_position(r.id, t, plan, sc.run.leader_id, sc.run.path.get(), lookup,
+                                        row.x_d_m, row.y_d_m))
+          row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
+        rows.push_back(row);
+      }
+      state_at.erase(next);
+      torque_at.erase(next);
+      ++next;
+    }
+  };
+
+  const auto started = std::chrono::steady_clock::now();
+  while (!dds::g_stop && next <= final_tick) {
+    states.drain(s_items, std::chrono::milliseconds(50));
+    for (auto& it : s_items)
+      if (it.data.tick() >= next) state_at[it.data.tick()][it.data.robot_id()] = it.data;
+    s_items.clear();
+    torques.drain(t_items, std::chrono::microseconds(0));
+    for (auto& it : t_items)
+      if (it.data.tick() >= next) torque_at[it.data.tick()][it.data.robot_id()] = it.data;
+    t_items.clear();
+    plan_inbox.drain(p_items, std::chrono::microseconds(0));
+    for (auto& it : p_items) plans.push_back(convert::from_msg(it.data));
+    p_items.clear();
+    // The schedule's plans must be in before the first row uses them.
+    if (plans.size() < sc.run.plans.size()) {
+      if (std::chrono::steady_clock::now() - started > std::chrono::seconds(60)) {
+        log::error("recorder: the formation plans did not arrive");
+        return 1;
+      }
+      continue;
+    }
+    flush(false);
+  }
+  if (dds::g_stop) flush(true);
+  std::filesystem::create_directories(o.out);
+  results::write_trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(), rows);
+  results::write_metrics((std::filesystem::path(o.out) / "metrics.json").string(), sc, rows,
+                         lockstep ? "dds-lockstep" : "dds-realtime");
+  log::info("recorded {} rows ({} ticks) in {}", rows.size(), next, o.out);
+  return dds::g_stop ? 130 : 0;
+}
+
+}  // namespace echelon::service

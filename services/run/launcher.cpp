@@ -1,0 +1,176 @@
+#include "launcher.hpp"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include "echelon/common/dds.hpp"
+#include "echelon/common/error.hpp"
+#include "echelon/common/log.hpp"
+#include "echelon/common/results.hpp"
+#include "echelon/common/scenario.hpp"
+
+extern char** environ;
+
+namespace echelon::run {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  int status = -1;
+  bool done = false;
+};
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0)
+    throw std::runtime_error("cannot start " + args[1]);
+  return pid;
+}
+
+// Reaps children that have exited; true when all of `which` are done.
+bool reap(std::vector<Child>& children) {
+  bool all = true;
+  for (auto& c : children) {
+    if (c.done) continue;
+    int status = 0;
+    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+      c.done = true;
+      c.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    } else {
+      all = false;
+    }
+  }
+  return all;
+}
+
+void terminate(std::vector<Child>& children, int signal) {
+  for (auto& c : children)
+    if (!c.done) kill(c.pid, signal);
+}
+
+int in_process(const Scenario& sc, const std::string& out) {
+  const auto started = std::chrono::steady_clock::now();
+  const auto rows = formation::run_in_process(sc.run, [&](double t) {
+    log::debug("t = {:.1f} / {:.0f} s", t, sc.run.duration_s);
+  });
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  results::write_trajectory((fs::path(out) / "trajectory.csv").string(), rows);
+  results::write_metrics((fs::path(out) / "metrics.json").string(), sc, rows, "in-process");
+  log::info("in process: {:.0f} s simulated in {:.2f} s; results in {}", sc.run.duration_s, wall,
+            out);
+  return 0;
+}
+
+}  // namespace
+
+int run(const Options& o) {
+  // Resolve once (random poses drawn with the seed), write it, and run from what was written:
+  // every process, and an in-process rerun, reads the same file.
+  const Scenario original = load_scenario(o.scenario);
+  fs::create_directories(o.out);
+  const std::string resolved = (fs::path(o.out) / "scenario.yaml").string();
+  {
+    std::ofstream f(resolved);
+    f << original.resolved_yaml;
+    if (!f) throw InputError(resolved + ": cannot write");
+  }
+  const Scenario sc = load_scenario(resolved);
+  if (o.in_process) return in_process(sc, o.out);
+
+  const std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
+  const std::string qos = dds::profiles_file(o.qos);
+  auto common = [&](const std::string& service) {
+    return std::vector<std::string>{"echelon",   "--log-level", o.log_level, service,
+                                    "--scenario", resolved,      "--domain",  std::to_string(domain),
+                                    "--qos",      qos};
+  };
+  std::vector<Child> children;
+  auto start = [&](const std::string& name, std::vector<std::string> args) {
+    children.push_back({name, spawn(args)});
+  };
+  dds::install_stop_handlers();
+  log::info("scenario '{}' over DDS on domain {}: {} robots, {} s ({})", sc.name, domain,
+            sc.run.robots.size(), sc.run.duration_s,
+            sc.mode == TimingMode::kLockstep ? "lockstep" : "real time");
+  auto record = common("record");
+  record.insert(record.end(), {"--out", o.out});
+  start("record", record);
+  start("manager", common("manager"));
+  for (const auto& r : sc.run.robots) {
+    auto args = common("robot");
+    args.insert(args.end(), {"--id", std::to_string(r.id)});
+    start("robot " + std::to_string(r.id), args);
+  }
+  start("sim", common("sim"));
+
+  // The run ends when the simulator and the recorder have exited; the others follow.
+  const double limit = o.timeout_s > 0 ? o.timeout_s : 120.0 + 10.0 * sc.run.duration_s;
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(limit * 1000));
+  bool interrupted = false;
+  while (true) {
+    reap(children);
+    const bool core_done = children.front().done && children.back().done;  // record, sim
+    if (core_done) break;
+    if (dds::g_stop && !interrupted) {
+      interrupted = true;
+      log::warn("interrupted: stopping every process");
+      terminate(children, SIGTERM);
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      log::error("the run did not finish within {:.0f} s: stopping it", limit);
+      terminate(children, SIGTERM);
+      interrupted = true;
+      break;
+    }
+    // A failed simulator ends the run at once.
+    if (children.back().done && children.back().status != 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // Give the others a moment to finish on their own, then stop them.
+  const auto grace = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!reap(children) && std::chrono::steady_clock::now() < grace)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  terminate(children, SIGTERM);
+  const auto hard = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!reap(children) && std::chrono::steady_clock::now() < hard)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  bool killed = false;
+  for (auto& c : children)
+    if (!c.done) {
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, nullptr, 0);
+      killed = true;
+      c.done = true;
+      c.status = 137;
+    }
+  if (killed) std::system("fastdds shm clean >/dev/null 2>&1");  // segments of killed processes
+  int worst = 0;
+  for (const auto& c : children)
+    if (c.status != 0) {
+      log::error("{} exited with status {}", c.name, c.status);
+      worst = worst ? worst : c.status;
+    }
+  if (interrupted) return worst ? worst : 130;
+  if (worst == 0) log::info("results in {}", o.out);
+  return worst;
+}
+
+}  // namespace echelon::run

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# A lockstep run over DDS (separate processes) and the in-process run of the same resolved
+# scenario must give byte-identical trajectories. Runs in its own network namespace and domain.
+set -euo pipefail
+echelon=$1 root=$2 out=$3 domain=$4
+rm -rf "$out" && mkdir -p "$out"
+"$root/scripts/netns-run" "$echelon" --log-level warn run "$root/tests/data/short-circle.yaml" \
+  --out "$out/dds" --domain "$domain"
+"$echelon" --log-level warn run "$out/dds/scenario.yaml" --out "$out/in-process" --in-process
+rows=$(wc -l < "$out/dds/trajectory.csv")
+[ "$rows" -eq $((401 * 4 + 1)) ] || { echo "expected 1605 lines, found $rows"; exit 1; }
+cmp "$out/dds/trajectory.csv" "$out/in-process/trajectory.csv"
+# Every torque was recorded (no row with the 'missing' status 255) and nobody braked for lack
+# of data.
+if awk -F, 'NR > 1 && $16 != 0 { bad++ } END { exit !bad }' "$out/dds/trajectory.csv"; then
+  echo "rows with a non-zero status:"; awk -F, 'NR > 1 && $16 != 0' "$out/dds/trajectory.csv" | head
+  exit 1
+fi
+echo "identical: $rows lines"
