@@ -24,6 +24,7 @@ add_executable(echelon
   cli/validate.cpp
   cli/fis.cpp
   cli/services.cpp
+  cli/operator.cpp
   run/launcher.cpp
   sim/sim_service.cpp
   robot/robot_service.cpp

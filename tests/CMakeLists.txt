@@ -53,3 +53,15 @@ add_test(NAME integration.malformed_scenario_lists_every_problem
                  "bad-scenario.yaml:15: colour: unknown key"
                  -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-scenario.yaml
                  --out ${CMAKE_CURRENT_BINARY_DIR}/never --in-process)
+
+add_test(NAME integration.runtime_formation_switch_converges
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/runtime_switch.sh
+                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/integration-switch 42)
+set_tests_properties(integration.runtime_formation_switch_converges PROPERTIES TIMEOUT 120)
+
+add_test(NAME integration.late_robot_receives_the_plan
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/late_joiner.sh
+                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/integration-late 43)
+set_tests_properties(integration.late_robot_receives_the_plan PROPERTIES TIMEOUT 120)

@@ -15,8 +15,9 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- unicast discovery probes participant ids 0..127 on 127.0.0.1 -->
-        <maxInitialPeersRange>128</maxInitialPeersRange>
+        <!-- unicast discovery probes participant ids 0..99 on 127.0.0.1 (ports 7410 + 250 d +
+             2 id: below 100 ids the ranges of two domains never overlap) -->
+        <maxInitialPeersRange>100</maxInitialPeersRange>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>echelon_shm</transport_id>

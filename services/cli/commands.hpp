@@ -15,5 +15,6 @@ void add_simulate(CLI::App& app);
 void add_validate(CLI::App& app);
 void add_fis(CLI::App& app);
 void add_services(CLI::App& app);
+void add_operator(CLI::App& app);
 
 }  // namespace echelon::cli

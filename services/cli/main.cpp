@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   echelon::cli::add_validate(app);
   echelon::cli::add_fis(app);
   echelon::cli::add_services(app);
+  echelon::cli::add_operator(app);
 
   try {
     app.parse(argc, argv);

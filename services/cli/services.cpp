@@ -28,7 +28,9 @@ void add_services(CLI::App& app) {
   auto o = std::make_shared<service::Options>();
   auto* sim = app.add_subcommand("sim", "Service: the simulator of every robot's dynamics");
   common_options(sim, *o);
-  sim->add_flag("!--no-recorder", o->wait_for_recorder, "do not wait for a recorder");
+  sim->add_option("--extra-readers", o->extra_state_readers,
+                  "state readers to wait for besides the robots (recorder, manager)")
+      ->capture_default_str();
   sim->add_option("--dead-after", o->dead_robot_timeout_s,
                   "lockstep: s without a torque before a robot is declared dead")
       ->capture_default_str();

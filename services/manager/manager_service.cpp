@@ -3,6 +3,7 @@
 // an unknown shape, or one the robots cannot fill, or a time already past, is refused with the
 // reason.
 #include <chrono>
+#include <map>
 #include <set>
 
 #include "echelon.h"
@@ -17,6 +18,9 @@ namespace echelon::service {
 
 int run_manager(const Options& o) {
   const Scenario sc = load_scenario(o.scenario);
+  // Inboxes outlive the participant: its listeners may run until it is deleted.
+  dds::Inbox<msg::FormationRequest> requests;
+  dds::Inbox<msg::RobotState> states;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.manager");
   auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
   auto* request_topic = p.topic<msg::FormationRequestPubSubType>(dds::kRequestTopic);
@@ -24,8 +28,6 @@ int run_manager(const Options& o) {
   auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
   auto* plans = p.writer(plan_topic, "echelon.plan");
   auto* status = p.writer(status_topic, "echelon.request");
-  dds::Inbox<msg::FormationRequest> requests;
-  dds::Inbox<msg::RobotState> states;
   p.reader(request_topic, "echelon.request", &requests);
   p.reader(state_topic, "echelon.state.realtime", &states);
 
@@ -42,6 +44,8 @@ int run_manager(const Options& o) {
   double now = 0.0;
   std::vector<dds::Inbox<msg::FormationRequest>::Item> items;
   std::vector<dds::Inbox<msg::RobotState>::Item> seen;
+  // Operators resend until answered: a repeated request gets the same answer, applied once.
+  std::map<std::pair<std::string, std::uint32_t>, msg::FormationStatus> answered;
   auto answer = [&](const msg::FormationRequest& r, bool ok, const std::string& reason) {
     msg::FormationStatus s;
     s.request_id(r.request_id());
@@ -50,6 +54,7 @@ int run_manager(const Options& o) {
     s.reason(reason.substr(0, 500));
     s.epoch(epoch);
     status->write(&s);
+    answered[{r.client().to_string(), r.request_id()}] = s;
     if (ok) log::info("request {} from {}: {}", r.request_id(), r.client().to_string(), reason);
     else log::warn("request {} from {}: refused: {}", r.request_id(), r.client().to_string(), reason);
   };
@@ -60,6 +65,10 @@ int run_manager(const Options& o) {
     requests.drain(items, std::chrono::milliseconds(50));
     for (const auto& item : items) {
       const msg::FormationRequest& r = item.data;
+      if (auto done = answered.find({r.client().to_string(), r.request_id()}); done != answered.end()) {
+        status->write(&done->second);
+        continue;
+      }
       const std::string command = r.command().to_string();
       if (command == "list") {
         std::string names;

@@ -18,13 +18,14 @@ namespace echelon::service {
 int run_record(const Options& o) {
   const Scenario sc = load_scenario(o.scenario);
   const bool lockstep = sc.mode == TimingMode::kLockstep;
+  // Inboxes outlive the participant: its listeners may run until it is deleted.
+  dds::Inbox<msg::RobotState> states;
+  dds::Inbox<msg::WheelTorque> torques;
+  dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder");
   auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
   auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
   auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
-  dds::Inbox<msg::RobotState> states;
-  dds::Inbox<msg::WheelTorque> torques;
-  dds::Inbox<msg::FormationPlan> plan_inbox;
   p.reader(state_topic, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
   p.reader(torque_topic, "echelon.torque", &torques);
   p.reader(plan_topic, "echelon.plan", &plan_inbox);
@@ -86,7 +87,12 @@ int run_record(const Options& o) {
   };
 
   const auto started = std::chrono::steady_clock::now();
+  bool sim_seen = false;
   while (!dds::g_stop && next <= final_tick) {
+    // The simulator's state writer went away: nothing more will come (in real time, states
+    // may have been dropped on the way, so the last ticks can stay incomplete).
+    if (states.matched() > 0) sim_seen = true;
+    const bool sim_gone = sim_seen && states.matched() == 0;
     states.drain(s_items, std::chrono::milliseconds(50));
     for (auto& it : s_items)
       if (it.data.tick() >= next) state_at[it.data.tick()][it.data.robot_id()] = it.data;
@@ -107,8 +113,12 @@ int run_record(const Options& o) {
       continue;
     }
     flush(false);
+    if (sim_gone) {  // what was queued when it left has just been taken in: write it all
+      flush(true);
+      break;
+    }
   }
-  if (dds::g_stop) flush(true);
+  if (dds::g_stop || next <= final_tick) flush(true);
   std::filesystem::create_directories(o.out);
   results::write_trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(), rows);
   results::write_metrics((std::filesystem::path(o.out) / "metrics.json").string(), sc, rows,

@@ -48,13 +48,14 @@ int run_robot(const Options& o) {
   formation::RobotAgent agent(*spec);
   const bool lockstep = sc.mode == TimingMode::kLockstep;
 
+  // Inboxes outlive the participant: its listeners may run until it is deleted.
+  dds::Inbox<msg::RobotState> states;
+  dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos),
                      "echelon.robot." + std::to_string(o.robot_id));
   auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
   auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
   auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
-  dds::Inbox<msg::RobotState> states;
-  dds::Inbox<msg::FormationPlan> plan_inbox;
   p.reader(state_topic, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
   p.reader(plan_topic, "echelon.plan", &plan_inbox);
   auto* writer = p.writer(torque_topic, "echelon.torque");

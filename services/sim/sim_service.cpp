@@ -46,15 +46,17 @@ int run_sim(const Options& o) {
     for (const auto& d : robots[i].disturbances) world.add_disturbance(i, d);
 
   const bool lockstep = sc.mode == TimingMode::kLockstep;
+  // Inboxes outlive the participant: its listeners may run until it is deleted.
+  dds::Inbox<msg::WheelTorque> torques;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim");
   auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
   auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
   auto* writer = p.writer(state_topic, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime");
-  dds::Inbox<msg::WheelTorque> torques;
   p.reader(torque_topic, "echelon.torque", &torques);
 
-  // Start when every robot (and the recorder) listens and every robot's torque writer is up.
-  const int readers = static_cast<int>(n) + (o.wait_for_recorder ? 1 : 0);
+  // Start when every robot, the recorder and the manager listen (states are volatile: a reader
+  // that matches late misses tick 0), and every robot's torque writer is up.
+  const int readers = static_cast<int>(n) + o.extra_state_readers;
   const auto timeout = std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000));
   if (!dds::Participant::wait_for_readers(writer, readers, timeout)) {
     log::error("only some of the {} expected state readers appeared within {} s", readers,
@@ -143,6 +145,10 @@ int run_sim(const Options& o) {
         absorb(k);
       }
     }
+    if (lockstep && sc.realtime_factor > 0.0)  // paced lockstep: no faster than the factor
+      std::this_thread::sleep_until(
+          wall_start + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>((t + period) / sc.realtime_factor)));
     if (k == ticks) break;
     for (std::size_t i = 0; i < n; ++i) {
       const Command& c = latest[i];
@@ -157,6 +163,9 @@ int run_sim(const Options& o) {
       log::info("t = {:.1f} / {:.0f} s ({:.0f} x real time)", t, sc.run.duration_s, t / wall);
     }
   }
+  // Let every reader (the recorder above all) acknowledge the last states before the writer
+  // goes away.
+  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   log::info("done: {:.0f} s simulated in {:.2f} s ({:.0f} x real time)", sc.run.duration_s, wall,
             sc.run.duration_s / wall);

@@ -345,7 +345,12 @@ Scenario load_scenario(const std::string& path) {
   if (profile == "linear") sc.run.torque_profile = sim::TorqueProfile::kLinear;
   else if (profile != "held")
     r.problem(timing["torque_profile"], "timing.torque_profile", "must be held or linear");
-  sc.realtime_factor = r.positive(timing, "timing", "realtime_factor", 1.0);
+  // Real time: sim seconds per wall second (1 by default). Lockstep: an optional ceiling on
+  // the speed (0, the default, runs as fast as the machine allows).
+  sc.realtime_factor = r.non_negative(timing, "timing", "realtime_factor",
+                                      sc.mode == TimingMode::kRealtime ? 1.0 : 0.0);
+  if (sc.mode == TimingMode::kRealtime && sc.realtime_factor == 0.0)
+    r.problem(timing["realtime_factor"], "timing.realtime_factor", "must be > 0 in real time");
   sc.torque_lifespan_s = r.positive(timing, "timing", "torque_lifespan_s", 0.1);
 
   // The robot model (a file, or inline in a resolved scenario).

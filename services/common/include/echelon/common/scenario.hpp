@@ -20,7 +20,7 @@ struct Scenario {
   std::string description;
   std::uint64_t seed = 0;
   TimingMode mode = TimingMode::kLockstep;
-  double realtime_factor = 1.0;   // realtime mode: sim seconds per wall second
+  double realtime_factor = 1.0;   // sim seconds per wall second (lockstep: a ceiling, 0 = none)
   double torque_lifespan_s = 0.1; // realtime mode: older torques are not applied
   formation::RunSpec run;
   std::vector<std::uint32_t> follower_ids;

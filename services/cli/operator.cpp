@@ -1,0 +1,175 @@
+// The operator's commands: echelon formation set SHAPE [--at T], echelon formation list,
+// echelon status. They join the run's DDS domain as short-lived participants.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "commands.hpp"
+#include "echelon.h"
+#include "echelonPubSubTypes.h"
+#include "echelon/common/convert.hpp"
+#include "echelon/common/dds.hpp"
+#include "echelon/common/error.hpp"
+
+namespace echelon::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct OperatorOptions {
+  std::uint32_t domain = 0;
+  std::string qos;
+  std::string shape;
+  double at_s = -1.0;
+  double timeout_s = 10.0;
+  bool watch = false;
+};
+
+// Sends one request to the manager and prints its answer; exit status 1 when refused.
+int request(const OperatorOptions& o, const std::string& command) {
+  // Inboxes outlive the participant: its listeners may run until it is deleted.
+  dds::Inbox<msg::FormationStatus> answers;
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator");
+  auto* request_topic = p.topic<msg::FormationRequestPubSubType>(dds::kRequestTopic);
+  auto* status_topic = p.topic<msg::FormationStatusPubSubType>(dds::kStatusTopic);
+  auto* writer = p.writer(request_topic, "echelon.request");
+  p.reader(status_topic, "echelon.request", &answers);
+  const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
+  if (!dds::Participant::wait_for_readers(writer, 1, timeout)) {
+    std::fprintf(stderr, "echelon: no formation manager on domain %u\n", o.domain);
+    return 1;
+  }
+  while (answers.matched() < 1 && !dds::g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const std::string client = "operator-" + std::to_string(::getpid());
+  msg::FormationRequest r;
+  r.request_id(1);
+  r.client(client);
+  r.command(command);
+  r.shape(o.shape);
+  r.at_time(o.at_s);
+  // The manager's reader may match this writer a moment after this writer matched it, and a
+  // sample sent in between is dropped: resend until answered (the manager answers a repeated
+  // request without applying it twice).
+  std::vector<dds::Inbox<msg::FormationStatus>::Item> items;
+  const auto end = Clock::now() + timeout;
+  auto resend = Clock::now();
+  while (Clock::now() < end && !dds::g_stop) {
+    if (Clock::now() >= resend) {
+      writer->write(&r);
+      resend = Clock::now() + std::chrono::milliseconds(500);
+    }
+    answers.drain(items, std::chrono::milliseconds(50));
+    for (const auto& it : items) {
+      if (it.data.client().to_string() != client) continue;
+      std::printf("%s: %s\n", it.data.accepted() ? "accepted" : "refused",
+                  it.data.reason().to_string().c_str());
+      return it.data.accepted() ? 0 : 1;
+    }
+    items.clear();
+  }
+  std::fprintf(stderr, "echelon: the manager did not answer within %.0f s\n", o.timeout_s);
+  return 1;
+}
+
+// Live view of every robot: role, reference, formation, error, last tick, alive.
+int status(const OperatorOptions& o) {
+  // Inboxes outlive the participant: its listeners may run until it is deleted.
+  dds::Inbox<msg::RobotState> states;
+  dds::Inbox<msg::WheelTorque> torques;
+  dds::Inbox<msg::FormationPlan> plans;
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.status");
+  auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
+  auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
+  auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
+  p.reader(state_topic, "echelon.state.realtime", &states);
+  p.reader(torque_topic, "echelon.torque", &torques);
+  p.reader(plan_topic, "echelon.plan", &plans);
+  struct Row {
+    msg::RobotState state;
+    msg::WheelTorque torque;
+    Clock::time_point seen;
+    bool has_torque = false;
+  };
+  std::map<std::uint32_t, Row> rows;
+  std::map<std::uint32_t, std::string> shape_of_epoch;
+  std::vector<dds::Inbox<msg::RobotState>::Item> si;
+  std::vector<dds::Inbox<msg::WheelTorque>::Item> ti;
+  std::vector<dds::Inbox<msg::FormationPlan>::Item> pi;
+  auto collect = [&](std::chrono::milliseconds span) {
+    const auto end = Clock::now() + span;
+    while (Clock::now() < end && !dds::g_stop) {
+      states.drain(si, std::chrono::milliseconds(20));
+      torques.drain(ti, std::chrono::microseconds(0));
+      plans.drain(pi, std::chrono::microseconds(0));
+      for (auto& s : si) rows[s.data.robot_id()].state = s.data, rows[s.data.robot_id()].seen = Clock::now();
+      for (auto& t : ti) rows[t.data.robot_id()].torque = t.data, rows[t.data.robot_id()].has_torque = true;
+      for (auto& q : pi) shape_of_epoch[q.data.epoch()] = q.data.shape().to_string();
+      si.clear(), ti.clear(), pi.clear();
+    }
+  };
+  do {
+    collect(std::chrono::milliseconds(1500));  // discovery, then a second of samples
+    if (rows.empty()) {
+      std::printf("no robots on domain %u\n", o.domain);
+      if (!o.watch) return 1;
+      continue;
+    }
+    std::printf("%-6s %-10s %-9s %-14s %10s %10s %8s %s\n", "robot", "role", "reference",
+                "formation", "error m", "last tick", "t s", "alive");
+    for (const auto& [id, r] : rows) {
+      const char* role = !r.has_torque ? "?" : r.torque.role() == 0 ? "leader"
+                                            : r.torque.role() == 1 ? "follower" : "unassigned";
+      const std::string ref = r.has_torque && r.torque.role() == 1
+                                  ? std::to_string(r.torque.reference_id()) : "-";
+      const auto e = r.has_torque ? shape_of_epoch.find(r.torque.plan_epoch()) : shape_of_epoch.end();
+      const std::string shape = e == shape_of_epoch.end() ? "-" : e->second + " #" + std::to_string(e->first);
+      const bool alive = Clock::now() - r.seen < std::chrono::seconds(2);
+      std::printf("%-6u %-10s %-9s %-14s %10.3f %10llu %8.2f %s%s\n", id, role, ref.c_str(),
+                  shape.c_str(), r.has_torque ? r.torque.error() : 0.0,
+                  static_cast<unsigned long long>(r.state.tick()), r.state.t(),
+                  alive ? "yes" : "NO",
+                  r.has_torque && r.torque.status() ? " (braking)" : "");
+    }
+    std::fflush(stdout);
+  } while (o.watch && !dds::g_stop);
+  return 0;
+}
+
+void domain_options(CLI::App* cmd, OperatorOptions& o) {
+  cmd->add_option("--domain", o.domain, "the run's DDS domain id (echelon run prints it)")->required();
+  cmd->add_option("--qos", o.qos, "QoS profiles file");
+  cmd->add_option("--timeout", o.timeout_s, "s to wait for an answer")->capture_default_str();
+}
+
+}  // namespace
+
+void add_operator(CLI::App& app) {
+  auto o = std::make_shared<OperatorOptions>();
+  auto* formation = app.add_subcommand("formation", "Ask the formation manager for a formation");
+  formation->require_subcommand(1);
+  auto* set = formation->add_subcommand("set", "Switch to a formation shape, now or at sim time T");
+  set->add_option("shape", o->shape, "shape name (echelon formation list)")->required();
+  set->add_option("--at", o->at_s, "sim time of the switch in s (default: as soon as possible)");
+  domain_options(set, *o);
+  set->callback([o] { set_exit_status(request(*o, "set")); });
+  auto* list = formation->add_subcommand("list", "List the shapes the manager knows");
+  domain_options(list, *o);
+  list->callback([o] { set_exit_status(request(*o, "list")); });
+
+  auto* st = app.add_subcommand("status", "Show every robot: role, reference, formation, error, "
+                                          "last tick, alive");
+  domain_options(st, *o);
+  st->add_flag("--watch", o->watch, "refresh every second until Ctrl-C");
+  st->callback([o] {
+    dds::install_stop_handlers();
+    set_exit_status(status(*o));
+  });
+}
+
+}  // namespace echelon::cli

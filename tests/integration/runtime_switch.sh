@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# An operator switches a running formation (line -> wedge) with `echelon formation set`; the
+# followers converge to the new formation. A request for an unknown shape is refused with the
+# reason and disturbs nothing. Runs inside a private network namespace.
+set -euo pipefail
+echelon=$1 root=$2 out=$3 domain=$4
+rm -rf "$out" && mkdir -p "$out"
+ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
+  set -euo pipefail
+  "$ECHELON" --log-level warn run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" &
+  run=$!
+  trap "kill $run 2>/dev/null || true" EXIT  # a failed check must not leave the run going
+  sleep 1
+  "$ECHELON" formation list --domain "$DOMAIN" | tee "$OUT/list.txt"
+  grep -q "column" "$OUT/list.txt"
+  if "$ECHELON" formation set hexagon --domain "$DOMAIN" > "$OUT/refused.txt"; then
+    echo "an unknown shape was accepted"; exit 1
+  fi
+  cat "$OUT/refused.txt"
+  grep -q "refused: unknown formation .hexagon." "$OUT/refused.txt"
+  "$ECHELON" formation set wedge --domain "$DOMAIN" | tee "$OUT/accepted.txt"
+  grep -q "accepted: formation .wedge. from t = " "$OUT/accepted.txt"
+  "$ECHELON" status --domain "$DOMAIN" --timeout 2 | tee "$OUT/status.txt"
+  grep -q "leader" "$OUT/status.txt"
+  wait $run
+'
+# After the switch (about 10 s into the run) every follower settles on its wedge slot: in the
+# last 6 s (from 34 s) the error stays below 0.1 m.
+python3 - "$out/run/trajectory.csv" <<'PY'
+import csv, sys
+worst = {}
+for r in csv.DictReader(open(sys.argv[1])):
+    if r["robot"] != "0" and float(r["t"]) >= 34.0:
+        worst[r["robot"]] = max(worst.get(r["robot"], 0.0), float(r["error"]))
+print("worst error after 34 s:", worst)
+assert len(worst) == 3, worst
+assert all(e < 0.1 for e in worst.values()), worst
+PY
