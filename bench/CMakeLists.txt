@@ -10,3 +10,7 @@ target_link_libraries(bench_controllers PRIVATE echelon_controllers benchmark::b
                                                 PkgConfig::FUZZYLITE)
 target_compile_definitions(bench_controllers PRIVATE
   ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# The raw DDS baseline of the control loop (bench/dds_loop.sh runs it beside echelon).
+add_executable(bench_dds_pingpong bench_dds_pingpong.cpp)
+target_link_libraries(bench_dds_pingpong PRIVATE echelon_dds)

@@ -1,6 +1,8 @@
 // echelon robot --id N: one robot's agent. Its role and reference robot come from the formation
 // plan in force; a leader tracks the scenario's path, a follower runs its controller on its own
 // state and its reference robot's. Missing or stale data brakes the robot and is reported.
+#include <sys/resource.h>
+
 #include <chrono>
 #include <map>
 #include <thread>
@@ -140,6 +142,9 @@ int run_robot(const Options& o) {
   }
   // Let the last torques be acknowledged before the writer goes away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  log::info("robot {}: peak resident memory {:.1f} MB", o.robot_id, usage.ru_maxrss / 1024.0);
   return dds::g_stop ? 130 : 0;
 }
 

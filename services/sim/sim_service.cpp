@@ -2,6 +2,7 @@
 // the torques it receives. Lockstep: a tick is stepped only when every live robot's torque for
 // it has arrived. Real time: ticks follow the wall clock and the newest torque within its
 // lifespan is applied (zero otherwise).
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <set>
@@ -109,8 +110,11 @@ int run_sim(const Options& o) {
     }
   };
 
+  std::vector<double> loop_us;  // lockstep: publishing tick k -> holding every torque of tick k
+  loop_us.reserve(ticks + 1);
   for (std::uint64_t k = 0; k <= ticks && !dds::g_stop; ++k) {
     const double t = static_cast<double>(k) * period;
+    const auto published = Clock::now();
     for (std::size_t i = 0; i < n; ++i) {
       msg::RobotState m =
           convert::to_msg(robots[i].id, k, t, models[i], world.state(i), world.counters(i));
@@ -125,7 +129,10 @@ int run_sim(const Options& o) {
         bool complete = true;
         for (std::size_t i = 0; i < n; ++i)
           if (live[i] && !(latest[i].valid && latest[i].tick == k)) complete = false;
-        if (complete) break;
+        if (complete) {
+          loop_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - published).count());
+          break;
+        }
         if (Clock::now() > deadline) {
           for (std::size_t i = 0; i < n; ++i)
             if (live[i] && !(latest[i].valid && latest[i].tick == k)) {
@@ -169,6 +176,12 @@ int run_sim(const Options& o) {
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   log::info("done: {:.0f} s simulated in {:.2f} s ({:.0f} x real time)", sc.run.duration_s, wall,
             sc.run.duration_s / wall);
+  if (loop_us.size() > 10) {
+    std::sort(loop_us.begin(), loop_us.end());
+    const auto at = [&](double q) { return loop_us[static_cast<std::size_t>(q * (loop_us.size() - 1))]; };
+    log::info("control loop over DDS, {} robots, {} ticks: median {:.1f} us, p99 {:.1f} us", n,
+              loop_us.size(), at(0.5), at(0.99));
+  }
   return dds::g_stop ? 130 : 0;
 }
 
