@@ -4,20 +4,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "checks.hpp"
+
 namespace echelon::control {
 
+using detail::positive;
+using detail::throw_if;
+
 namespace {
-
-void positive(std::vector<std::string>& problems, const char* name, double v) {
-  if (!(std::isfinite(v) && v > 0.0)) problems.push_back(std::string(name) + " must be > 0");
-}
-
-void throw_if(const std::vector<std::string>& problems, const char* what) {
-  if (problems.empty()) return;
-  std::string m = std::string("invalid ") + what + ":";
-  for (const auto& p : problems) m += "\n  " + p;
-  throw std::invalid_argument(m);
-}
 
 bool valid_inputs(const RobotMeasurement& own, const RobotMeasurement& ref,
                   const FormationOffset& offset) {

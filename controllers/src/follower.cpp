@@ -1,5 +1,6 @@
 #include "echelon/controllers/follower.hpp"
 
+#include "checks.hpp"
 #include "echelon/controllers/tracking.hpp"
 
 #include <algorithm>
@@ -31,18 +32,13 @@ FollowerRules FollowerRules::load(const std::string& folder) {
 
 std::vector<std::string> FollowerParams::validate() const {
   std::vector<std::string> problems;
-  auto positive = [&](const char* name, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) problems.push_back(std::string(name) + " must be > 0");
-  };
-  auto non_negative = [&](const char* name, double v) {
-    if (!(std::isfinite(v) && v >= 0.0)) problems.push_back(std::string(name) + " must be >= 0");
-  };
-  positive("max_torque_nm", max_torque_nm);
-  positive("max_reference_age_s", max_reference_age_s);
-  non_negative("brake_speed_gain", brake_speed_gain);
-  non_negative("brake_yaw_gain", brake_yaw_gain);
-  positive("planner.derivative_time_constant_s", planner.derivative_time_constant_s);
-  positive("planner.heading_blend_speed_mps", planner.heading_blend_speed_mps);
+  detail::positive(problems, "max_torque_nm", max_torque_nm);
+  detail::positive(problems, "max_reference_age_s", max_reference_age_s);
+  detail::non_negative(problems, "brake_speed_gain", brake_speed_gain);
+  detail::non_negative(problems, "brake_yaw_gain", brake_yaw_gain);
+  detail::positive(problems, "planner.derivative_time_constant_s",
+                   planner.derivative_time_constant_s);
+  detail::positive(problems, "planner.heading_blend_speed_mps", planner.heading_blend_speed_mps);
   return problems;
 }
 
@@ -52,12 +48,7 @@ FollowerController::FollowerController(const FollowerParams& params, FollowerRul
       tau_mag_(std::move(rules.tau_mag)),
       tau_diff_(std::move(rules.tau_diff)),
       co_m_(std::move(rules.co_m)) {
-  const auto problems = params.validate();
-  if (!problems.empty()) {
-    std::string m = "invalid follower parameters:";
-    for (const auto& p : problems) m += "\n  " + p;
-    throw std::invalid_argument(m);
-  }
+  detail::throw_if(params.validate(), "follower parameters");
 }
 
 void FollowerController::reset() { planner_.reset(); }

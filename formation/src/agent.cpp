@@ -89,18 +89,12 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
       d.error_m = cmd.diagnostics.plan.K;
       return d;
     }
-    case ControllerKind::kKinematicFuzzy: {
-      const auto plan_out = kinematic_->update(own, received, a->offset, dt);
-      d.torque = control::velocity_loop(
-          spec_.loop, own,
-          control::from_wheel_speeds(plan_out.wheels, spec_.loop.wheel_radius_m,
-                                     spec_.loop.half_track_m));
-      d.status = plan_out.status;
-      d.error_m = plan_out.plan.K;
-      return d;
-    }
+    case ControllerKind::kKinematicFuzzy:
     case ControllerKind::kDesai: {
-      const auto plan_out = desai_->update(own, received, a->offset);
+      // The kinematic controllers command wheel speeds; the velocity loop makes torques.
+      const control::WheelSpeedPlan plan_out =
+          kinematic_ ? kinematic_->update(own, received, a->offset, dt)
+                     : desai_->update(own, received, a->offset);
       d.torque = control::velocity_loop(
           spec_.loop, own,
           control::from_wheel_speeds(plan_out.wheels, spec_.loop.wheel_radius_m,
