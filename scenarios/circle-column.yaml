@@ -1,6 +1,6 @@
 # Figs. 22-23: a circular leader path, three followers in a column, random initial poses.
 name: circle-column
-description: leader on an 8 m circle at 0.5 m/s, three fuzzy followers in a 3.5 m column
+description: leader on an 8 m circle at 0.5 m/s, three fuzzy followers in a column 3.5, 7 and 10.5 m behind it
 duration_s: 60
 seed: 7
 timing:

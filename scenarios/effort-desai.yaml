@@ -1,0 +1,19 @@
+# The circle of circle-column with Desai's l-psi baseline
+name: effort-desai
+description: "The circle of circle-column with Desai's l-psi baseline"
+duration_s: 60
+seed: 7
+timing: {mode: lockstep, control_period_s: 0.02, physics_substeps: 20}
+robot_model: ../config/robots/table1.yaml
+controllers: ../config/controllers.yaml
+formation: {shapes_dir: ../config/formations, initial: column, schedule: []}
+leader:
+  id: 0
+  path: {geometry: {kind: circle, radius_m: 8.0}, speed: [[0, 0], [2, 0.5]]}
+followers:
+  - {id: 1, controller: desai}
+  - {id: 2, controller: desai}
+  - {id: 3, controller: desai}
+initial_poses: {random: {radius_m: 3.0, min_separation_m: 2.6}}
+metrics: {window_start_s: 20, settling_threshold_m: 0.1}
+
