@@ -65,3 +65,9 @@ add_test(NAME integration.late_robot_receives_the_plan
                  $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/integration-late 43)
 set_tests_properties(integration.late_robot_receives_the_plan PROPERTIES TIMEOUT 120)
+
+add_test(NAME integration.killed_robot_does_not_stop_the_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/robot_failure.sh
+                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/integration-failure 44)
+set_tests_properties(integration.killed_robot_does_not_stop_the_run PROPERTIES TIMEOUT 120)

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# A robot process killed in the middle of a run: the simulator notices (its torque writer
+# unmatches, or it stays silent past --dead-after), applies zero torque to it and carries on;
+# the other robots keep their formation and the run ends normally.
+set -euo pipefail
+echelon=$1 root=$2 out=$3 domain=$4
+rm -rf "$out" && mkdir -p "$out"
+"$echelon" --log-level warn run "$root/tests/data/switch.yaml" --out "$out/resolved" --in-process
+scenario=$out/resolved/scenario.yaml
+ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns-run" bash -c '
+  set -euo pipefail
+  common=(--scenario "$SCENARIO" --domain "$DOMAIN")
+  "$ECHELON" --log-level warn record "${common[@]}" --out "$OUT/dds" & rec=$!
+  "$ECHELON" --log-level warn manager "${common[@]}" & man=$!
+  for id in 0 1 2; do "$ECHELON" --log-level warn robot "${common[@]}" --id $id & done
+  "$ECHELON" --log-level warn robot "${common[@]}" --id 3 & victim=$!
+  "$ECHELON" --log-level info sim "${common[@]}" --dead-after 1 2> "$OUT/sim.log" & sim=$!
+  sleep 4
+  kill -9 $victim
+  wait $sim
+  wait $rec
+  kill $man 2>/dev/null || true
+  wait || true
+  fastdds shm clean > /dev/null 2>&1 || true  # the killed robot left its segments behind
+'
+grep -E "robot 3 (left|sent no torque)" "$out/sim.log"
+python3 - "$out/dds/trajectory.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+ticks = {int(r["tick"]) for r in rows}
+assert max(ticks) == 2000, max(ticks)  # the run went to its end (40 s at 50 Hz)
+dead = [r for r in rows if r["robot"] == "3" and r["status"] == "255"]
+assert dead and float(dead[0]["t"]) < 30.0, "robot 3 never stopped answering"
+others = [r for r in rows if r["robot"] in ("1", "2") and float(r["t"]) > 30.0]
+assert all(r["status"] == "0" for r in others)
+worst = max(float(r["error"]) for r in others)
+print("robot 3 silent from t = %s s; robots 1 and 2 after 30 s: worst error %.3f m" % (dead[0]["t"], worst))
+assert worst < 0.1, worst
+PY
