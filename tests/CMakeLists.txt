@@ -71,3 +71,8 @@ add_test(NAME integration.killed_robot_does_not_stop_the_run
                  $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/integration-failure 44)
 set_tests_properties(integration.killed_robot_does_not_stop_the_run PROPERTIES TIMEOUT 120)
+
+add_test(NAME experiments.circle_column_goals_hold_in_every_seed
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/circle_column_goals.sh
+                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/experiments-circle)

@@ -75,6 +75,7 @@ void add_services(CLI::App& app) {
   run->add_option("--domain", r->domain, "DDS domain id (default: picked from the process id)");
   run->add_option("--qos", r->qos, "QoS profiles file");
   run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)");
+  run->add_option("--seed", r->seed, "replace the scenario's seed (initial poses, link noise)");
   run->callback([r, &app] {
     r->log_level = app.get_option("--log-level")->as<std::string>();
     set_exit_status(run::run(*r));

@@ -83,7 +83,7 @@ int in_process(const Scenario& sc, const std::string& out) {
 int run(const Options& o) {
   // Resolve once (random poses drawn with the seed), write it, and run from what was written:
   // every process, and an in-process rerun, reads the same file.
-  const Scenario original = load_scenario(o.scenario);
+  const Scenario original = load_scenario(o.scenario, o.seed);
   fs::create_directories(o.out);
   const std::string resolved = (fs::path(o.out) / "scenario.yaml").string();
   {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace echelon::run {
@@ -16,6 +17,7 @@ struct Options {
   std::string qos;
   std::string log_level = "info";
   double timeout_s = 0.0;  // 0: duration-based
+  std::optional<std::uint64_t> seed;  // replaces the scenario's
 };
 
 int run(const Options& o);

@@ -315,7 +315,7 @@ sim::RobotModel load_robot_model(const std::string& path) {
   return sim::RobotModel(p, variant);
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed) {
   YAML::Node root = load_yaml(path);
   Reader r(path);
   Scenario sc;
@@ -327,6 +327,7 @@ Scenario load_scenario(const std::string& path) {
   sc.description = r.text(root, "", "description", std::string());
   sc.run.duration_s = r.positive(root, "", "duration_s");
   sc.seed = static_cast<std::uint64_t>(r.non_negative(root, "", "seed"));
+  if (seed) sc.seed = *seed;
 
   // Timing.
   const YAML::Node timing = r.child(root, "", "timing", true);
@@ -665,6 +666,7 @@ Scenario load_scenario(const std::string& path) {
 
   // The resolved scenario: files inlined, folders absolute, starts explicit.
   YAML::Node resolved = YAML::Clone(root);
+  resolved["seed"] = sc.seed;
   resolved["robot_model"] = robot_node;
   YAML::Node ctrl_inline = YAML::Clone(ctrl);
   ctrl_inline["rules_dir"] = rules_dir;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,9 @@ struct Scenario {
   std::string resolved_yaml;  // the scenario with everything inlined, poses drawn
 };
 
-// Throws InputError listing every problem ("file:line: key: what").
-Scenario load_scenario(const std::string& path);
+// Throws InputError listing every problem ("file:line: key: what"). `seed` replaces the
+// file's seed (repeating an experiment over seeds).
+Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed = std::nullopt);
 
 // Formation shape files (config/formations/*.yaml); throws InputError.
 formation::Shape load_shape(const std::string& path);
