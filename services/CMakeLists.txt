@@ -13,7 +13,8 @@ target_link_libraries(echelon_common PUBLIC echelon_formation spdlog::spdlog yam
 # The DDS adapters.
 add_library(echelon_dds
   common/src/dds.cpp
-  common/src/convert.cpp)
+  common/src/convert.cpp
+  common/src/topics.cpp)
 target_link_libraries(echelon_dds PUBLIC echelon_common echelon_idl fastrtps fastcdr)
 target_compile_definitions(echelon_dds PRIVATE
   ECHELON_DEFAULT_QOS="${PROJECT_SOURCE_DIR}/deploy/qos/loopback.xml")

@@ -36,11 +36,14 @@ target_compile_definitions(test_fuzzy_differential PRIVATE
 
 # Multi-process runs over DDS: each test has its own domain id (and the suite runs inside a
 # private network namespace, scripts/netns-run).
-add_test(NAME integration.lockstep_dds_equals_in_process
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/lockstep_equals_in_process.sh
-                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/integration-equal 41)
-set_tests_properties(integration.lockstep_dds_equals_in_process PROPERTIES TIMEOUT 120)
+function(echelon_dds_test name script domain)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script} $<TARGET_FILE:echelon>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${domain})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120)
+endfunction()
+
+echelon_dds_test(integration.lockstep_dds_equals_in_process lockstep_equals_in_process.sh 41)
 
 add_test(NAME integration.malformed_scenario_lists_every_problem
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
@@ -54,23 +57,11 @@ add_test(NAME integration.malformed_scenario_lists_every_problem
                  -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-scenario.yaml
                  --out ${CMAKE_CURRENT_BINARY_DIR}/never --in-process)
 
-add_test(NAME integration.runtime_formation_switch_converges
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/runtime_switch.sh
-                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/integration-switch 42)
-set_tests_properties(integration.runtime_formation_switch_converges PROPERTIES TIMEOUT 120)
+echelon_dds_test(integration.runtime_formation_switch_converges runtime_switch.sh 42)
 
-add_test(NAME integration.late_robot_receives_the_plan
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/late_joiner.sh
-                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/integration-late 43)
-set_tests_properties(integration.late_robot_receives_the_plan PROPERTIES TIMEOUT 120)
+echelon_dds_test(integration.late_robot_receives_the_plan late_joiner.sh 43)
 
-add_test(NAME integration.killed_robot_does_not_stop_the_run
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/robot_failure.sh
-                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/integration-failure 44)
-set_tests_properties(integration.killed_robot_does_not_stop_the_run PROPERTIES TIMEOUT 120)
+echelon_dds_test(integration.killed_robot_does_not_stop_the_run robot_failure.sh 44)
 
 add_test(NAME experiments.circle_column_goals_hold_in_every_seed
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/circle_column_goals.sh

@@ -36,10 +36,9 @@ int request(const OperatorOptions& o, const std::string& command) {
   // Inboxes outlive the participant: its listeners may run until it is deleted.
   dds::Inbox<msg::FormationStatus> answers;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator");
-  auto* request_topic = p.topic<msg::FormationRequestPubSubType>(dds::kRequestTopic);
-  auto* status_topic = p.topic<msg::FormationStatusPubSubType>(dds::kStatusTopic);
-  auto* writer = p.writer(request_topic, "echelon.request");
-  p.reader(status_topic, "echelon.request", &answers);
+  const auto topics = dds::make_topics(p);
+  auto* writer = p.writer(topics.request, "echelon.request");
+  p.reader(topics.status, "echelon.request", &answers);
   const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
   if (!dds::Participant::wait_for_readers(writer, 1, timeout)) {
     std::fprintf(stderr, "echelon: no formation manager on domain %u\n", o.domain);
@@ -84,12 +83,10 @@ int status(const OperatorOptions& o) {
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plans;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.status");
-  auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
-  auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
-  auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
-  p.reader(state_topic, "echelon.state.realtime", &states);
-  p.reader(torque_topic, "echelon.torque", &torques);
-  p.reader(plan_topic, "echelon.plan", &plans);
+  const auto topics = dds::make_topics(p);
+  p.reader(topics.state, "echelon.state.realtime", &states);
+  p.reader(topics.torque, "echelon.torque", &torques);
+  p.reader(topics.plan, "echelon.plan", &plans);
   struct Row {
     msg::RobotState state;
     msg::WheelTorque torque;

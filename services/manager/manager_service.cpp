@@ -22,14 +22,11 @@ int run_manager(const Options& o) {
   dds::Inbox<msg::FormationRequest> requests;
   dds::Inbox<msg::RobotState> states;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.manager");
-  auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
-  auto* request_topic = p.topic<msg::FormationRequestPubSubType>(dds::kRequestTopic);
-  auto* status_topic = p.topic<msg::FormationStatusPubSubType>(dds::kStatusTopic);
-  auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
-  auto* plans = p.writer(plan_topic, "echelon.plan");
-  auto* status = p.writer(status_topic, "echelon.request");
-  p.reader(request_topic, "echelon.request", &requests);
-  p.reader(state_topic, "echelon.state.realtime", &states);
+  const auto topics = dds::make_topics(p);
+  auto* plans = p.writer(topics.plan, "echelon.plan");
+  auto* status = p.writer(topics.status, "echelon.request");
+  p.reader(topics.request, "echelon.request", &requests);
+  p.reader(topics.state, "echelon.state.realtime", &states);
 
   std::uint32_t epoch = 0;
   for (const auto& plan : sc.run.plans) {

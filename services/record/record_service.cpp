@@ -23,12 +23,10 @@ int run_record(const Options& o) {
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder");
-  auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
-  auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
-  auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
-  p.reader(state_topic, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
-  p.reader(torque_topic, "echelon.torque", &torques);
-  p.reader(plan_topic, "echelon.plan", &plan_inbox);
+  const auto topics = dds::make_topics(p);
+  p.reader(topics.state, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
+  p.reader(topics.torque, "echelon.torque", &torques);
+  p.reader(topics.plan, "echelon.plan", &plan_inbox);
 
   const auto& robots = sc.run.robots;
   const std::size_t n = robots.size();

@@ -55,12 +55,10 @@ int run_robot(const Options& o) {
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos),
                      "echelon.robot." + std::to_string(o.robot_id));
-  auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
-  auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
-  auto* plan_topic = p.topic<msg::FormationPlanPubSubType>(dds::kPlanTopic);
-  p.reader(state_topic, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
-  p.reader(plan_topic, "echelon.plan", &plan_inbox);
-  auto* writer = p.writer(torque_topic, "echelon.torque");
+  const auto topics = dds::make_topics(p);
+  p.reader(topics.state, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
+  p.reader(topics.plan, "echelon.plan", &plan_inbox);
+  auto* writer = p.writer(topics.torque, "echelon.torque");
 
   std::vector<formation::Plan> plans;
   const auto timeout = std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000));

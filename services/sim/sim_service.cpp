@@ -50,10 +50,9 @@ int run_sim(const Options& o) {
   // Inboxes outlive the participant: its listeners may run until it is deleted.
   dds::Inbox<msg::WheelTorque> torques;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim");
-  auto* state_topic = p.topic<msg::RobotStatePubSubType>(dds::kStateTopic);
-  auto* torque_topic = p.topic<msg::WheelTorquePubSubType>(dds::kTorqueTopic);
-  auto* writer = p.writer(state_topic, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime");
-  p.reader(torque_topic, "echelon.torque", &torques);
+  const auto topics = dds::make_topics(p);
+  auto* writer = p.writer(topics.state, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime");
+  p.reader(topics.torque, "echelon.torque", &torques);
 
   // Start when every robot, the recorder and the manager listen (states are volatile: a reader
   // that matches late misses tick 0), and every robot's torque writer is up.

@@ -138,6 +138,16 @@ class Inbox : public fdds::DataReaderListener {
   int matched_ = 0;
 };
 
+// Every topic of the project, created on a participant (types registered as needed).
+struct Topics {
+  fdds::Topic* state;
+  fdds::Topic* torque;
+  fdds::Topic* plan;
+  fdds::Topic* request;
+  fdds::Topic* status;
+};
+Topics make_topics(Participant& p);
+
 // A domain id for a run that nothing else on this machine uses at the same time: from the
 // process id, within Fast DDS's range.
 std::uint32_t pick_domain();

@@ -1,0 +1,15 @@
+#include "echelon.h"
+#include "echelonPubSubTypes.h"
+#include "echelon/common/dds.hpp"
+
+namespace echelon::dds {
+
+Topics make_topics(Participant& p) {
+  return {p.topic<msg::RobotStatePubSubType>(kStateTopic),
+          p.topic<msg::WheelTorquePubSubType>(kTorqueTopic),
+          p.topic<msg::FormationPlanPubSubType>(kPlanTopic),
+          p.topic<msg::FormationRequestPubSubType>(kRequestTopic),
+          p.topic<msg::FormationStatusPubSubType>(kStatusTopic)};
+}
+
+}  // namespace echelon::dds
