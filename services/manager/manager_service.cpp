@@ -55,7 +55,10 @@ int run_manager(const Options& o) {
     if (ok) log::info("request {} from {}: {}", r.request_id(), r.client().to_string(), reason);
     else log::warn("request {} from {}: refused: {}", r.request_id(), r.client().to_string(), reason);
   };
+  bool sim_seen = false;
   while (!dds::g_stop && now + period < end_time) {
+    if (states.matched() > 0) sim_seen = true;
+    if (sim_seen && states.matched() == 0) break;  // the simulator has finished
     states.drain(seen, std::chrono::microseconds(0));
     for (const auto& s : seen) now = std::max(now, s.data.t());
     seen.clear();

@@ -85,7 +85,11 @@ int run_robot(const Options& o) {
   auto waiting_since = Clock::now();
   std::uint64_t braking = 0;
 
+  bool sim_seen = false;
   while (!dds::g_stop && done < static_cast<std::int64_t>(final_tick)) {
+    // The simulator is gone (in real time the last states may have been dropped): done.
+    if (states.matched() > 0) sim_seen = true;
+    if (sim_seen && states.matched() == 0) break;
     states.drain(items, std::chrono::milliseconds(50));
     for (auto& it : items) {
       auto& slot = latest[it.data.robot_id()];
