@@ -92,8 +92,8 @@ int run_robot(const Options& o) {
     if (sim_seen && states.matched() == 0) break;
     states.drain(items, std::chrono::milliseconds(50));
     for (auto& it : items) {
-      auto& slot = latest[it.data.robot_id()];
-      if (it.data.tick() >= slot.tick() || slot.t() == 0.0) slot = it.data;
+      auto& slot = latest[it.data.robot_id()];  // a new slot has tick 0: any sample replaces it
+      if (it.data.tick() >= slot.tick()) slot = it.data;
     }
     items.clear();
     plan_inbox.drain(plan_items, std::chrono::microseconds(0));

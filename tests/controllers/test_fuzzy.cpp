@@ -104,8 +104,6 @@ RuleBlock: r
 }
 
 TEST(Fuzzy, ReportsMissingRuleCombinations) {
-  std::string text = kTwoRamps;
-  text += "";
   const char* grid = R"(Engine: g
 InputVariable: a
   range: 0 1

@@ -6,7 +6,6 @@
 #include <memory>
 #include <sstream>
 
-#include "echelon/common/csv.hpp"
 #include "echelon/common/error.hpp"
 
 namespace echelon::results {
@@ -39,16 +38,6 @@ void write_trajectory(const std::string& path, const std::vector<formation::Traj
                  r.wl_radps, r.wr_radps, r.x_d_m, r.y_d_m, r.error_m, r.tau_l_nm, r.tau_r_nm,
                  static_cast<unsigned>(r.status));
   if (std::ferror(out.f)) throw InputError(path + ": write failed");
-}
-
-std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path) {
-  const csv::Table t = csv::read_numeric(path, kHeader);
-  std::vector<formation::TrajectoryRow> rows;
-  for (const auto& v : t.rows)
-    rows.push_back({static_cast<std::uint64_t>(v[0]), v[1], static_cast<std::uint32_t>(v[2]), v[3],
-                    v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], v[12], v[13], v[14],
-                    static_cast<std::uint8_t>(v[15])});
-  return rows;
 }
 
 void write_metrics(const std::string& path, const Scenario& sc,

@@ -11,7 +11,6 @@ namespace echelon::results {
 
 // Columns: tick,t,robot,x,y,phi,speed,yaw_rate,wl,wr,x_d,y_d,error,tau_l,tau_r,status
 void write_trajectory(const std::string& path, const std::vector<formation::TrajectoryRow>& rows);
-std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path);
 
 void write_metrics(const std::string& path, const Scenario& scenario,
                    const std::vector<formation::TrajectoryRow>& rows, const std::string& mode);
