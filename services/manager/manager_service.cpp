@@ -3,6 +3,7 @@
 // an unknown shape, or one the robots cannot fill, or a time already past, is refused with the
 // reason.
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -88,6 +89,10 @@ int run_manager(const Options& o) {
         std::string known;
         for (const auto& [name, s] : sc.shapes) known += (known.empty() ? "" : ", ") + name;
         answer(r, false, "unknown formation '" + shape + "' (known: " + known + ")");
+        continue;
+      }
+      if (!std::isfinite(r.at_time())) {
+        answer(r, false, "switch time " + std::to_string(r.at_time()) + " is not a number of seconds");
         continue;
       }
       // "As soon as possible" is half a second of sim time ahead, on a tick.
