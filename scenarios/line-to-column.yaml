@@ -1,4 +1,5 @@
-# Fig. 27: line abreast switched to a column at t = 20 s.
+# Fig. 27: line abreast switched to a column at t = 20 s. The issue's goal: every follower
+# within 0.1 m of its column slot by 35 s, outlines never closer than 0.3 m (metrics.json).
 name: line-to-column
 description: "Fig. 27: straight leader at 0.5 m/s, three followers abreast, switched to a column at t = 20 s"
 duration_s: 50
@@ -11,7 +12,9 @@ leader:
   id: 0
   path: {geometry: {kind: line, length_m: 100}, speed: [[0, 0], [2, 0.5]]}
 followers:
-  - {id: 1, controller: fuzzy, start: {x_m: 0, y_m: 3.5, heading_deg: 0}}
-  - {id: 2, controller: fuzzy, start: {x_m: 0, y_m: -3.5, heading_deg: 0}}
-  - {id: 3, controller: fuzzy, start: {x_m: 0, y_m: 7.0, heading_deg: 0}}
+  - {id: 1, controller: fuzzy}
+  - {id: 2, controller: fuzzy}
+  - {id: 3, controller: fuzzy}
+# Random starts within 3 m of the line's slots: the line settles before the switch.
+initial_poses: {random: {radius_m: 3.0, min_separation_m: 2.6}}
 metrics: {window_start_s: 35, settling_threshold_m: 0.1}

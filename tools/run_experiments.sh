@@ -1,43 +1,49 @@
 #!/usr/bin/env bash
-# Runs every scenario in scenarios/ (in process by default, --dds for the DDS system), plots
-# each, and writes an index page with the figures and a metrics table.
-#   tools/run_experiments.sh OUT_DIR [--dds]
+# The paper's experiments (scenarios/experiments.json): each scenario once at its own seed
+# (over the DDS system with --dds, in process otherwise; the two are identical in lockstep) for
+# the figures, then over seeds 1..N in process for the statistics; the model against MuJoCo;
+# then tools/report.py draws everything and writes OUT/index.md.
+#   tools/run_experiments.sh OUT_DIR [--dds] [--seeds N]     (default N = 20)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-out=${1:?usage: run_experiments.sh OUT_DIR [--dds]}
-mode=${2:-}
+out=${1:?usage: run_experiments.sh OUT_DIR [--dds] [--seeds N]}
+shift
+mode=in-process seeds=20
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --dds) mode=dds ;;
+    --seeds) seeds=$2; shift ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
 echelon=${ECHELON:-$root/build/services/echelon}
 mkdir -p "$out"
-scenarios=("$root"/scenarios/*.yaml)
+mapfile -t names < <(/usr/bin/python3 -c 'import json, sys
+for e in json.load(open(sys.argv[1]))["experiments"]: print(e["scenario"])' "$root/scenarios/experiments.json")
+
+echo "[validation] the model against MuJoCo (Figs. 3-6)"
+"$echelon" --log-level warn validate --out "$out/validation" > "$out/validation.txt"
+"$echelon" --log-level warn validate --model paper --out "$out/validation-paper" \
+  > "$out/validation-paper.txt" || true  # Eq. (5) as printed misses the tolerance: expected
+
 i=0
-for f in "${scenarios[@]}"; do
+for name in "${names[@]}"; do
   i=$((i + 1))
-  name=$(basename "$f" .yaml)
-  echo "[$i/${#scenarios[@]}] $name"
-  if [ "$mode" = --dds ]; then
-    "$root/scripts/netns-run" "$echelon" --log-level warn run "$f" --out "$out/$name"
+  f=$root/scenarios/$name.yaml
+  printf '[%d/%d] %-20s %s run' "$i" "${#names[@]}" "$name" "$mode"
+  if [ "$mode" = dds ]; then
+    "$root/scripts/netns-run" "$echelon" --log-level warn run "$f" --out "$out/runs/$name"
   else
-    "$echelon" --log-level warn run "$f" --out "$out/$name" --in-process
+    "$echelon" --log-level warn run "$f" --out "$out/runs/$name" --in-process
   fi
-  /usr/bin/python3 "$root/tools/plot_run.py" "$out/$name" > /dev/null
+  printf ', seeds'
+  for seed in $(seq 1 "$seeds"); do
+    dir=$out/seeds/$name/$seed
+    "$echelon" --log-level warn run "$f" --out "$dir" --in-process --seed "$seed"
+    rm -f "$dir/trajectory.csv"  # the statistics need metrics.json only
+    printf ' %d' "$seed"
+  done
+  echo
 done
-/usr/bin/python3 - "$out" "${scenarios[@]}" <<'PY'
-import json, os, sys
-out = sys.argv[1]
-lines = ["# echelon experiments", "",
-         "| scenario | followers settle (max, s) | RMS after window (max, m) | effort (sum) | energy (sum, J) | closest approach (m) |",
-         "| --- | --- | --- | --- | --- | --- |"]
-figures = []
-for path in sys.argv[2:]:
-    name = os.path.basename(path)[:-5]
-    m = json.load(open(os.path.join(out, name, "metrics.json")))
-    f = [r for r in m["robots"] if r["role"] == "follower"]
-    lines.append("| %s | %.1f | %.3f | %.0f | %.0f | %.2f |" % (
-        name, max(r["settling_time_s"] for r in f), max(r["rms_error_after_window_m"] for r in f),
-        sum(r["control_effort_n2m2s"] for r in f), sum(r["energy_j"] for r in f),
-        m["closest_approach"]["distance_m"]))
-    figures += ["", "## " + name, "", "![paths](%s/paths.png)" % name,
-                "![errors](%s/errors.png)" % name]
-open(os.path.join(out, "index.md"), "w").write("\n".join(lines + figures) + "\n")
-print("index:", os.path.join(out, "index.md"))
-PY
+/usr/bin/python3 "$root/tools/report.py" "$out" --experiments "$root/scenarios/experiments.json"

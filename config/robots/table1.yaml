@@ -10,4 +10,6 @@ wheel_yaw_inertia_kgm2: 0.0025
 wheel_radius_m: 0.1
 max_torque_nm: 5.0
 wheel_viscous_nms: 0.0
+footprint_length_m: 2.0     # outline for collision checks, centred on the axle midpoint
+footprint_width_m: 1.5
 model: first-principles     # or: paper (Eq. (5) as printed)

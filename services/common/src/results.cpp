@@ -44,6 +44,7 @@ void write_metrics(const std::string& path, const Scenario& sc,
                    const std::vector<formation::TrajectoryRow>& rows, const std::string& mode) {
   const auto metrics = formation::compute_metrics(rows, sc.run.leader_id, sc.metrics);
   const auto closest = formation::closest_approach(rows);
+  const auto clearance = formation::smallest_clearance(rows, sc.metrics.footprint);
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot write file");
   out.precision(9);
@@ -53,7 +54,11 @@ void write_metrics(const std::string& path, const Scenario& sc,
       << "  \"settling_threshold_m\": " << sc.metrics.settling_threshold_m << ",\n"
       << "  \"closest_approach\": {\"distance_m\": " << closest.distance_m
       << ", \"t_s\": " << closest.t_s << ", \"robots\": [" << closest.a << ", " << closest.b
-      << "]},\n  \"robots\": [\n";
+      << "]},\n  \"clearance\": {\"smallest_m\": " << clearance.distance_m
+      << ", \"t_s\": " << clearance.t_s << ", \"robots\": [" << clearance.a << ", " << clearance.b
+      << "], \"safety_m\": " << sc.metrics.safety_clearance_m << ", \"safe\": "
+      << (clearance.distance_m >= sc.metrics.safety_clearance_m ? "true" : "false")
+      << "},\n  \"robots\": [\n";
   for (std::size_t i = 0; i < metrics.size(); ++i) {
     const auto& m = metrics[i];
     out << "    {\"robot\": " << m.robot << ", \"role\": \"" << (m.leader ? "leader" : "follower")
@@ -63,7 +68,8 @@ void write_metrics(const std::string& path, const Scenario& sc,
         << ", \"final_error_m\": " << m.final_error_m
         << ", \"settling_time_s\": " << m.settling_time_s
         << ", \"control_effort_n2m2s\": " << m.control_effort
-        << ", \"energy_j\": " << m.energy_j << ", \"braking_ticks\": " << m.braking_ticks << "}"
+        << ", \"energy_j\": " << m.energy_j << ", \"max_torque_nm\": " << m.max_torque_nm
+        << ", \"braking_ticks\": " << m.braking_ticks << "}"
         << (i + 1 < metrics.size() ? "," : "") << "\n";
   }
   out << "  ]\n}\n";

@@ -151,11 +151,16 @@ fs::path relative_to(const std::string& file, const std::string& path) {
 }
 
 sim::RobotParams read_robot(Reader& r, const YAML::Node& n, const std::string& prefix,
-                            sim::ModelVariant& variant) {
+                            sim::ModelVariant& variant, formation::Footprint* footprint = nullptr) {
   r.only(n, prefix,
          {"half_track_m", "com_offset_m", "platform_mass_kg", "wheel_mass_kg",
           "platform_inertia_kgm2", "wheel_spin_inertia_kgm2", "wheel_yaw_inertia_kgm2",
-          "wheel_radius_m", "max_torque_nm", "wheel_viscous_nms", "model"});
+          "wheel_radius_m", "max_torque_nm", "wheel_viscous_nms", "model", "footprint_length_m",
+          "footprint_width_m"});
+  if (footprint) {
+    footprint->length_m = r.positive(n, prefix, "footprint_length_m", footprint->length_m);
+    footprint->width_m = r.positive(n, prefix, "footprint_width_m", footprint->width_m);
+  }
   sim::RobotParams p{};
   p.half_track_m = r.positive(n, prefix, "half_track_m");
   p.com_offset_m = r.non_negative(n, prefix, "com_offset_m");
@@ -363,13 +368,13 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     try {
       robot_node = load_yaml(file);
       Reader rr(file);
-      params = read_robot(rr, robot_node, "", variant);
+      params = read_robot(rr, robot_node, "", variant, &sc.metrics.footprint);
       rr.throw_if_any();
     } catch (const InputError& e) {
       r.problem(root["robot_model"], "robot_model", e.what());
     }
   } else if (robot_node.IsDefined() && robot_node.IsMap()) {
-    params = read_robot(r, robot_node, "robot_model", variant);
+    params = read_robot(r, robot_node, "robot_model", variant, &sc.metrics.footprint);
   }
 
   // Controllers (a file, or inline).
@@ -560,7 +565,9 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
 
   // Metrics.
   const YAML::Node metrics = r.child(root, "", "metrics", false);
-  r.only(metrics, "metrics", {"window_start_s", "settling_threshold_m"});
+  r.only(metrics, "metrics", {"window_start_s", "settling_threshold_m", "safety_clearance_m"});
+  sc.metrics.safety_clearance_m =
+      r.non_negative(metrics, "metrics", "safety_clearance_m", sc.metrics.safety_clearance_m);
   sc.metrics.window_start_s = r.non_negative(metrics, "metrics", "window_start_s", 20.0);
   sc.metrics.settling_threshold_m = r.positive(metrics, "metrics", "settling_threshold_m", 0.1);
   sc.metrics.control_period_s = sc.run.control_period_s;

@@ -68,25 +68,42 @@ struct RobotMetrics {
   double settling_time_s = 0;     // last time the error exceeded the threshold
   double control_effort = 0;      // integral of tau_l^2 + tau_r^2, N^2 m^2 s
   double energy_j = 0;            // integral of |tau_l wl| + |tau_r wr|
+  double max_torque_nm = 0;       // largest |tau_l| or |tau_r| commanded
   std::uint64_t braking_ticks = 0;
+};
+
+// A robot's outline for collision checks: a rectangle centred on the axle midpoint p0, its
+// length along the heading.
+struct Footprint {
+  double length_m = 2.0;
+  double width_m = 1.5;
 };
 
 struct MetricsOptions {
   double window_start_s = 20.0;
   double settling_threshold_m = 0.1;
   double control_period_s = 0.02;
+  Footprint footprint;
+  double safety_clearance_m = 0.3;  // the smallest gap between two outlines that counts as safe
 };
 
 std::vector<RobotMetrics> compute_metrics(const std::vector<TrajectoryRow>& rows,
                                           std::uint32_t leader_id, const MetricsOptions& options);
 
-// Smallest distance between two robots' axle midpoints over the run (and when), for collision
-// checks.
+// Smallest distance between two robots over the run (and when and who).
 struct Closest {
   double distance_m = 0.0;
   double t_s = 0.0;
   std::uint32_t a = 0, b = 0;
 };
+// Between axle midpoints.
 Closest closest_approach(const std::vector<TrajectoryRow>& rows, double from_s = 0.0);
+// Between outlines (0 when they overlap: a collision).
+Closest smallest_clearance(const std::vector<TrajectoryRow>& rows, const Footprint& footprint,
+                           double from_s = 0.0);
+
+// The gap between two robots' outlines at poses (x, y, phi); 0 when they overlap.
+double footprint_clearance(const Footprint& f, double xa, double ya, double phia, double xb,
+                           double yb, double phib);
 
 }  // namespace echelon::formation

@@ -1,0 +1,86 @@
+// The formation core's bookkeeping: outline clearance (collision checks) and plans in force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "echelon/formation/plan.hpp"
+#include "echelon/formation/run.hpp"
+
+namespace echelon::formation {
+namespace {
+
+const Footprint kTable1{2.0, 1.5};  // 2 m long, 1.5 m wide, centred on the axle midpoint
+
+TEST(FootprintClearance, SideBySideIsTheLateralGapMinusTheWidth) {
+  // Parallel, centres 2 m apart sideways: 2 - 2 x 0.75 = 0.5 m.
+  EXPECT_NEAR(footprint_clearance(kTable1, 0, 0, 0, 0, 2.0, 0), 0.5, 1e-12);
+  // Nose to tail, 3 m apart: 3 - 2 x 1 = 1 m (either direction of travel).
+  EXPECT_NEAR(footprint_clearance(kTable1, 0, 0, 0, 3.0, 0, M_PI), 1.0, 1e-12);
+}
+
+TEST(FootprintClearance, CrossedRobotsUseTheirOwnExtents) {
+  // B at 2.5 m ahead, turned 90 deg: A reaches x = 1, B's side reaches x = 2.5 - 0.75.
+  EXPECT_NEAR(footprint_clearance(kTable1, 0, 0, 0, 2.5, 0, M_PI / 2), 0.75, 1e-12);
+}
+
+TEST(FootprintClearance, DiagonalNeighboursMeetCornerToCorner) {
+  // Corners (1, 0.75) and (2, 2.25): hypot(1, 1.5).
+  EXPECT_NEAR(footprint_clearance(kTable1, 0, 0, 0, 3, 3, 0), std::hypot(1.0, 1.5), 1e-12);
+}
+
+TEST(FootprintClearance, OverlapIsZeroAndTheMeasureIsSymmetric) {
+  EXPECT_EQ(footprint_clearance(kTable1, 0, 0, 0, 1.0, 0.5, 0.3), 0.0);
+  // B turned 45 deg reaches x = 2.2 - (1 + 0.75) / sqrt(2) = 0.963 < 1 with its corner at
+  // y = -0.18: that corner is inside A, a collision although no edge crosses A's nose.
+  EXPECT_EQ(footprint_clearance(kTable1, 0, 0, 0, 2.2, 0, M_PI / 4), 0.0);
+  for (double phi = -3.0; phi < 3.0; phi += 0.37) {
+    const double ab = footprint_clearance(kTable1, 0.2, -0.1, 0.4, 2.9, 1.7, phi);
+    const double ba = footprint_clearance(kTable1, 2.9, 1.7, phi, 0.2, -0.1, 0.4);
+    EXPECT_NEAR(ab, ba, 1e-12);
+    // Never more than the distance between centres allows, never less than the bounding
+    // circles (radius hypot(1, 0.75) = 1.25 m) allow.
+    const double d = std::hypot(2.7, 1.8);
+    EXPECT_LE(ab, d - 2 * 0.75 + 1e-12);
+    EXPECT_GE(ab, d - 2 * 1.25 - 1e-12);
+  }
+}
+
+TEST(SmallestClearance, FindsTheTickAndThePair) {
+  // Robot 2 drives past robot 1, closest abeam at t = 0.5 s (0.5 m gap); robot 3 stays away.
+  std::vector<TrajectoryRow> rows;
+  for (std::uint64_t k = 0; k <= 10; ++k) {
+    const double t = 0.1 * static_cast<double>(k);
+    rows.push_back({k, t, 1, 0, 0, 0});
+    rows.push_back({k, t, 2, -5.0 + 10.0 * t, 2.0 + (t - 0.5) * (t - 0.5), 0});
+    rows.push_back({k, t, 3, 50, 50, 0});
+  }
+  const Closest c = smallest_clearance(rows, kTable1);
+  EXPECT_NEAR(c.distance_m, 0.5, 1e-12);
+  EXPECT_NEAR(c.t_s, 0.5, 1e-12);
+  EXPECT_EQ(c.a, 1u);
+  EXPECT_EQ(c.b, 2u);
+  EXPECT_NEAR(closest_approach(rows).distance_m, 2.0, 1e-12);
+}
+
+TEST(PlanAt, TheLatestStartedPlanHoldsAndALaterEpochWinsATie) {
+  std::vector<Plan> plans(3);
+  plans[0].epoch = 1, plans[0].switch_time_s = 0.0;
+  plans[1].epoch = 2, plans[1].switch_time_s = 20.0;
+  plans[2].epoch = 3, plans[2].switch_time_s = 20.0;
+  EXPECT_EQ(plan_at(plans, 19.99)->epoch, 1u);
+  EXPECT_EQ(plan_at(plans, 20.0)->epoch, 3u);
+  EXPECT_EQ(plan_at({}, 5.0), nullptr);
+}
+
+TEST(Resolve, RefusesTooFewSlotsAndDuplicateRobots) {
+  Shape s{"pair", "", {{Slot::Reference::kLeader, 3.5, M_PI}, {Slot::Reference::kPrevious, 3.5, M_PI}}};
+  EXPECT_FALSE(resolve(s, 0, {1, 2, 3}, 1, 0).plan);
+  EXPECT_FALSE(resolve(s, 0, {1, 1}, 1, 0).plan);
+  const auto r = resolve(s, 0, {4, 7}, 1, 0);
+  ASSERT_TRUE(r.plan);
+  EXPECT_EQ(r.plan->find(7)->reference_id, 4u);  // "previous" = the robot in the slot before
+  EXPECT_EQ(r.plan->find(4)->reference_id, 0u);
+}
+
+}  // namespace
+}  // namespace echelon::formation
