@@ -17,4 +17,4 @@ followers:
   - {id: 3, controller: fuzzy}
 # Random starts within 3 m of the line's slots: the line settles before the switch.
 initial_poses: {random: {radius_m: 3.0, min_separation_m: 2.6}}
-metrics: {window_start_s: 35, settling_threshold_m: 0.1}
+metrics: {window_start_s: 35, settling_threshold_m: 0.1, clearance_from_s: 20, safety_clearance_m: 0.3}

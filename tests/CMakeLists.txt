@@ -66,7 +66,9 @@ echelon_dds_test(integration.late_robot_receives_the_plan late_joiner.sh 43)
 
 echelon_dds_test(integration.killed_robot_does_not_stop_the_run robot_failure.sh 44)
 
-add_test(NAME experiments.circle_column_goals_hold_in_every_seed
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/circle_column_goals.sh
-                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/experiments-circle)
+foreach(scenario circle-column noisy-leader line-to-column)
+  add_test(NAME experiments.${scenario}_goals_over_20_seeds
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiment_goals.sh
+                   $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/experiments-${scenario} ${scenario})
+endforeach()

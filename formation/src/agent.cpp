@@ -1,5 +1,6 @@
 #include "echelon/formation/agent.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -40,6 +41,35 @@ RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)), rng_(spec_.seed
   }
 }
 
+control::RobotMeasurement RobotAgent::station_reference(const control::RobotMeasurement& actual,
+                                                         std::uint32_t reference_id,
+                                                         const Plan& plan,
+                                                         const StateLookup& states,
+                                                         std::size_t depth) const {
+  const Assignment* up = plan.find(reference_id);
+  // The leader, a robot outside the formation, or a chain longer than the fleet (a cycle).
+  if (!up || depth > plan.assignments.size()) return actual;
+  const control::RobotMeasurement* upstream_actual = states(up->reference_id);
+  if (!upstream_actual) return actual;
+  // Up the chain first: the predecessor's slot hangs on what the predecessor keeps station on.
+  const control::RobotMeasurement upstream =
+      station_reference(*upstream_actual, up->reference_id, plan, states, depth + 1);
+  const auto slot = control::virtual_follower(upstream, up->offset,
+                                              spec_.follower.planner.heading_blend_speed_mps);
+  const double w = std::clamp((std::hypot(slot.x_m - actual.x_m, slot.y_m - actual.y_m) -
+                               spec_.chain.trust_error_m) /
+                                  (spec_.chain.ignore_error_m - spec_.chain.trust_error_m),
+                              0.0, 1.0);
+  if (w == 0.0) return actual;
+  control::RobotMeasurement out = actual;
+  out.x_m += w * (slot.x_m - actual.x_m);
+  out.y_m += w * (slot.y_m - actual.y_m);
+  out.heading_rad += w * control::wrap_angle(slot.heading_rad - actual.heading_rad);
+  out.speed_mps += w * (slot.speed_mps - actual.speed_mps);
+  out.yaw_rate_radps += w * (upstream.yaw_rate_radps - actual.yaw_rate_radps);
+  return out;
+}
+
 Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement& own,
                             const StateLookup& states, const Plan* plan) {
   Decision d;
@@ -69,7 +99,7 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
   d.reference_id = a->reference_id;
   const control::RobotMeasurement* reference = states(a->reference_id);
   if (!reference) return brake(control::CommandStatus::kBrakingStaleInput);
-  control::RobotMeasurement received = *reference;
+  control::RobotMeasurement received = station_reference(*reference, a->reference_id, *plan, states);
   received.x_m += spec_.noise.position_m * n[0];
   received.y_m += spec_.noise.position_m * n[1];
   received.heading_rad += spec_.noise.heading_rad * n[2];

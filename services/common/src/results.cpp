@@ -44,7 +44,9 @@ void write_metrics(const std::string& path, const Scenario& sc,
                    const std::vector<formation::TrajectoryRow>& rows, const std::string& mode) {
   const auto metrics = formation::compute_metrics(rows, sc.run.leader_id, sc.metrics);
   const auto closest = formation::closest_approach(rows);
-  const auto clearance = formation::smallest_clearance(rows, sc.metrics.footprint);
+  const auto contact = formation::smallest_clearance(rows, sc.metrics.footprint);
+  const auto clearance = formation::smallest_clearance(rows, sc.metrics.footprint,
+                                                       sc.metrics.clearance_from_s);
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot write file");
   out.precision(9);
@@ -54,7 +56,10 @@ void write_metrics(const std::string& path, const Scenario& sc,
       << "  \"settling_threshold_m\": " << sc.metrics.settling_threshold_m << ",\n"
       << "  \"closest_approach\": {\"distance_m\": " << closest.distance_m
       << ", \"t_s\": " << closest.t_s << ", \"robots\": [" << closest.a << ", " << closest.b
-      << "]},\n  \"clearance\": {\"smallest_m\": " << clearance.distance_m
+      << "]},\n  \"contact\": {\"smallest_clearance_m\": " << contact.distance_m
+      << ", \"t_s\": " << contact.t_s << ", \"robots\": [" << contact.a << ", " << contact.b
+      << "]},\n  \"clearance\": {\"from_s\": " << sc.metrics.clearance_from_s
+      << ", \"smallest_m\": " << clearance.distance_m
       << ", \"t_s\": " << clearance.t_s << ", \"robots\": [" << clearance.a << ", " << clearance.b
       << "], \"safety_m\": " << sc.metrics.safety_clearance_m << ", \"safe\": "
       << (clearance.distance_m >= sc.metrics.safety_clearance_m ? "true" : "false")

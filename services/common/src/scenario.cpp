@@ -391,11 +391,19 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   }
   Reader cr(ctrl_file);
   const std::string cp = ctrl_file == path ? "controllers" : "";
-  cr.only(ctrl, cp, {"rules_dir", "follower", "kinematic", "desai", "tracker", "velocity_loop"});
+  cr.only(ctrl, cp,
+          {"rules_dir", "follower", "kinematic", "desai", "tracker", "velocity_loop", "chain"});
   const std::string rules_dir =
       fs::absolute(relative_to(ctrl_file, cr.text(ctrl, cp, "rules_dir"))).lexically_normal();
   auto sub = [&](const char* key) { return cr.child(ctrl, cp, key, true); };
   auto pre = [&](const char* key) { return Reader::join(cp, key); };
+  const YAML::Node chain_node = cr.child(ctrl, cp, "chain", true);
+  cr.only(chain_node, pre("chain"), {"trust_error_m", "ignore_error_m"});
+  const formation::ChainParams chain{cr.non_negative(chain_node, pre("chain"), "trust_error_m"),
+                                     cr.positive(chain_node, pre("chain"), "ignore_error_m")};
+  if (chain.ignore_error_m <= chain.trust_error_m)
+    cr.problem(chain_node["ignore_error_m"], Reader::join(pre("chain"), "ignore_error_m"),
+               "must be larger than trust_error_m");
   const YAML::Node fo = sub("follower"), ki = sub("kinematic"), de = sub("desai"),
                    tr = sub("tracker"), vl = sub("velocity_loop");
   std::shared_ptr<const control::FollowerRules> follower_rules;
@@ -565,11 +573,14 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
 
   // Metrics.
   const YAML::Node metrics = r.child(root, "", "metrics", false);
-  r.only(metrics, "metrics", {"window_start_s", "settling_threshold_m", "safety_clearance_m"});
+  r.only(metrics, "metrics",
+         {"window_start_s", "settling_threshold_m", "safety_clearance_m", "clearance_from_s"});
   sc.metrics.safety_clearance_m =
       r.non_negative(metrics, "metrics", "safety_clearance_m", sc.metrics.safety_clearance_m);
   sc.metrics.window_start_s = r.non_negative(metrics, "metrics", "window_start_s", 20.0);
   sc.metrics.settling_threshold_m = r.positive(metrics, "metrics", "settling_threshold_m", 0.1);
+  sc.metrics.clearance_from_s =
+      r.non_negative(metrics, "metrics", "clearance_from_s", sc.metrics.window_start_s);
   sc.metrics.control_period_s = sc.run.control_period_s;
 
   r.throw_if_any();  // what follows needs a consistent scenario
@@ -662,6 +673,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     a.kinematic = kinematic;
     a.desai = desai;
     a.loop = loop;
+    a.chain = chain;
     a.follower_rules = follower_rules;
     a.kinematic_rules = kinematic_rules;
     a.noise = noise;

@@ -27,6 +27,15 @@ struct LinkNoise {
   double yaw_rate_radps = 0.0;
 };
 
+// Chains (a follower keeping station on another follower): a follower does not chase a
+// predecessor that is still far from its own slot, which makes chains amplify transients.
+// It keeps station on the predecessor's slot instead, blending from the predecessor's
+// actual state (slot error below trust_error_m) to its slot (above ignore_error_m).
+struct ChainParams {
+  double trust_error_m = 0.3;
+  double ignore_error_m = 1.5;
+};
+
 // Everything a robot's agent needs, already loaded and validated.
 struct AgentSpec {
   std::uint32_t id = 0;
@@ -37,6 +46,7 @@ struct AgentSpec {
   control::KinematicParams kinematic{};
   control::DesaiParams desai{};
   control::VelocityLoopParams loop{};
+  ChainParams chain{};
   std::shared_ptr<const control::FollowerRules> follower_rules;
   std::shared_ptr<const control::KinematicRules> kinematic_rules;
   LinkNoise noise;
@@ -66,6 +76,12 @@ class RobotAgent {
                   const StateLookup& states, const Plan* plan);
 
  private:
+  // What a follower keeps station on: its reference robot's state, or in a chain, see
+  // ChainParams.
+  control::RobotMeasurement station_reference(const control::RobotMeasurement& actual,
+                                              std::uint32_t reference_id, const Plan& plan,
+                                              const StateLookup& states,
+                                              std::size_t depth = 0) const;
   AgentSpec spec_;
   std::unique_ptr<control::PathTracker> tracker_;
   std::unique_ptr<control::FollowerController> fuzzy_;

@@ -85,6 +85,7 @@ struct MetricsOptions {
   double control_period_s = 0.02;
   Footprint footprint;
   double safety_clearance_m = 0.3;  // the smallest gap between two outlines that counts as safe
+  double clearance_from_s = 20.0;   // the safety check's start (after the approach from the starts)
 };
 
 std::vector<RobotMetrics> compute_metrics(const std::vector<TrajectoryRow>& rows,

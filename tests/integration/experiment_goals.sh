@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The issue's goals for the paper's experiments, over 20 seeds on the in-process runner (which
+# a lockstep DDS run equals byte for byte).
+#   experiment_goals.sh ECHELON ROOT OUT SCENARIO
+# circle-column (Figs. 22-23): every follower within 0.10 m of its desired pose by 20 s and its
+#   RMS error from 20 s below 0.05 m, in every seed (random starts within 3 m of the slots).
+# noisy-leader (Fig. 28, noise 5 cm / 0.02 rad / 0.05 m/s per tick): error and torques stay
+#   bounded: RMS from 20 s below 0.30 m, largest error from 20 s below 0.80 m, torques within
+#   the 5 N m actuator limit, never a braking tick (no invalid or stale command).
+# line-to-column (Fig. 27): the goal (every follower within 0.10 m of its column slot within
+#   15 s of the switch at 20 s, outlines at least 0.3 m apart) is NOT reached: docs/results.md.
+#   This guards what is reached, so that it does not get worse: within 0.10 m by 39.0 s (19 s
+#   after the switch) and outlines never closer than 0.15 m from the switch on.
+set -euo pipefail
+echelon=$1 root=$2 out=$3 scenario=$4
+rm -rf "$out" && mkdir -p "$out"
+for seed in $(seq 1 20); do
+  "$echelon" --log-level warn run "$root/scenarios/$scenario.yaml" --out "$out/$seed" \
+    --in-process --seed "$seed"
+done
+python3 - "$out" "$scenario" <<'PY'
+import json, os, sys
+out, scenario = sys.argv[1], sys.argv[2]
+worst = {"settle": 0.0, "rms": 0.0, "max": 0.0, "torque": 0.0, "clearance": float("inf")}
+for seed in range(1, 21):
+    m = json.load(open(os.path.join(out, str(seed), "metrics.json")))
+    worst["clearance"] = min(worst["clearance"], m["clearance"]["smallest_m"])
+    for r in m["robots"]:
+        if r["role"] != "follower":
+            continue
+        worst["settle"] = max(worst["settle"], r["settling_time_s"])
+        worst["rms"] = max(worst["rms"], r["rms_error_after_window_m"])
+        worst["max"] = max(worst["max"], r["max_error_after_window_m"])
+        worst["torque"] = max(worst["torque"], r["max_torque_nm"])
+        if scenario == "circle-column":
+            assert r["settling_time_s"] < 20.0, (seed, r)
+            assert r["rms_error_after_window_m"] < 0.05, (seed, r)
+        elif scenario == "noisy-leader":
+            assert r["rms_error_after_window_m"] < 0.30, (seed, r)
+            assert r["max_error_after_window_m"] < 0.80, (seed, r)
+            assert r["max_torque_nm"] <= 5.0, (seed, r)
+            assert r["braking_ticks"] == 0, (seed, r)
+        elif scenario == "line-to-column":
+            assert r["settling_time_s"] < 39.0, (seed, r)
+            assert r["final_error_m"] < 0.1, (seed, r)
+        else:
+            sys.exit("no goals for " + scenario)
+    if scenario == "line-to-column":
+        assert m["clearance"]["from_s"] == 20.0 and m["clearance"]["smallest_m"] > 0.15, (seed, m["clearance"])
+print("%s, 20 seeds: worst settling %.2f s, RMS after window %.4f m, max after window %.3f m, "
+      "max torque %.2f N m, clearance %.3f m" % (scenario, worst["settle"], worst["rms"],
+      worst["max"], worst["torque"], worst["clearance"]))
+PY
