@@ -1,6 +1,6 @@
-// The raw Fast DDS baseline of the control loop: one process publishes N RobotState samples
-// (one per robot, the project's QoS profiles), N echo processes answer each with a
-// WheelTorque straight from their listener, and the round trip (first state written -> all N
+// The raw Fast DDS baseline of the control loop: one process publishes a WorldState sample of
+// N robots per tick (the project's QoS profiles), N echo processes answer it with a
+// WheelTorque straight from their listener, and the round trip (world written -> all N
 // answers held) is timed per tick. Same types, sizes and profiles as `echelon sim/robot`, none
 // of echelon's code between them. Run inside a private network namespace
 // (scripts/netns-run); prints median and p99.
@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -28,20 +29,19 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// Echo: answers its own robot's state with a torque from inside the listener.
-class Echo : public edds::fdds::DataReaderListener {
+// Echo of a world-state sample (every robot in one sample): answers with its robot's torque.
+class WorldEcho : public edds::fdds::DataReaderListener {
  public:
-  Echo(std::uint32_t id, edds::fdds::DataWriter* w) : id_(id), writer_(w) {}
+  WorldEcho(std::uint32_t id, edds::fdds::DataWriter* w) : id_(id), writer_(w) {}
   void on_data_available(edds::fdds::DataReader* reader) override {
-    msg::RobotState s;
     edds::fdds::SampleInfo info;
-    while (reader->take_next_sample(&s, &info) == edds::ReturnCode::RETCODE_OK) {
-      if (!info.valid_data || s.robot_id() != id_) continue;
+    while (reader->take_next_sample(&world_, &info) == edds::ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
       msg::WheelTorque t;
       t.robot_id(id_);
-      t.tick(s.tick());
+      t.tick(world_.tick());
       writer_->write(&t);
-      last_ = s.tick();
+      last_ = world_.tick();
     }
   }
   std::uint64_t last() const { return last_; }
@@ -49,16 +49,17 @@ class Echo : public edds::fdds::DataReaderListener {
  private:
   std::uint32_t id_;
   edds::fdds::DataWriter* writer_;
+  msg::WorldState world_;
   std::uint64_t last_ = 0;
 };
 
 int echo(const char* profiles, std::uint32_t domain, std::uint32_t id, std::uint64_t ticks) {
   edds::Participant p(domain, profiles, "pingpong.echo");
-  auto* st = p.topic<msg::RobotStatePubSubType>(edds::kStateTopic);
+  auto* st = p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic);
   auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic);
   auto* w = p.writer(tt, "echelon.torque");
-  Echo e(id, w);
-  p.reader(st, "echelon.state.lockstep", &e);
+  WorldEcho e(id, w);
+  p.reader(st, "echelon.world.lockstep", &e);
   const auto end = Clock::now() + std::chrono::seconds(120);
   while (e.last() + 1 < ticks && Clock::now() < end)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -66,13 +67,44 @@ int echo(const char* profiles, std::uint32_t domain, std::uint32_t id, std::uint
   return 0;
 }
 
+// A bystander with the readers of echelon's recorder (world reliable, torques) or manager
+// (world best effort): it takes every sample and does nothing with it.
+template <class T>
+class Drain : public edds::fdds::DataReaderListener {
+ public:
+  void on_data_available(edds::fdds::DataReader* reader) override {
+    edds::fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == edds::ReturnCode::RETCODE_OK) ++count_;
+  }
+  std::uint64_t count_ = 0;
+
+ private:
+  T sample_;
+};
+
+int observe(const char* profiles, std::uint32_t domain, bool recorder, std::uint64_t ticks) {
+  Drain<msg::WorldState> worlds;
+  Drain<msg::WheelTorque> torques;
+  edds::Participant p(domain, profiles, "pingpong.observer");
+  p.reader(p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic),
+           recorder ? "echelon.world.lockstep" : "echelon.world.realtime", &worlds);
+  if (recorder) p.reader(p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic), "echelon.torque", &torques);
+  const auto end = Clock::now() + std::chrono::seconds(120);
+  while (worlds.count_ + 1 < ticks && Clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: %s PROFILES.xml DOMAIN ROBOTS TICKS\n", argv[0]);
+  if (argc != 5 && !(argc == 6 && std::string(argv[5]) == "--bystanders")) {
+    std::fprintf(stderr, "usage: %s PROFILES.xml DOMAIN ROBOTS TICKS [--bystanders]\n", argv[0]);
     return 2;
   }
+  // --bystanders: also the readers echelon's recorder and manager add to the loop's topics.
+  const bool bystanders = argc == 6;
   const char* profiles = argv[1];
   const auto domain = static_cast<std::uint32_t>(std::atoi(argv[2]));
   const auto n = static_cast<std::uint32_t>(std::atoi(argv[3]));
@@ -83,15 +115,28 @@ int main(int argc, char** argv) {
     if (pid == 0) _exit(echo(profiles, domain, i, ticks));
     children.push_back(pid);
   }
+  for (int b = 0; bystanders && b < 2; ++b) {
+    const pid_t pid = fork();
+    if (pid == 0) _exit(observe(profiles, domain, b == 0, ticks));
+    children.push_back(pid);
+  }
   std::vector<double> rtt_us;
   {
     edds::Inbox<msg::WheelTorque> answers;
     edds::Participant p(domain, profiles, "pingpong.sim");
-    auto* st = p.topic<msg::RobotStatePubSubType>(edds::kStateTopic);
     auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic);
-    auto* w = p.writer(st, "echelon.state.lockstep");
+    auto* w = p.writer(p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic), "echelon.world.lockstep");
     p.reader(tt, "echelon.torque", &answers);
-    if (!edds::Participant::wait_for_readers(w, static_cast<int>(n), std::chrono::seconds(60))) {
+    msg::WorldState world;
+    world.robots().resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) world.robots()[i].robot_id(i);
+    auto publish = [&](std::uint64_t k) {
+      world.tick(k);
+      for (auto& r : world.robots()) r.tick(k);
+      w->write(&world);
+    };
+    if (!edds::Participant::wait_for_readers(w, static_cast<int>(n) + (bystanders ? 2 : 0),
+                                             std::chrono::seconds(60))) {
       std::fprintf(stderr, "echo processes did not appear\n");
       return 1;
     }
@@ -103,12 +148,7 @@ int main(int argc, char** argv) {
     std::vector<edds::Inbox<msg::WheelTorque>::Item> items;
     for (std::uint64_t k = 0; k < ticks; ++k) {
       const auto t0 = Clock::now();
-      for (std::uint32_t i = 0; i < n; ++i) {
-        msg::RobotState s;
-        s.robot_id(i);
-        s.tick(k);
-        w->write(&s);
-      }
+      publish(k);
       std::uint32_t got = 0;
       bool resent = false;
       auto deadline = Clock::now() + std::chrono::seconds(1);
@@ -117,12 +157,7 @@ int main(int argc, char** argv) {
         for (const auto& it : items) got += it.data.tick() == k;
         items.clear();
         if (got < n && Clock::now() > deadline) {
-          for (std::uint32_t i = 0; i < n; ++i) {
-            msg::RobotState s;
-            s.robot_id(i);
-            s.tick(k);
-            w->write(&s);
-          }
+          publish(k);
           resent = true;
           deadline = Clock::now() + std::chrono::seconds(1);
         }
@@ -135,7 +170,8 @@ int main(int argc, char** argv) {
   if (rtt_us.empty()) return 1;
   std::sort(rtt_us.begin(), rtt_us.end());
   const auto at = [&](double q) { return rtt_us[static_cast<std::size_t>(q * (rtt_us.size() - 1))]; };
-  std::printf("raw Fast DDS ping-pong, %u robots, %zu ticks: median %.1f us, p99 %.1f us\n", n,
-              rtt_us.size(), at(0.5), at(0.99));
+  std::printf("raw Fast DDS ping-pong%s, %u robots, %zu ticks: median %.1f us, p99 %.1f us\n",
+              bystanders ? " with recorder and manager bystanders" : "", n, rtt_us.size(), at(0.5),
+              at(0.99));
   return 0;
 }

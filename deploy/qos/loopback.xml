@@ -49,16 +49,20 @@
       </rtps>
     </participant>
 
-    <!-- Robot states, lockstep: every tick must reach every agent and the recorder. Keep-all
-         with a bound gives back-pressure instead of loss. -->
-    <data_writer profile_name="echelon.state.lockstep">
+    <!-- The world state (every robot's state of one tick in one sample), lockstep: every tick
+         must reach every agent and the recorder. Keep-all with a bound gives back-pressure
+         instead of loss; the bound (5000 ticks) outlasts the 4 s participant lease at the
+         lockstep speed, so a reader that died unannounced is dropped before it blocks the
+         simulator. Data sharing is OFF although the type allows it: its pool is preallocated
+         in shared memory at the bound times the largest sample (64 MB here), it measured no
+         faster than the SHM transport (docs/benchmarks.md), and it would bypass any transport
+         impairment layer of a loss or delay experiment. -->
+    <data_writer profile_name="echelon.world.lockstep">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>64000</max_samples>
-          <max_instances>128</max_instances>
-          <max_samples_per_instance>500</max_samples_per_instance>
-          <allocated_samples>512</allocated_samples>
+          <max_samples>5000</max_samples>
+          <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -68,41 +72,44 @@
         </reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
         <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
-    <data_reader profile_name="echelon.state.lockstep">
+    <data_reader profile_name="echelon.world.lockstep">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>64000</max_samples>
-          <max_instances>128</max_instances>
-          <max_samples_per_instance>500</max_samples_per_instance>
-          <allocated_samples>512</allocated_samples>
+          <max_samples>5000</max_samples>
+          <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
-    <!-- Robot states, real time: the newest state of each robot is all that matters. -->
-    <data_writer profile_name="echelon.state.realtime">
+    <!-- The world state, real time: the newest tick is all that matters. (Data sharing OFF:
+         see above.) -->
+    <data_writer profile_name="echelon.world.realtime">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
-    <data_reader profile_name="echelon.state.realtime">
+    <data_reader profile_name="echelon.world.realtime">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
@@ -177,6 +184,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
@@ -185,6 +193,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
   </profiles>

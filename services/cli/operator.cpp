@@ -79,23 +79,23 @@ int request(const OperatorOptions& o, const std::string& command) {
 // Live view of every robot: role, reference, formation, error, last tick, alive.
 int status(const OperatorOptions& o) {
   // Inboxes outlive the participant: its listeners may run until it is deleted.
-  dds::Inbox<msg::RobotState> states;
+  dds::Inbox<msg::WorldState> states;
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plans;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.status");
   const auto topics = dds::make_topics(p);
-  p.reader(topics.state, "echelon.state.realtime", &states);
+  p.reader(topics.world, "echelon.world.realtime", &states);
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plans);
   struct Row {
     msg::RobotState state;
     msg::WheelTorque torque;
-    Clock::time_point seen;
+    Clock::time_point commanded;  // when its last torque came: the robot's agent is alive
     bool has_torque = false;
   };
   std::map<std::uint32_t, Row> rows;
   std::map<std::uint32_t, std::string> shape_of_epoch;
-  std::vector<dds::Inbox<msg::RobotState>::Item> si;
+  std::vector<dds::Inbox<msg::WorldState>::Item> si;
   std::vector<dds::Inbox<msg::WheelTorque>::Item> ti;
   std::vector<dds::Inbox<msg::FormationPlan>::Item> pi;
   auto collect = [&](std::chrono::milliseconds span) {
@@ -104,8 +104,12 @@ int status(const OperatorOptions& o) {
       states.drain(si, std::chrono::milliseconds(20));
       torques.drain(ti, std::chrono::microseconds(0));
       plans.drain(pi, std::chrono::microseconds(0));
-      for (auto& s : si) rows[s.data.robot_id()].state = s.data, rows[s.data.robot_id()].seen = Clock::now();
-      for (auto& t : ti) rows[t.data.robot_id()].torque = t.data, rows[t.data.robot_id()].has_torque = true;
+      for (auto& w : si)
+        for (const auto& s : w.data.robots()) rows[s.robot_id()].state = s;
+      for (auto& t : ti) {
+        Row& r = rows[t.data.robot_id()];
+        r.torque = t.data, r.has_torque = true, r.commanded = Clock::now();
+      }
       for (auto& q : pi) shape_of_epoch[q.data.epoch()] = q.data.shape().to_string();
       si.clear(), ti.clear(), pi.clear();
     }
@@ -126,7 +130,7 @@ int status(const OperatorOptions& o) {
                                   ? std::to_string(r.torque.reference_id()) : "-";
       const auto e = r.has_torque ? shape_of_epoch.find(r.torque.plan_epoch()) : shape_of_epoch.end();
       const std::string shape = e == shape_of_epoch.end() ? "-" : e->second + " #" + std::to_string(e->first);
-      const bool alive = Clock::now() - r.seen < std::chrono::seconds(2);
+      const bool alive = r.has_torque && Clock::now() - r.commanded < std::chrono::seconds(2);
       std::printf("%-6u %-10s %-9s %-14s %10.3f %10llu %8.2f %s%s\n", id, role, ref.c_str(),
                   shape.c_str(), r.has_torque ? r.torque.error() : 0.0,
                   static_cast<unsigned long long>(r.state.tick()), r.state.t(),

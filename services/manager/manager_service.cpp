@@ -21,13 +21,13 @@ int run_manager(const Options& o) {
   const Scenario sc = load_scenario(o.scenario);
   // Inboxes outlive the participant: its listeners may run until it is deleted.
   dds::Inbox<msg::FormationRequest> requests;
-  dds::Inbox<msg::RobotState> states;
+  dds::Inbox<msg::WorldState> states;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.manager");
   const auto topics = dds::make_topics(p);
   auto* plans = p.writer(topics.plan, "echelon.plan");
   auto* status = p.writer(topics.status, "echelon.request");
   p.reader(topics.request, "echelon.request", &requests);
-  p.reader(topics.state, "echelon.state.realtime", &states);
+  p.reader(topics.world, "echelon.world.realtime", &states);
 
   std::uint32_t epoch = 0;
   for (const auto& plan : sc.run.plans) {
@@ -41,7 +41,7 @@ int run_manager(const Options& o) {
   const double end_time = sc.run.duration_s;
   double now = 0.0;
   std::vector<dds::Inbox<msg::FormationRequest>::Item> items;
-  std::vector<dds::Inbox<msg::RobotState>::Item> seen;
+  std::vector<dds::Inbox<msg::WorldState>::Item> seen;
   // Operators resend until answered: a repeated request gets the same answer, applied once.
   std::map<std::pair<std::string, std::uint32_t>, msg::FormationStatus> answered;
   auto answer = [&](const msg::FormationRequest& r, bool ok, const std::string& reason) {

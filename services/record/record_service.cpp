@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include "echelon.h"
 #include "echelonPubSubTypes.h"
@@ -19,12 +20,12 @@ int run_record(const Options& o) {
   const Scenario sc = load_scenario(o.scenario);
   const bool lockstep = sc.mode == TimingMode::kLockstep;
   // Inboxes outlive the participant: its listeners may run until it is deleted.
-  dds::Inbox<msg::RobotState> states;
+  dds::Inbox<msg::WorldState> states;
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder");
   const auto topics = dds::make_topics(p);
-  p.reader(topics.state, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
+  p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
 
@@ -37,7 +38,7 @@ int run_record(const Options& o) {
   std::map<std::uint64_t, std::map<std::uint32_t, msg::WheelTorque>> torque_at;
   std::vector<formation::TrajectoryRow> rows;
   std::uint64_t next = 0;  // the first tick not written yet
-  std::vector<dds::Inbox<msg::RobotState>::Item> s_items;
+  std::vector<dds::Inbox<msg::WorldState>::Item> s_items;
   std::vector<dds::Inbox<msg::WheelTorque>::Item> t_items;
   std::vector<dds::Inbox<msg::FormationPlan>::Item> p_items;
 
@@ -91,9 +92,13 @@ int run_record(const Options& o) {
     // may have been dropped on the way, so the last ticks can stay incomplete).
     if (states.matched() > 0) sim_seen = true;
     const bool sim_gone = sim_seen && states.matched() == 0;
-    states.drain(s_items, std::chrono::milliseconds(50));
+    // Poll rather than wake on every sample: the recorder is not in the control loop, and a
+    // wake-up per tick would take CPU from the processes that are.
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    states.drain(s_items, std::chrono::microseconds(0));
     for (auto& it : s_items)
-      if (it.data.tick() >= next) state_at[it.data.tick()][it.data.robot_id()] = it.data;
+      if (it.data.tick() >= next)
+        for (const auto& m : it.data.robots()) state_at[it.data.tick()][m.robot_id()] = m;
     s_items.clear();
     torques.drain(t_items, std::chrono::microseconds(0));
     for (auto& it : t_items)

@@ -3,8 +3,12 @@
 // state and its reference robot's. Missing or stale data brakes the robot and is reported.
 #include <sys/resource.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <thread>
 
 #include "echelon.h"
@@ -34,6 +38,109 @@ bool wait_for_plans(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation
   }
   return plans.size() >= expected;
 }
+
+// The agent's control loop, run in the middleware's listener thread: each world sample is
+// answered with a torque as soon as it arrives, without handing it to another thread (that
+// hand-over cost a wake-up per tick, the largest part of the loop's overhead). Samples that
+// come before arm() (the plans are not in yet) wait; only the newest is kept.
+class ControlLoop : public dds::fdds::DataReaderListener {
+ public:
+  ControlLoop(const Options& o, const Scenario& sc, const formation::AgentSpec& spec,
+              dds::Inbox<msg::FormationPlan>& plan_inbox)
+      : o_(o),
+        agent_(spec),
+        plan_inbox_(plan_inbox),
+        period_(sc.run.control_period_s),
+        final_tick_(static_cast<std::int64_t>(std::llround(sc.run.duration_s / period_))) {}
+
+  void on_data_available(dds::fdds::DataReader* reader) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dds::fdds::SampleInfo info;
+    while (reader->take_next_sample(&world_, &info) == dds::ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (armed_) step(world_);
+      else if (!pending_ || world_.tick() > pending_->tick()) pending_ = world_;
+    }
+  }
+  void on_subscription_matched(dds::fdds::DataReader*,
+                               const dds::fdds::SubscriptionMatchedStatus& status) override {
+    matched_ = status.current_count;
+    if (status.current_count > 0) sim_seen_ = true;
+  }
+
+  // Starts answering (with the plans in and the torque readers listening).
+  void arm(dds::fdds::DataWriter* writer, std::vector<formation::Plan> plans) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    writer_ = writer;
+    plans_ = std::move(plans);
+    armed_ = true;
+    if (pending_) step(*pending_);
+    pending_.reset();
+  }
+
+  // Done: the last tick answered, a fatal problem, or the simulator gone (in real time its
+  // last samples may have been dropped).
+  bool finished() const { return done_ >= final_tick_ || failed_ || (sim_seen_ && matched_ == 0); }
+  bool failed() const { return failed_; }
+
+ private:
+  void step(const msg::WorldState& world) {
+    if (static_cast<std::int64_t>(world.tick()) <= done_ || failed_) return;
+    plan_inbox_.drain(plan_items_, std::chrono::microseconds(0));
+    for (auto& it : plan_items_) plans_.push_back(convert::from_msg(it.data));
+    plan_items_.clear();
+    const double t = world.t();
+    const formation::Plan* plan = formation::plan_at(plans_, t);
+    measured_.clear();
+    for (const auto& m : world.robots()) measured_[m.robot_id()] = convert::to_measurement(m);
+    const auto own = measured_.find(o_.robot_id);
+    if (own == measured_.end()) {
+      log::error("robot {}: the simulator's world has no robot {} (another scenario?)",
+                 o_.robot_id, o_.robot_id);
+      failed_ = true;
+      return;
+    }
+    const formation::StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
+      const auto it = measured_.find(id);
+      return it == measured_.end() ? nullptr : &it->second;
+    };
+    const formation::Decision d = agent_.decide(t, period_, own->second, lookup, plan);
+    msg::WheelTorque out;
+    out.robot_id(o_.robot_id);
+    out.tick(world.tick());
+    out.tau_l(d.torque.left_nm);
+    out.tau_r(d.torque.right_nm);
+    out.status(static_cast<std::uint8_t>(d.status));
+    out.role(static_cast<std::uint8_t>(d.role));
+    out.reference_id(d.reference_id);
+    out.plan_epoch(plan ? plan->epoch : 0);
+    out.error(d.error_m);
+    writer_->write(&out);
+    if (d.status != control::CommandStatus::kOk && braking_++ % 250 == 0)
+      log::warn("robot {}: {} at t = {:.2f} s", o_.robot_id, control::to_string(d.status), t);
+    done_ = static_cast<std::int64_t>(world.tick());
+  }
+
+  const Options& o_;
+  formation::RobotAgent agent_;
+  dds::Inbox<msg::FormationPlan>& plan_inbox_;
+  const double period_;
+  const std::int64_t final_tick_;
+  std::mutex mutex_;  // one sample at a time, and arm() against the listener
+  bool armed_ = false;
+  dds::fdds::DataWriter* writer_ = nullptr;
+  std::vector<formation::Plan> plans_;
+  std::vector<dds::Inbox<msg::FormationPlan>::Item> plan_items_;
+  msg::WorldState world_;
+  std::optional<msg::WorldState> pending_;
+  std::map<std::uint32_t, control::RobotMeasurement> measured_;
+  std::uint64_t braking_ = 0;
+  std::atomic<std::int64_t> done_{-1};
+  std::atomic<bool> failed_{false};
+  std::atomic<int> matched_{0};
+  std::atomic<bool> sim_seen_{false};
+};
+
 }  // namespace
 
 int run_robot(const Options& o) {
@@ -47,16 +154,15 @@ int run_robot(const Options& o) {
   if (!spec)
     throw InputError("robot " + std::to_string(o.robot_id) + " is not in " + o.scenario +
                      " (robots: " + ids + ")");
-  formation::RobotAgent agent(*spec);
   const bool lockstep = sc.mode == TimingMode::kLockstep;
 
-  // Inboxes outlive the participant: its listeners may run until it is deleted.
-  dds::Inbox<msg::RobotState> states;
+  // Listeners outlive the participant: they may run until it is deleted.
   dds::Inbox<msg::FormationPlan> plan_inbox;
+  ControlLoop loop(o, sc, *spec, plan_inbox);
   dds::Participant p(o.domain, dds::profiles_file(o.qos),
                      "echelon.robot." + std::to_string(o.robot_id));
   const auto topics = dds::make_topics(p);
-  p.reader(topics.state, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime", &states);
+  p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &loop);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   auto* writer = p.writer(topics.torque, "echelon.torque");
 
@@ -73,75 +179,10 @@ int run_robot(const Options& o) {
                o.robot_id, o.startup_timeout_s);
     return 1;
   }
-
-  const double period = sc.run.control_period_s;
-  const auto final_tick = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / period));
-  const double max_age_s = spec->follower.max_reference_age_s;
-  std::map<std::uint32_t, msg::RobotState> latest;
-  std::map<std::uint32_t, control::RobotMeasurement> measured;
-  std::vector<dds::Inbox<msg::RobotState>::Item> items;
-  std::vector<dds::Inbox<msg::FormationPlan>::Item> plan_items;
-  std::int64_t done = -1;
-  auto waiting_since = Clock::now();
-  std::uint64_t braking = 0;
-
-  bool sim_seen = false;
-  while (!dds::g_stop && done < static_cast<std::int64_t>(final_tick)) {
-    // The simulator is gone (in real time the last states may have been dropped): done.
-    if (states.matched() > 0) sim_seen = true;
-    if (sim_seen && states.matched() == 0) break;
-    states.drain(items, std::chrono::milliseconds(50));
-    for (auto& it : items) {
-      auto& slot = latest[it.data.robot_id()];  // a new slot has tick 0: any sample replaces it
-      if (it.data.tick() >= slot.tick()) slot = it.data;
-    }
-    items.clear();
-    plan_inbox.drain(plan_items, std::chrono::microseconds(0));
-    for (auto& it : plan_items) plans.push_back(convert::from_msg(it.data));
-    plan_items.clear();
-
-    const auto own = latest.find(o.robot_id);
-    if (own == latest.end() || static_cast<std::int64_t>(own->second.tick()) <= done) continue;
-    const std::uint64_t k = own->second.tick();
-    const double t = own->second.t();
-    const formation::Plan* plan = formation::plan_at(plans, t);
-    // Lockstep: wait for the reference robot's state of the same tick (it was published in
-    // the same burst); real time: take the newest, if it is not too old.
-    std::uint32_t reference = UINT32_MAX;
-    if (plan && plan->leader_id != o.robot_id)
-      if (const auto* a = plan->find(o.robot_id)) reference = a->reference_id;
-    if (reference != UINT32_MAX && lockstep) {
-      const auto r = latest.find(reference);
-      const bool ready = r != latest.end() && r->second.tick() == k;
-      if (!ready && Clock::now() - waiting_since < std::chrono::seconds(2)) continue;
-    }
-    measured.clear();
-    for (const auto& [id, m] : latest) {
-      const bool current = lockstep ? m.tick() == k : t - m.t() <= max_age_s;
-      if (current) measured[id] = convert::to_measurement(m);
-    }
-    const formation::StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
-      const auto it = measured.find(id);
-      return it == measured.end() ? nullptr : &it->second;
-    };
-    const formation::Decision d =
-        agent.decide(t, period, convert::to_measurement(own->second), lookup, plan);
-    msg::WheelTorque out;
-    out.robot_id(o.robot_id);
-    out.tick(k);
-    out.tau_l(d.torque.left_nm);
-    out.tau_r(d.torque.right_nm);
-    out.status(static_cast<std::uint8_t>(d.status));
-    out.role(static_cast<std::uint8_t>(d.role));
-    out.reference_id(d.reference_id);
-    out.plan_epoch(plan ? plan->epoch : 0);
-    out.error(d.error_m);
-    writer->write(&out);
-    if (d.status != control::CommandStatus::kOk && braking++ % 250 == 0)
-      log::warn("robot {}: {} at t = {:.2f} s", o.robot_id, control::to_string(d.status), t);
-    done = static_cast<std::int64_t>(k);
-    waiting_since = Clock::now();
-  }
+  loop.arm(writer, std::move(plans));
+  while (!dds::g_stop && !loop.finished())
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (loop.failed()) return 1;
   // Let the last torques be acknowledged before the writer goes away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   rusage usage{};

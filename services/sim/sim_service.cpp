@@ -1,9 +1,11 @@
-// echelon sim: owns the world of robots, publishes every robot's state each tick and applies
-// the torques it receives. Lockstep: a tick is stepped only when every live robot's torque for
-// it has arrived. Real time: ticks follow the wall clock and the newest torque within its
+// echelon sim: owns the world of robots, publishes every robot's state each tick (one world
+// sample) and applies the torques it receives. Lockstep: a tick is stepped only when every live
+// robot's torque for it has arrived. Real time: ticks follow the wall clock and the newest torque within its
 // lifespan is applied (zero otherwise).
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <map>
 #include <set>
 #include <thread>
@@ -28,6 +30,108 @@ struct Command {
   bool valid = false;
 };
 
+// The robots' torques as they arrive, kept in the middleware's listener thread: the newest
+// command of each robot and whether its agent is live. The simulator's loop is woken once per
+// tick, when every live robot has answered the tick it waits for, not once per robot.
+class TorqueBoard : public dds::fdds::DataReaderListener {
+ public:
+  explicit TorqueBoard(const std::vector<formation::RobotSetup>& robots)
+      : robots_(robots), latest_(robots.size()), live_(robots.size(), true) {
+    for (std::size_t i = 0; i < robots.size(); ++i) index_[robots[i].id] = i;
+  }
+
+  void on_data_available(dds::fdds::DataReader* reader) override {
+    msg::WheelTorque t;
+    dds::fdds::SampleInfo info;
+    std::lock_guard<std::mutex> lock(mutex_);
+    while (reader->take_next_sample(&t, &info) == dds::ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const auto it = index_.find(t.robot_id());
+      if (it == index_.end()) continue;  // a stranger on our domain
+      const std::size_t i = it->second;
+      publisher_of_[info.publication_handle] = i;
+      if (!live_[i]) {
+        live_[i] = true;
+        log::info("robot {} is back", t.robot_id());
+      }
+      // A lockstep torque for a tick not yet published cannot exist; in real time every
+      // newer command replaces the older.
+      Command& c = latest_[i];
+      if (t.tick() <= awaited_ && (!c.valid || t.tick() >= c.tick))
+        c = {t.tick(), t.tau_l(), t.tau_r(), true};
+    }
+    if (complete()) cv_.notify_all();
+  }
+
+  void on_subscription_matched(dds::fdds::DataReader*,
+                               const dds::fdds::SubscriptionMatchedStatus& status) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    matched_ = status.current_count;
+    if (status.current_count_change < 0) {
+      const auto it = publisher_of_.find(status.last_publication_handle);
+      if (it != publisher_of_.end() && live_[it->second]) {
+        live_[it->second] = false;
+        log::warn("robot {} left: zero torque from now on", robots_[it->second].id);
+      }
+    }
+    cv_.notify_all();
+  }
+
+  int matched() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return matched_;
+  }
+
+  // Torques of ticks up to k are accepted from now on (call before publishing tick k).
+  void expect(std::uint64_t k) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    awaited_ = k;
+  }
+
+  // Lockstep: waits until every live robot has answered the awaited tick. On timeout the
+  // silent robots are taken for dead (zero torque until they answer again); false then.
+  bool wait_complete(Clock::time_point deadline) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (cv_.wait_until(lock, deadline, [&] { return complete() || dds::g_stop.load(); }))
+      return complete();
+    for (std::size_t i = 0; i < live_.size(); ++i)
+      if (live_[i] && !answered(i)) {
+        live_[i] = false;
+        log::warn("robot {} sent no torque for tick {} within the dead-robot timeout: zero torque",
+                  robots_[i].id, awaited_);
+      }
+    return false;
+  }
+
+  // The torque to apply to robot i over the awaited tick: lockstep, its answer to this tick
+  // if it is live; real time, its newest command within the lifespan. Zero otherwise.
+  sim::WheelTorque command(std::size_t i, bool lockstep, std::uint64_t lifespan_ticks) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Command& c = latest_[i];
+    const bool fresh = lockstep ? live_[i] && answered(i)
+                                : c.valid && awaited_ - c.tick <= lifespan_ticks;
+    return fresh ? sim::WheelTorque{c.tau_l, c.tau_r} : sim::WheelTorque{};
+  }
+
+ private:
+  bool answered(std::size_t i) const { return latest_[i].valid && latest_[i].tick == awaited_; }
+  bool complete() const {
+    for (std::size_t i = 0; i < live_.size(); ++i)
+      if (live_[i] && !answered(i)) return false;
+    return true;
+  }
+
+  const std::vector<formation::RobotSetup>& robots_;
+  std::map<std::uint32_t, std::size_t> index_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<Command> latest_;
+  std::vector<bool> live_;
+  std::map<dds::fdds::InstanceHandle_t, std::size_t> publisher_of_;
+  std::uint64_t awaited_ = 0;
+  int matched_ = 0;
+};
+
 }  // namespace
 
 int run_sim(const Options& o) {
@@ -36,22 +140,20 @@ int run_sim(const Options& o) {
   const std::size_t n = robots.size();
   std::vector<sim::RobotModel> models;
   std::vector<sim::RobotState> initial;
-  std::map<std::uint32_t, std::size_t> index;
   for (std::size_t i = 0; i < n; ++i) {
     models.push_back(robots[i].model);
     initial.push_back(robots[i].initial);
-    index[robots[i].id] = i;
   }
   sim::World world(models, initial, sim::InputMode::kTorque, sc.run.torque_profile);
   for (std::size_t i = 0; i < n; ++i)
     for (const auto& d : robots[i].disturbances) world.add_disturbance(i, d);
 
   const bool lockstep = sc.mode == TimingMode::kLockstep;
-  // Inboxes outlive the participant: its listeners may run until it is deleted.
-  dds::Inbox<msg::WheelTorque> torques;
+  // Listeners outlive the participant: they may run until it is deleted.
+  TorqueBoard torques(robots);
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim");
   const auto topics = dds::make_topics(p);
-  auto* writer = p.writer(topics.state, lockstep ? "echelon.state.lockstep" : "echelon.state.realtime");
+  auto* writer = p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
   p.reader(topics.torque, "echelon.torque", &torques);
 
   // Start when every robot, the recorder and the manager listen (states are volatile: a reader
@@ -79,89 +181,41 @@ int run_sim(const Options& o) {
   const double h = period / sc.run.physics_substeps;
   const auto ticks = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / period));
   const auto lifespan_ticks = static_cast<std::uint64_t>(std::ceil(sc.torque_lifespan_s / period));
-  std::vector<Command> latest(n);
-  std::vector<bool> live(n, true);
-  std::map<dds::fdds::InstanceHandle_t, std::size_t> publisher_of;
-  std::vector<dds::Inbox<msg::WheelTorque>::Item> items;
   const auto wall_start = Clock::now();
   auto last_report = wall_start;
 
-  auto absorb = [&](std::uint64_t tick) {
-    for (auto& item : items) {
-      const auto it = index.find(item.data.robot_id());
-      if (it == index.end()) continue;  // a stranger on our domain
-      const std::size_t i = it->second;
-      publisher_of[item.publication] = i;
-      if (!live[i]) {
-        live[i] = true;
-        log::info("robot {} is back", item.data.robot_id());
-      }
-      if (item.data.tick() <= tick && (!latest[i].valid || item.data.tick() >= latest[i].tick))
-        latest[i] = {item.data.tick(), item.data.tau_l(), item.data.tau_r(), true};
-    }
-    items.clear();
-    for (const auto& handle : torques.lost()) {
-      const auto it = publisher_of.find(handle);
-      if (it != publisher_of.end() && live[it->second]) {
-        live[it->second] = false;
-        log::warn("robot {} left: zero torque from now on", robots[it->second].id);
-      }
-    }
-  };
-
+  msg::WorldState world_msg;
+  world_msg.robots().resize(n);
   std::vector<double> loop_us;  // lockstep: publishing tick k -> holding every torque of tick k
   loop_us.reserve(ticks + 1);
   for (std::uint64_t k = 0; k <= ticks && !dds::g_stop; ++k) {
     const double t = static_cast<double>(k) * period;
     const auto published = Clock::now();
-    for (std::size_t i = 0; i < n; ++i) {
-      msg::RobotState m =
+    torques.expect(k);
+    world_msg.tick(k);
+    world_msg.t(t);
+    for (std::size_t i = 0; i < n; ++i)
+      world_msg.robots()[i] =
           convert::to_msg(robots[i].id, k, t, models[i], world.state(i), world.counters(i));
-      writer->write(&m);
-    }
+    writer->write(&world_msg);
     if (lockstep) {
       const auto deadline =
           Clock::now() + std::chrono::milliseconds(static_cast<int>(o.dead_robot_timeout_s * 1000));
-      while (!dds::g_stop) {
-        torques.drain(items, std::chrono::milliseconds(20));
-        absorb(k);
-        bool complete = true;
-        for (std::size_t i = 0; i < n; ++i)
-          if (live[i] && !(latest[i].valid && latest[i].tick == k)) complete = false;
-        if (complete) {
-          loop_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - published).count());
-          break;
-        }
-        if (Clock::now() > deadline) {
-          for (std::size_t i = 0; i < n; ++i)
-            if (live[i] && !(latest[i].valid && latest[i].tick == k)) {
-              live[i] = false;
-              log::warn("robot {} sent no torque for tick {} within {} s: zero torque", robots[i].id,
-                        k, o.dead_robot_timeout_s);
-            }
-          break;
-        }
-      }
+      if (torques.wait_complete(deadline))
+        loop_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - published).count());
     } else {
       const auto next = wall_start + std::chrono::duration_cast<Clock::duration>(
                                          std::chrono::duration<double>((t + period) /
                                                                        sc.realtime_factor));
-      while (Clock::now() < next && !dds::g_stop) {
-        torques.drain(items, std::chrono::duration_cast<std::chrono::microseconds>(next - Clock::now()));
-        absorb(k);
-      }
+      while (Clock::now() < next && !dds::g_stop)
+        std::this_thread::sleep_until(std::min(next, Clock::now() + std::chrono::milliseconds(50)));
     }
     if (lockstep && sc.realtime_factor > 0.0)  // paced lockstep: no faster than the factor
       std::this_thread::sleep_until(
           wall_start + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>((t + period) / sc.realtime_factor)));
     if (k == ticks) break;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Command& c = latest[i];
-      const bool fresh = lockstep ? (live[i] && c.valid && c.tick == k)
-                                  : (c.valid && k - c.tick <= lifespan_ticks);
-      world.set_torque(i, fresh ? sim::WheelTorque{c.tau_l, c.tau_r} : sim::WheelTorque{});
-    }
+    for (std::size_t i = 0; i < n; ++i) world.set_torque(i, torques.command(i, lockstep, lifespan_ticks));
     for (int j = 0; j < sc.run.physics_substeps; ++j) world.step(h);
     if (Clock::now() - last_report > std::chrono::seconds(2)) {
       last_report = Clock::now();

@@ -5,7 +5,7 @@
 namespace echelon::dds {
 
 Topics make_topics(Participant& p) {
-  return {p.topic<msg::RobotStatePubSubType>(kStateTopic),
+  return {p.topic<msg::WorldStatePubSubType>(kWorldTopic),
           p.topic<msg::WheelTorquePubSubType>(kTorqueTopic),
           p.topic<msg::FormationPlanPubSubType>(kPlanTopic),
           p.topic<msg::FormationRequestPubSubType>(kRequestTopic),

@@ -30,8 +30,8 @@ namespace echelon::dds {
 namespace fdds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
-// Topic names (one keyed topic per kind).
-inline constexpr const char* kStateTopic = "echelon/robot_state";
+// Topic names (one topic per kind).
+inline constexpr const char* kWorldTopic = "echelon/world_state";
 inline constexpr const char* kTorqueTopic = "echelon/wheel_torque";
 inline constexpr const char* kPlanTopic = "echelon/formation_plan";
 inline constexpr const char* kRequestTopic = "echelon/formation_request";
@@ -140,7 +140,7 @@ class Inbox : public fdds::DataReaderListener {
 
 // Every topic of the project, created on a participant (types registered as needed).
 struct Topics {
-  fdds::Topic* state;
+  fdds::Topic* world;  // WorldState
   fdds::Topic* torque;
   fdds::Topic* plan;
   fdds::Topic* request;
