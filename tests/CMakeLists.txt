@@ -63,6 +63,7 @@ add_test(NAME integration.malformed_scenario_lists_every_problem
 echelon_dds_test(integration.runtime_formation_switch_converges runtime_switch.sh 42)
 
 echelon_dds_test(integration.late_robot_receives_the_plan late_joiner.sh 43)
+echelon_dds_test(integration.realtime_mode_holds_the_formation realtime.sh 45)
 
 echelon_dds_test(integration.killed_robot_does_not_stop_the_run robot_failure.sh 44)
 
