@@ -19,7 +19,10 @@ domain=60
 median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 for n in $sizes; do
   followers=$((n - 1))
-  # A star of followers on a grid behind the leader; 10 s at 50 Hz = 501 ticks.
+  # A star of followers on a grid behind the leader; 10 s at 50 Hz = 501 ticks (2 s = 101
+  # ticks from 48 robots on: a tick takes tens of milliseconds there).
+  seconds=10 ticks=501
+  if [ "$n" -ge 48 ]; then seconds=2 ticks=101; fi
   mkdir -p "$work/shapes-$n"
   {
     echo "name: grid"
@@ -32,7 +35,7 @@ for n in $sizes; do
   } > "$work/shapes-$n/grid.yaml"
   {
     echo "name: bench-$n"
-    echo "duration_s: 10"
+    echo "duration_s: $seconds"
     echo "seed: 1"
     echo "timing: {mode: lockstep, control_period_s: 0.02, physics_substeps: 20}"
     echo "robot_model: $root/config/robots/table1.yaml"
@@ -46,9 +49,9 @@ for n in $sizes; do
   : > "$work/raw-$n" ; : > "$work/bys-$n" ; : > "$work/loop-$n"
   for r in $(seq 1 "$rounds"); do
     domain=$((domain + 1))
-    "$build/bench/bench_dds_pingpong" "$qos" $domain "$n" 501 | sed -n 's/.*median \([0-9.]*\) us, p99 \([0-9.]*\) us/\1 \2/p' >> "$work/raw-$n"
+    "$build/bench/bench_dds_pingpong" "$qos" $domain "$n" $ticks | sed -n 's/.*median \([0-9.]*\) us, p99 \([0-9.]*\) us/\1 \2/p' >> "$work/raw-$n"
     domain=$((domain + 1))
-    "$build/bench/bench_dds_pingpong" "$qos" $domain "$n" 501 --bystanders |
+    "$build/bench/bench_dds_pingpong" "$qos" $domain "$n" $ticks --bystanders |
       sed -n 's/.*median \([0-9.]*\) us, p99 \([0-9.]*\) us/\1 \2/p' >> "$work/bys-$n"
     domain=$((domain + 1))
     "$echelon" run "$work/bench-$n.yaml" --out "$work/run-$n" --domain $domain > "$work/log-$n" 2>&1
