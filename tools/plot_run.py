@@ -29,10 +29,24 @@ def load(folder):
     return rows
 
 
-def footprint(ax, x, y, phi, color, alpha):
-    # The Table 1 platform: 2.0 m x 1.5 m, centred on the axle midpoint.
+def footprint_size(folder):
+    """The robots' outline (length, width) from the resolved scenario.yaml, centred on the axle
+    midpoint (footprint_*_m in the robot model)."""
+    size = {"footprint_length_m": 2.0, "footprint_width_m": 1.5}
+    path = os.path.join(folder, "scenario.yaml")
+    if os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                key, _, value = line.strip().partition(":")
+                if key in size:
+                    size[key] = float(value)
+    return size["footprint_length_m"], size["footprint_width_m"]
+
+
+def footprint(ax, x, y, phi, color, alpha, size):
     c, s = math.cos(phi), math.sin(phi)
-    pts = [(1.0, 0.75), (1.0, -0.75), (-1.0, -0.75), (-1.0, 0.75), (1.0, 0.75)]
+    hl, hw = size[0] / 2, size[1] / 2
+    pts = [(hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw), (hl, hw)]
     ax.plot([x + c * a - s * b for a, b in pts], [y + s * a + c * b for a, b in pts],
             color=color, alpha=alpha, lw=0.8)
 
@@ -51,6 +65,7 @@ def main():
     leader = next((m["robot"] for m in meta.get("robots", []) if m["role"] == "leader"), 0)
     title = a.title or meta.get("scenario", os.path.basename(a.folder))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    size = footprint_size(a.folder)
 
     fig, ax = plt.subplots(figsize=(8, 7))
     for i, (rid, d) in enumerate(sorted(rows.items())):
@@ -61,7 +76,7 @@ def main():
         ax.plot(d["x"][-1], d["y"][-1], "s", color=col, ms=7)
         n = len(d["t"])
         for j in (n // 4, n // 2, 3 * n // 4, n - 1):
-            footprint(ax, d["x"][j], d["y"][j], d["phi"][j], col, 0.8)
+            footprint(ax, d["x"][j], d["y"][j], d["phi"][j], col, 0.8, size)
             if rid != leader:
                 ax.plot(d["x_d"][j], d["y_d"][j], "x", color=col, ms=8, mew=2)
     ax.set_aspect("equal")
