@@ -48,4 +48,10 @@ const Plan* plan_at(const std::vector<Plan>& plans, double t) {
   return best;
 }
 
+const Plan* plan_with_epoch(const std::vector<Plan>& plans, std::uint32_t epoch) {
+  for (const Plan& p : plans)
+    if (p.epoch == epoch) return &p;
+  return nullptr;
+}
+
 }  // namespace echelon::formation

@@ -35,6 +35,7 @@ int run_record(const Options& o) {
   const auto final_tick = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / period));
   std::vector<formation::Plan> plans;
   std::map<std::uint64_t, std::map<std::uint32_t, msg::RobotState>> state_at;
+  std::map<std::uint64_t, std::uint32_t> epoch_at;  // the plan in force, as the simulator says
   std::map<std::uint64_t, std::map<std::uint32_t, msg::WheelTorque>> torque_at;
   std::vector<formation::TrajectoryRow> rows;
   std::uint64_t next = 0;  // the first tick not written yet
@@ -54,6 +55,9 @@ int run_record(const Options& o) {
       const bool complete = st.size() == n && tq.size() == n;
       const bool lost = state_at.lower_bound(next + kLostAfterTicks) != state_at.end();
       if (!everything && !complete && !lost) break;
+      // A plan the simulator has switched to reaches the recorder a moment later: wait for it.
+      const formation::Plan* plan = formation::plan_with_epoch(plans, epoch_at[next]);
+      if (!plan && epoch_at[next] != 0 && !everything) break;
       const double t = static_cast<double>(next) * period;
       std::map<std::uint32_t, control::RobotMeasurement> measured;
       for (const auto& [id, m] : st) measured[id] = convert::to_measurement(m);
@@ -61,7 +65,6 @@ int run_record(const Options& o) {
         const auto it = measured.find(id);
         return it == measured.end() ? nullptr : &it->second;
       };
-      const formation::Plan* plan = formation::plan_at(plans, t);
       for (const auto& r : robots) {
         const auto s = st.find(r.id);
         if (s == st.end()) continue;
@@ -81,6 +84,7 @@ int run_record(const Options& o) {
       }
       state_at.erase(next);
       torque_at.erase(next);
+      epoch_at.erase(next);
       ++next;
     }
   };
@@ -97,8 +101,10 @@ int run_record(const Options& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     states.drain(s_items, std::chrono::microseconds(0));
     for (auto& it : s_items)
-      if (it.data.tick() >= next)
+      if (it.data.tick() >= next) {
         for (const auto& m : it.data.robots()) state_at[it.data.tick()][m.robot_id()] = m;
+        epoch_at[it.data.tick()] = it.data.plan_epoch();
+      }
     s_items.clear();
     torques.drain(t_items, std::chrono::microseconds(0));
     for (auto& it : t_items)

@@ -17,32 +17,19 @@
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/log.hpp"
+#include "echelon/common/plans.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
 
 namespace echelon::service {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-
-// Waits until the plans of the scenario's schedule have arrived (they are published by the
-// manager, reliable and transient local), so that every tick sees the same plans.
-bool wait_for_plans(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
-                    std::size_t expected, std::chrono::milliseconds timeout) {
-  std::vector<dds::Inbox<msg::FormationPlan>::Item> items;
-  const auto end = Clock::now() + timeout;
-  while (plans.size() < expected && Clock::now() < end && !dds::g_stop) {
-    inbox.drain(items, std::chrono::milliseconds(20));
-    for (auto& it : items) plans.push_back(convert::from_msg(it.data));
-    items.clear();
-  }
-  return plans.size() >= expected;
-}
 
 // The agent's control loop, run in the middleware's listener thread: each world sample is
 // answered with a torque as soon as it arrives, without handing it to another thread (that
-// hand-over cost a wake-up per tick, the largest part of the loop's overhead). Samples that
-// come before arm() (the plans are not in yet) wait; only the newest is kept.
+// hand-over cost a wake-up per tick, the largest part of the loop's overhead). The simulator
+// names the plan in force in every world sample; a sample that comes before arm(), or whose
+// plan has not arrived yet, waits (only the newest is kept) until retry() finds its plan.
 class ControlLoop : public dds::fdds::DataReaderListener {
  public:
   ControlLoop(const Options& o, const Scenario& sc, const formation::AgentSpec& spec,
@@ -58,8 +45,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     dds::fdds::SampleInfo info;
     while (reader->take_next_sample(&world_, &info) == dds::ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (armed_) step(world_);
-      else if (!pending_ || world_.tick() > pending_->tick()) pending_ = world_;
+      if (!armed_ || !step(world_))
+        if (!pending_ || world_.tick() > pending_->tick()) pending_ = world_;
     }
   }
   void on_subscription_matched(dds::fdds::DataReader*,
@@ -74,8 +61,14 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     writer_ = writer;
     plans_ = std::move(plans);
     armed_ = true;
-    if (pending_) step(*pending_);
-    pending_.reset();
+    if (pending_ && step(*pending_)) pending_.reset();
+  }
+
+  // Answers a sample that waited for its plan, if the plan has come (the main thread calls
+  // this now and then).
+  void retry() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (armed_ && pending_ && step(*pending_)) pending_.reset();
   }
 
   // Done: the last tick answered, a fatal problem, or the simulator gone (in real time its
@@ -84,13 +77,20 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   bool failed() const { return failed_; }
 
  private:
-  void step(const msg::WorldState& world) {
-    if (static_cast<std::int64_t>(world.tick()) <= done_ || failed_) return;
-    plan_inbox_.drain(plan_items_, std::chrono::microseconds(0));
-    for (auto& it : plan_items_) plans_.push_back(convert::from_msg(it.data));
-    plan_items_.clear();
+  // false: the sample must wait (its plan is not in yet).
+  bool step(const msg::WorldState& world) {
+    if (static_cast<std::int64_t>(world.tick()) <= done_ || failed_) return true;
+    plans::take(plan_inbox_, plans_);
+    const formation::Plan* plan = formation::plan_with_epoch(plans_, world.plan_epoch());
+    if (!plan && world.plan_epoch() != 0) {
+      if (!waiting_logged_)
+        log::warn("robot {}: waiting for plan {} (named by the simulator at tick {})",
+                  o_.robot_id, world.plan_epoch(), world.tick());
+      waiting_logged_ = true;
+      return false;
+    }
+    waiting_logged_ = false;
     const double t = world.t();
-    const formation::Plan* plan = formation::plan_at(plans_, t);
     measured_.clear();
     for (const auto& m : world.robots()) measured_[m.robot_id()] = convert::to_measurement(m);
     const auto own = measured_.find(o_.robot_id);
@@ -98,7 +98,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       log::error("robot {}: the simulator's world has no robot {} (another scenario?)",
                  o_.robot_id, o_.robot_id);
       failed_ = true;
-      return;
+      return true;
     }
     const formation::StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
       const auto it = measured_.find(id);
@@ -119,6 +119,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     if (d.status != control::CommandStatus::kOk && braking_++ % 250 == 0)
       log::warn("robot {}: {} at t = {:.2f} s", o_.robot_id, control::to_string(d.status), t);
     done_ = static_cast<std::int64_t>(world.tick());
+    return true;
   }
 
   const Options& o_;
@@ -130,7 +131,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   bool armed_ = false;
   dds::fdds::DataWriter* writer_ = nullptr;
   std::vector<formation::Plan> plans_;
-  std::vector<dds::Inbox<msg::FormationPlan>::Item> plan_items_;
+  bool waiting_logged_ = false;
   msg::WorldState world_;
   std::optional<msg::WorldState> pending_;
   std::map<std::uint32_t, control::RobotMeasurement> measured_;
@@ -174,14 +175,16 @@ int run_robot(const Options& o) {
                o.robot_id, o.torque_readers, o.startup_timeout_s);
     return 1;
   }
-  if (!wait_for_plans(plan_inbox, plans, sc.run.plans.size(), timeout)) {
+  if (!plans::wait_for(plan_inbox, plans, sc.run.plans.size(), timeout)) {
     log::error("robot {}: the formation plans did not arrive within {} s (is the manager up?)",
                o.robot_id, o.startup_timeout_s);
     return 1;
   }
   loop.arm(writer, std::move(plans));
-  while (!dds::g_stop && !loop.finished())
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (!dds::g_stop && !loop.finished()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    loop.retry();
+  }
   if (loop.failed()) return 1;
   // Let the last torques be acknowledged before the writer goes away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));

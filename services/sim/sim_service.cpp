@@ -15,6 +15,7 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/log.hpp"
+#include "echelon/common/plans.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
 
@@ -151,10 +152,12 @@ int run_sim(const Options& o) {
   const bool lockstep = sc.mode == TimingMode::kLockstep;
   // Listeners outlive the participant: they may run until it is deleted.
   TorqueBoard torques(robots);
+  dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim");
   const auto topics = dds::make_topics(p);
   auto* writer = p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
   p.reader(topics.torque, "echelon.torque", &torques);
+  p.reader(topics.plan, "echelon.plan", &plan_inbox);
 
   // Start when every robot, the recorder and the manager listen (states are volatile: a reader
   // that matches late misses tick 0), and every robot's torque writer is up.
@@ -171,6 +174,13 @@ int run_sim(const Options& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   if (torques.matched() < static_cast<int>(n)) {
     log::error("only {} of {} robot agents appeared within {} s", torques.matched(), n,
+               o.startup_timeout_s);
+    return 1;
+  }
+  // The simulator names the plan in force in every world sample: it needs the schedule first.
+  std::vector<formation::Plan> plans;
+  if (!plans::wait_for(plan_inbox, plans, sc.run.plans.size(), timeout)) {
+    log::error("the formation plans did not arrive within {} s (is the manager up?)",
                o.startup_timeout_s);
     return 1;
   }
@@ -192,8 +202,11 @@ int run_sim(const Options& o) {
     const double t = static_cast<double>(k) * period;
     const auto published = Clock::now();
     torques.expect(k);
+    plans::take(plan_inbox, plans);
+    const formation::Plan* plan = formation::plan_at(plans, t);
     world_msg.tick(k);
     world_msg.t(t);
+    world_msg.plan_epoch(plan ? plan->epoch : 0);
     for (std::size_t i = 0; i < n; ++i)
       world_msg.robots()[i] =
           convert::to_msg(robots[i].id, k, t, models[i], world.state(i), world.counters(i));

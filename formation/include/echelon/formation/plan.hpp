@@ -54,4 +54,7 @@ Resolved resolve(const Shape& shape, std::uint32_t leader_id,
 // epoch wins a tie). nullptr when none has started.
 const Plan* plan_at(const std::vector<Plan>& plans, double t_s);
 
+// The plan of that epoch, nullptr when it is not (yet) among them.
+const Plan* plan_with_epoch(const std::vector<Plan>& plans, std::uint32_t epoch);
+
 }  // namespace echelon::formation

@@ -1,0 +1,23 @@
+// Formation plans as the services receive them (reliable, transient local: a late joiner gets
+// every plan the manager has published).
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <vector>
+
+#include "echelon.h"
+#include "echelon/common/dds.hpp"
+#include "echelon/formation/plan.hpp"
+
+namespace echelon::plans {
+
+// Moves what has arrived into `plans`; returns how many were new.
+std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans);
+
+// Waits until at least `expected` plans are in (the scenario's schedule); false on timeout or
+// stop.
+bool wait_for(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
+              std::size_t expected, std::chrono::milliseconds timeout);
+
+}  // namespace echelon::plans

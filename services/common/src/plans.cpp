@@ -1,0 +1,26 @@
+#include "echelon/common/plans.hpp"
+
+#include <thread>
+
+#include "echelon/common/convert.hpp"
+
+namespace echelon::plans {
+
+std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans) {
+  std::vector<dds::Inbox<msg::FormationPlan>::Item> items;
+  inbox.drain(items, std::chrono::microseconds(0));
+  for (const auto& it : items) plans.push_back(convert::from_msg(it.data));
+  return items.size();
+}
+
+bool wait_for(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
+              std::size_t expected, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (plans.size() < expected && std::chrono::steady_clock::now() < end && !dds::g_stop) {
+    take(inbox, plans);
+    if (plans.size() < expected) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return plans.size() >= expected;
+}
+
+}  // namespace echelon::plans
