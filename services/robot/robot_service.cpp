@@ -64,6 +64,12 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     if (pending_ && step(*pending_)) pending_.reset();
   }
 
+  // Stops answering: after it returns no torque is written (the writer may go away).
+  void disarm() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    armed_ = false;
+  }
+
   // Answers a sample that waited for its plan, if the plan has come (the main thread calls
   // this now and then).
   void retry() {
@@ -185,6 +191,7 @@ int run_robot(const Options& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     loop.retry();
   }
+  loop.disarm();
   if (loop.failed()) return 1;
   // Let the last torques be acknowledged before the writer goes away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));

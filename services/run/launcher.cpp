@@ -164,7 +164,9 @@ int run(const Options& o) {
   if (killed) std::system("fastdds shm clean >/dev/null 2>&1");  // segments of killed processes
   int worst = 0;
   for (const auto& c : children)
-    if (c.status != 0) {
+    if (c.status == 130 && interrupted) {
+      log::info("{} stopped", c.name);  // 130: it obeyed the interrupt
+    } else if (c.status != 0) {
       log::error("{} exited with status {}", c.name, c.status);
       worst = worst ? worst : c.status;
     }
