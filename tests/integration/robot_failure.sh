@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A robot process killed in the middle of a run: the simulator notices (its torque writer
 # unmatches, or it stays silent past --dead-after), applies zero torque to it and carries on;
-# the other robots keep their formation and the run ends normally.
+# the other robots keep their formation, `echelon status` shows it as not alive, and the run
+# ends normally.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -17,6 +18,9 @@ ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns
   "$ECHELON" --log-level info sim "${common[@]}" --dead-after 1 2> "$OUT/sim.log" & sim=$!
   sleep 4
   kill -9 $victim
+  # The operator sees it: robot 3 is not alive, the others are.
+  sleep 2
+  "$ECHELON" status --domain "$DOMAIN" --timeout 2 > "$OUT/status.txt"
   wait $sim
   wait $rec
   kill $man 2>/dev/null || true
@@ -24,6 +28,9 @@ ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns
   fastdds shm clean > /dev/null 2>&1 || true  # the killed robot left its segments behind
 '
 grep -E "robot 3 (left|sent no torque)" "$out/sim.log"
+cat "$out/status.txt"
+grep -Eq "^3 .* NO" "$out/status.txt"
+[ "$(grep -Ec "^[0-2] .* yes" "$out/status.txt")" = 3 ]
 python3 - "$out/dds/trajectory.csv" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
