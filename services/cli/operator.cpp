@@ -98,14 +98,17 @@ int status(const OperatorOptions& o) {
   std::vector<dds::Inbox<msg::WorldState>::Item> si;
   std::vector<dds::Inbox<msg::WheelTorque>::Item> ti;
   std::vector<dds::Inbox<msg::FormationPlan>::Item> pi;
+  bool world_seen = false;
   auto collect = [&](std::chrono::milliseconds span) {
     const auto end = Clock::now() + span;
     while (Clock::now() < end && !dds::g_stop) {
       states.drain(si, std::chrono::milliseconds(20));
       torques.drain(ti, std::chrono::microseconds(0));
       plans.drain(pi, std::chrono::microseconds(0));
-      for (auto& w : si)
+      for (auto& w : si) {
+        world_seen = true;
         for (const auto& s : w.data.robots()) rows[s.robot_id()].state = s;
+      }
       for (auto& t : ti) {
         Row& r = rows[t.data.robot_id()];
         r.torque = t.data, r.has_torque = true, r.commanded = Clock::now();
@@ -115,7 +118,12 @@ int status(const OperatorOptions& o) {
     }
   };
   do {
-    collect(std::chrono::milliseconds(1500));  // discovery, then a second of samples
+    // Discovery (the world's reader can match well after the torques' on a busy machine):
+    // until a world sample is in or the timeout, then a second of samples.
+    const auto give_up = Clock::now() + std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
+    while (!world_seen && Clock::now() < give_up && !dds::g_stop)
+      collect(std::chrono::milliseconds(100));
+    collect(std::chrono::milliseconds(1000));
     if (rows.empty()) {
       std::printf("no robots on domain %u\n", o.domain);
       if (!o.watch) return 1;

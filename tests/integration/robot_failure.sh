@@ -20,7 +20,7 @@ ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns
   kill -9 $victim
   # The operator sees it: robot 3 is not alive, the others are.
   sleep 2
-  "$ECHELON" status --domain "$DOMAIN" --timeout 2 > "$OUT/status.txt"
+  "$ECHELON" status --domain "$DOMAIN" --timeout 5 > "$OUT/status.txt"
   wait $sim
   wait $rec
   kill $man 2>/dev/null || true
