@@ -28,9 +28,10 @@ ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns
   fastdds shm clean > /dev/null 2>&1 || true  # the killed robot left its segments behind
 '
 grep -E "robot 3 (left|sent no torque)" "$out/sim.log"
-# Robot 3 shows as NO, or not at all: on a loaded machine the status tool's world reader can
-# match only after the run (the simulator's and the manager's discovery of a new participant
-# is slow while a killed peer is still within its lease), and the world is what lists robots.
+# Robot 3 shows as NO, or not at all: once in CI (a loaded machine) the simulator's and the
+# manager's endpoints matched the status tool only after it had looked, while the robots'
+# matched at once (the two are the ones matched with the killed robot, whose lease had not run
+# out yet), and the world is what lists robots.
 cat "$out/status.txt"
 if grep -Eq "^3 .* yes" "$out/status.txt"; then echo "the killed robot shows as alive"; exit 1; fi
 [ "$(grep -Ec "^[0-2] .* yes" "$out/status.txt")" = 3 ]
