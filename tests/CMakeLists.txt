@@ -20,7 +20,7 @@ echelon_gtest(test_controllers controllers/test_fuzzy.cpp controllers/test_follo
 target_link_libraries(test_controllers PRIVATE echelon_controllers echelon_simulator)
 target_compile_definitions(test_controllers PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
-echelon_gtest(test_formation formation/test_run.cpp)
+echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_filter.cpp)
 target_link_libraries(test_formation PRIVATE echelon_formation)
 
 add_test(NAME structure.pure_cores
@@ -67,7 +67,7 @@ echelon_dds_test(integration.realtime_mode_holds_the_formation realtime.sh 45)
 
 echelon_dds_test(integration.killed_robot_does_not_stop_the_run robot_failure.sh 44)
 
-foreach(scenario circle-column noisy-leader line-to-column)
+foreach(scenario circle-column noisy-leader noisy-leader-filtered line-to-column)
   add_test(NAME experiments.${scenario}_goals_over_20_seeds
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiment_goals.sh
                    $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}

@@ -24,6 +24,7 @@ ControllerKind parse_controller_kind(const std::string& name) {
 }
 
 RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)), rng_(spec_.seed) {
+  if (spec_.reference_filter) filter_.emplace(*spec_.reference_filter);
   if (spec_.path) tracker_ = std::make_unique<control::PathTracker>(spec_.tracker);
   switch (spec_.controller) {
     case ControllerKind::kFuzzy:
@@ -74,8 +75,10 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
                             const StateLookup& states, const Plan* plan) {
   Decision d;
   // The link noise is drawn every tick whatever the role, so the random sequence depends on
-  // the tick alone.
-  const double n[4] = {gauss_(rng_), gauss_(rng_), gauss_(rng_), gauss_(rng_)};
+  // the tick alone (the yaw-rate draw only when that noise is on, which keeps the sequences of
+  // scenarios without it as they were).
+  const double n[5] = {gauss_(rng_), gauss_(rng_), gauss_(rng_), gauss_(rng_),
+                       spec_.noise.yaw_rate_radps > 0.0 ? gauss_(rng_) : 0.0};
   const control::RobotMeasurement brake_state = own;
   auto brake = [&](control::CommandStatus status) {
     d.status = status;
@@ -104,6 +107,11 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
   received.y_m += spec_.noise.position_m * n[1];
   received.heading_rad += spec_.noise.heading_rad * n[2];
   received.speed_mps += spec_.noise.speed_mps * n[3];
+  received.yaw_rate_radps += spec_.noise.yaw_rate_radps * n[4];
+  if (filter_) {
+    if (a->reference_id != last_reference_) filter_->reset();
+    received = filter_->update(received, dt);
+  }
   if (a->reference_id != last_reference_ || !(a->offset == last_offset_)) {
     // A new assignment: the filtered rates belong to the old one.
     if (fuzzy_) fuzzy_->reset();

@@ -7,6 +7,8 @@
 # noisy-leader (Fig. 28, noise 5 cm / 0.02 rad / 0.05 m/s per tick): error and torques stay
 #   bounded: RMS from 20 s below 0.30 m, largest error from 20 s below 0.80 m, torques within
 #   the 5 N m actuator limit, never a braking tick (no invalid or stale command).
+# noisy-leader-filtered (the same noise, received data through the followers' alpha-beta
+#   filter): the filter must keep its gain: RMS from 20 s below 0.08 m (0.05 m reached).
 # line-to-column (Fig. 27): the goal (every follower within 0.10 m of its column slot within
 #   15 s of the switch at 20 s, outlines at least 0.3 m apart) is NOT reached: docs/results.md.
 #   This guards what is reached, so that it does not get worse: within 0.10 m by 39.0 s (19 s
@@ -40,6 +42,9 @@ for seed in range(1, 21):
             assert r["max_error_after_window_m"] < 0.80, (seed, r)
             assert r["max_torque_nm"] <= 5.0, (seed, r)
             assert r["braking_ticks"] == 0, (seed, r)
+        elif scenario == "noisy-leader-filtered":
+            assert r["rms_error_after_window_m"] < 0.08, (seed, r)
+            assert r["max_torque_nm"] <= 5.0 and r["braking_ticks"] == 0, (seed, r)
         elif scenario == "line-to-column":
             assert r["settling_time_s"] < 39.0, (seed, r)
             assert r["final_error_m"] < 0.1, (seed, r)

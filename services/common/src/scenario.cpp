@@ -561,7 +561,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   // Link model.
   formation::LinkNoise noise;
   const YAML::Node link = r.child(root, "", "link", false);
-  r.only(link, "link", {"noise"});
+  r.only(link, "link", {"noise", "filter"});
   if (link.IsDefined() && link["noise"].IsDefined()) {
     const YAML::Node nn = link["noise"];
     r.only(nn, "link.noise", {"position_m", "heading_rad", "speed_mps", "yaw_rate_radps"});
@@ -569,6 +569,18 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     noise.heading_rad = r.non_negative(nn, "link.noise", "heading_rad", 0.0);
     noise.speed_mps = r.non_negative(nn, "link.noise", "speed_mps", 0.0);
     noise.yaw_rate_radps = r.non_negative(nn, "link.noise", "yaw_rate_radps", 0.0);
+  }
+  std::optional<formation::ReferenceFilterParams> filter;
+  if (link.IsDefined() && link["filter"].IsDefined()) {
+    const YAML::Node fn = link["filter"];
+    r.only(fn, "link.filter", {"position_gain", "heading_gain", "rate_gain"});
+    filter.emplace();
+    for (auto [key, value] : {std::pair{"position_gain", &filter->position_gain},
+                              std::pair{"heading_gain", &filter->heading_gain},
+                              std::pair{"rate_gain", &filter->rate_gain}}) {
+      *value = r.positive(fn, "link.filter", key, *value);
+      if (*value > 1.0) r.problem(fn[key], std::string("link.filter.") + key, "must be at most 1");
+    }
   }
 
   // Metrics.
@@ -677,6 +689,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     a.follower_rules = follower_rules;
     a.kinematic_rules = kinematic_rules;
     a.noise = noise;
+    a.reference_filter = filter;
     a.seed = sc.seed * 1000003ULL + id;
     for (const FollowerEntry& e : entries)
       if (e.id == id) a.controller = e.kind;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "echelon/controllers/follower.hpp"
 #include "echelon/controllers/tracking.hpp"
 #include "echelon/formation/plan.hpp"
+#include "echelon/formation/reference_filter.hpp"
 
 namespace echelon::formation {
 
@@ -50,6 +52,7 @@ struct AgentSpec {
   std::shared_ptr<const control::FollowerRules> follower_rules;
   std::shared_ptr<const control::KinematicRules> kinematic_rules;
   LinkNoise noise;
+  std::optional<ReferenceFilterParams> reference_filter;  // none: use the data as received
   std::uint64_t seed = 0;
 };
 
@@ -87,6 +90,7 @@ class RobotAgent {
   std::unique_ptr<control::FollowerController> fuzzy_;
   std::unique_ptr<control::KinematicFuzzyFollower> kinematic_;
   std::unique_ptr<control::DesaiFollower> desai_;
+  std::optional<ReferenceFilter> filter_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
   // The assignment the controller state belongs to; a change resets it.
