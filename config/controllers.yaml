@@ -25,8 +25,8 @@ tracker:                        # the leader
   k_theta_per_m: 3.0
   min_heading_speed_mps: 0.1
 chain:                          # a follower whose reference is another follower
-  trust_error_m: 0.3            # that follower's slot error up to which its state is used
-  ignore_error_m: 1.5           # from which its slot is used instead (blended in between)
+  trust_error_m: 0.05           # that follower's slot error up to which its state is used
+  ignore_error_m: 0.3           # from which its slot is used instead (blended in between)
 velocity_loop:                  # tracker and kinematic baselines
   speed_gain_per_s: 4.0
   yaw_gain_per_s: 4.0

@@ -34,8 +34,8 @@ struct LinkNoise {
 // It keeps station on the predecessor's slot instead, blending from the predecessor's
 // actual state (slot error below trust_error_m) to its slot (above ignore_error_m).
 struct ChainParams {
-  double trust_error_m = 0.3;
-  double ignore_error_m = 1.5;
+  double trust_error_m = 0.05;
+  double ignore_error_m = 0.3;
 };
 
 // Everything a robot's agent needs, already loaded and validated.
