@@ -185,6 +185,34 @@ def validation_figure(out):
     plt.close(fig)
 
 
+def noise_sweep_figure(out):
+    """Worst follower's RMS against the noise scale, as received and filtered (mean and worst
+    over the seeds of tools/noise_sweep.sh)."""
+    with open(os.path.join(out, "noise-sweep.csv")) as f:
+        rows = list(csv.DictReader(f))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for i, (filtered, label) in enumerate((("0", "as received (paper)"), ("1", "alpha-beta filtered"))):
+        scales = sorted({float(r["scale"]) for r in rows})
+        for ax, key, ylabel in ((axes[0], "rms_m", "worst follower's RMS from 20 s (m)"),
+                                (axes[1], "effort", "effort, sum of followers (N² m² s)")):
+            means, worsts = [], []
+            for sc in scales:
+                v = [float(r[key]) for r in rows if float(r["scale"]) == sc and r["filtered"] == filtered]
+                means.append(statistics.mean(v))
+                worsts.append(max(v))
+            ax.plot(scales, means, "o-", color=COLORS[i], label=f"{label}: mean")
+            ax.plot(scales, worsts, "x--", color=COLORS[i], label=f"{label}: worst")
+            ax.set_ylabel(ylabel, fontsize=8)
+    for ax in axes:
+        ax.set_xlabel("noise scale (1 = 5 cm, 0.02 rad, 0.05 m/s per tick)", fontsize=8)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Noisy leader data: formation error and effort against the noise level", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "noise-sweep.png"), dpi=DPI)
+    plt.close(fig)
+
+
 def seed_statistics(seeds_dir):
     """Per seed the worst follower (largest error, latest settling, ...) and the fleet's sums."""
     per_seed = []
@@ -258,6 +286,9 @@ def main():
     for comp in spec["comparisons"]:
         comparison_figure(a.out, comp, runs_dir)
         figures += ["", f"## {comp['title']}", "", f"![{comp['name']}](compare-{comp['name']}.png)"]
+    if os.path.exists(os.path.join(a.out, "noise-sweep.csv")):
+        noise_sweep_figure(a.out)
+        figures += ["", "## Noise level sweep (tools/noise_sweep.sh)", "", "![noise sweep](noise-sweep.png)"]
     if os.path.isdir(os.path.join(a.out, "validation")):
         validation_figure(a.out)
         figures += ["", "## The model against MuJoCo (Figs. 3-6)", "", "![validation](validation.png)"]
