@@ -20,7 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_run import footprint_size, load  # noqa: E402
+from plot_run import footprint, footprint_size, load  # noqa: E402
 
 DPI = 80
 COLORS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -35,15 +35,7 @@ def leader_of(metrics):
     return next(r["robot"] for r in metrics["robots"] if r["role"] == "leader")
 
 
-def outline(ax, x, y, phi, color, length=2.0, width=1.5):
-    c, s = math.cos(phi), math.sin(phi)
-    hl, hw = length / 2, width / 2
-    pts = [(hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw), (hl, hw)]
-    ax.plot([x + c * a - s * b for a, b in pts], [y + s * a + c * b for a, b in pts],
-            color=color, lw=0.7)
-
-
-def draw_paths(ax, rows, leader, title, footprint):
+def draw_paths(ax, rows, leader, title, size):
     for i, (rid, d) in enumerate(sorted(rows.items())):
         col = COLORS[i % len(COLORS)]
         ax.plot(d["x"], d["y"], color=col, lw=1.2,
@@ -52,7 +44,7 @@ def draw_paths(ax, rows, leader, title, footprint):
         ax.plot(d["x"][-1], d["y"][-1], "s", color=col, ms=6)
         n = len(d["t"])
         for j in (n // 3, 2 * n // 3, n - 1):
-            outline(ax, d["x"][j], d["y"][j], d["phi"][j], col, *footprint)
+            footprint(ax, d["x"][j], d["y"][j], d["phi"][j], col, 1.0, size)
             if rid != leader:
                 ax.plot(d["x_d"][j], d["y_d"][j], "x", color=col, ms=7, mew=1.5)
     ax.set_aspect("equal", adjustable="datalim")

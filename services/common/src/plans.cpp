@@ -6,11 +6,10 @@
 
 namespace echelon::plans {
 
-std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans) {
+void take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans) {
   std::vector<dds::Inbox<msg::FormationPlan>::Item> items;
   inbox.drain(items, std::chrono::microseconds(0));
   for (const auto& it : items) plans.push_back(convert::from_msg(it.data));
-  return items.size();
 }
 
 bool wait_for(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,

@@ -397,7 +397,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       fs::absolute(relative_to(ctrl_file, cr.text(ctrl, cp, "rules_dir"))).lexically_normal();
   auto sub = [&](const char* key) { return cr.child(ctrl, cp, key, true); };
   auto pre = [&](const char* key) { return Reader::join(cp, key); };
-  const YAML::Node chain_node = cr.child(ctrl, cp, "chain", true);
+  const YAML::Node chain_node = sub("chain");
   cr.only(chain_node, pre("chain"), {"trust_error_m", "ignore_error_m"});
   const formation::ChainParams chain{cr.non_negative(chain_node, pre("chain"), "trust_error_m"),
                                      cr.positive(chain_node, pre("chain"), "ignore_error_m")};

@@ -12,8 +12,8 @@
 
 namespace echelon::plans {
 
-// Moves what has arrived into `plans`; returns how many were new.
-std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans);
+// Moves what has arrived into `plans`.
+void take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans);
 
 // Waits until at least `expected` plans are in (the scenario's schedule); false on timeout or
 // stop.
