@@ -30,3 +30,13 @@ chain:                          # a follower whose reference is another follower
 velocity_loop:                  # tracker and kinematic baselines
   speed_gain_per_s: 4.0
   yaw_gain_per_s: 4.0
+transition:                     # planned formation switches (formation.transition: planned)
+  max_speed_mps: 1.5            # along a follower's S-curve
+  max_accel_mps2: 0.8
+  max_yaw_rate_radps: 0.8
+  merge_time_s: 2.0             # from rest onto the arriving slot
+  clearance_m: 0.45             # planned gap between outlines (the safety distance is 0.3 m)
+  at_slot_m: 0.3                # closer to the new slot than this: keep station at once
+  grid_s: 0.25                  # re-forming times tried, from the switch on
+  horizon_s: 40.0
+  check_step_s: 0.1

@@ -3,6 +3,8 @@ add_library(echelon_formation
   src/plan.cpp
   src/agent.cpp
   src/reference_filter.cpp
+  src/footprint.cpp
+  src/transition.cpp
   src/run.cpp)
 target_include_directories(echelon_formation PUBLIC include)
 target_link_libraries(echelon_formation PUBLIC echelon_controllers echelon_simulator)

@@ -1,5 +1,7 @@
 # Fig. 27: line abreast switched to a column at t = 20 s. The issue's goal: every follower
 # within 0.1 m of its column slot by 35 s, outlines never closer than 0.3 m (metrics.json).
+# The switch is a planned transition (beyond the paper; `transition: direct` is the paper's
+# immediate switch): docs/controller-design.md, "Planned transitions".
 name: line-to-column
 description: "Fig. 27: straight leader at 0.5 m/s, three followers abreast, switched to a column at t = 20 s"
 duration_s: 50
@@ -7,7 +9,7 @@ seed: 7
 timing: {mode: lockstep, control_period_s: 0.02, physics_substeps: 20}
 robot_model: ../config/robots/table1.yaml
 controllers: ../config/controllers.yaml
-formation: {shapes_dir: ../config/formations, initial: line, schedule: [{at_s: 20, shape: column}]}
+formation: {shapes_dir: ../config/formations, initial: line, schedule: [{at_s: 20, shape: column}], transition: planned}
 leader:
   id: 0
   path: {geometry: {kind: line, length_m: 100}, speed: [[0, 0], [2, 0.5]]}

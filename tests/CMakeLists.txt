@@ -20,7 +20,8 @@ echelon_gtest(test_controllers controllers/test_fuzzy.cpp controllers/test_follo
 target_link_libraries(test_controllers PRIVATE echelon_controllers echelon_simulator)
 target_compile_definitions(test_controllers PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
-echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_filter.cpp)
+echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_filter.cpp
+              formation/test_transition.cpp)
 target_link_libraries(test_formation PRIVATE echelon_formation)
 
 add_test(NAME structure.pure_cores

@@ -77,8 +77,32 @@ FollowerCommand FollowerController::update(const RobotMeasurement& own,
     reset();
     return cmd;
   }
+  cmd.diagnostics.plan = planner_.plan(own, ref, offset, dt);
+  torques(own, cmd, {});
+  return cmd;
+}
+
+FollowerCommand FollowerController::update_toward(const RobotMeasurement& own,
+                                                  const VirtualFollower& target,
+                                                  const FormationOffset& offset, double dt,
+                                                  const TorquePair& feedforward) {
+  FollowerCommand cmd;
+  const bool target_finite = std::isfinite(target.x_m) && std::isfinite(target.y_m) &&
+                             std::isfinite(target.heading_rad) && std::isfinite(target.speed_mps);
+  if (!finite(own) || !target_finite || !(dt > 0.0) || !std::isfinite(dt)) {
+    cmd.status = CommandStatus::kBrakingInvalidInput;
+    cmd.torque = brake(own);
+    reset();
+    return cmd;
+  }
+  cmd.diagnostics.plan = planner_.plan_toward(own, target, offset, dt);
+  torques(own, cmd, feedforward);
+  return cmd;
+}
+
+void FollowerController::torques(const RobotMeasurement& own, FollowerCommand& cmd,
+                                 const TorquePair& feedforward) {
   FollowerDiagnostics& d = cmd.diagnostics;
-  d.plan = planner_.plan(own, ref, offset, dt);
   const Plan& g = d.plan;
 
   const double mag_in[] = {g.l_e, g.dl_e};
@@ -90,13 +114,13 @@ FollowerCommand FollowerController::update(const RobotMeasurement& own,
   if (!std::isfinite(d.tau_mag) || !std::isfinite(d.tau_diff)) {
     cmd.status = CommandStatus::kBrakingInvalidInput;
     cmd.torque = brake(own);
-    return cmd;
+    return;
   }
 
   // Eqs. (18)-(19) with tau_r - tau_l = tau_diff (a positive heading error turns left). The
   // steering share is kept whole: the magnitude gets what the wheel limit leaves of it.
-  cmd.torque = split_torque(d.tau_mag, d.tau_diff, params_.max_torque_nm);
-  return cmd;
+  cmd.torque = split_torque(d.tau_mag + feedforward.sum_nm, d.tau_diff + feedforward.difference_nm,
+                            params_.max_torque_nm);
 }
 
 }  // namespace echelon::control

@@ -72,15 +72,20 @@ void HeadingPlanner::reset() {
 
 Plan HeadingPlanner::plan(const RobotMeasurement& own, const RobotMeasurement& ref,
                           const FormationOffset& offset, double dt) {
-  Plan g;
   if (!(offset == cached_offset_)) {
     cached_offset_ = offset;
     cached_cos_ = std::cos(offset.angle_rad);
     cached_sin_ = std::sin(offset.angle_rad);
   }
-  const VirtualFollower vf = place(ref, offset.distance_m * cached_cos_,
-                                   offset.distance_m * cached_sin_,
-                                   params_.heading_blend_speed_mps);
+  return plan_toward(own,
+                     place(ref, offset.distance_m * cached_cos_, offset.distance_m * cached_sin_,
+                           params_.heading_blend_speed_mps),
+                     offset, dt);
+}
+
+Plan HeadingPlanner::plan_toward(const RobotMeasurement& own, const VirtualFollower& vf,
+                                 const FormationOffset& offset, double dt) {
+  Plan g;
   g.x_d = vf.x_m;
   g.y_d = vf.y_m;
   g.theta_ref = vf.heading_rad;

@@ -33,16 +33,20 @@ WheelTorqueCommand split_torque(double sum, double difference, double limit) {
   return {0.5 * (mag - diff), 0.5 * (mag + diff)};
 }
 
+TorquePair inverse_dynamics(const VelocityLoopParams& p, double u, double w, double a,
+                            double alpha) {
+  const double force = p.mass_u_kg * a - p.mcd_kgm * w * w;
+  const double moment = p.inertia_w_kgm2 * alpha + p.mcd_kgm * u * w;
+  return {p.wheel_radius_m * force, p.wheel_radius_m * moment / p.half_track_m};
+}
+
 WheelTorqueCommand velocity_loop(const VelocityLoopParams& p, const RobotMeasurement& own,
                                  const VelocityTarget& t) {
   const double u = own.speed_mps, w = own.yaw_rate_radps;
-  const double force =
-      p.mass_u_kg * (t.accel_mps2 + p.speed_gain_per_s * (t.speed_mps - u)) - p.mcd_kgm * w * w;
-  const double moment = p.inertia_w_kgm2 *
-                            (t.yaw_accel_radps2 + p.yaw_gain_per_s * (t.yaw_rate_radps - w)) +
-                        p.mcd_kgm * u * w;
-  return split_torque(p.wheel_radius_m * force, p.wheel_radius_m * moment / p.half_track_m,
-                      p.max_torque_nm);
+  const TorquePair need =
+      inverse_dynamics(p, u, w, t.accel_mps2 + p.speed_gain_per_s * (t.speed_mps - u),
+                       t.yaw_accel_radps2 + p.yaw_gain_per_s * (t.yaw_rate_radps - w));
+  return split_torque(need.sum_nm, need.difference_nm, p.max_torque_nm);
 }
 
 VelocityTarget from_wheel_speeds(const WheelSpeedCommand& w, double r, double b) {

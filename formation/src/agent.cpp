@@ -96,6 +96,16 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
     d.error_m = std::hypot(cmd.e_x, cmd.e_y);
     return d;
   }
+  if (plan->epoch != last_epoch_) {
+    // Planned only at a switch this agent sees happen: not into the first plan it knows (the
+    // starting formation, or one in force before a late start), where the others may not.
+    const bool switch_seen = last_epoch_ != UINT32_MAX && t - plan->switch_time_s < dt;
+    last_epoch_ = plan->epoch;
+    transition_.reset();
+    if (spec_.transition && fuzzy_ && switch_seen)
+      transition_ = plan_transition(*plan, t, states, *spec_.transition,
+                                    spec_.follower.planner.heading_blend_speed_mps);
+  }
   const Assignment* a = plan->find(spec_.id);
   if (!a) return brake(control::CommandStatus::kOk);  // not in the formation: hold still
   d.role = Role::kFollower;
@@ -121,7 +131,20 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
   }
   switch (spec_.controller) {
     case ControllerKind::kFuzzy: {
-      const auto cmd = fuzzy_->update(own, received, 0.0, a->offset, dt);
+      const TransitionPath* path = transition_ ? transition_->find(spec_.id) : nullptr;
+      const bool planned = path && path->kind() == TransitionPath::Kind::kPlanned && t < path->end_s();
+      control::FollowerCommand cmd;
+      if (planned) {
+        // On the planned path, the model's torques for its accelerations come on top of the
+        // tables' (which would otherwise need an error to produce them, and lag).
+        const TransitionPath::Motion m = path->motion_at(t);
+        cmd = fuzzy_->update_toward(own, path->at(t), a->offset, dt,
+                                    control::inverse_dynamics(spec_.loop, m.speed_mps,
+                                                              m.yaw_rate_radps, m.accel_mps2,
+                                                              m.yaw_accel_radps2));
+      } else {
+        cmd = fuzzy_->update(own, received, 0.0, a->offset, dt);
+      }
       d.torque = cmd.torque;
       d.status = cmd.status;
       d.error_m = cmd.diagnostics.plan.K;

@@ -1,6 +1,7 @@
 // Reference paths, the leader's tracker, and the baselines in closed loop on the simulator.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "closed_loop.hpp"
@@ -139,6 +140,30 @@ TEST(Baselines, DesaiLPsiConvergesOnACircle) {
   std::printf("[ measured ] Desai l-psi: settling %.2f s, RMS after 25 s %.4f m\n",
               test::settling_time(run, 0.1), test::rms_after(run, 25.0));
   EXPECT_LT(test::rms_after(run, 25.0), 0.05);
+}
+
+TEST(InverseDynamics, TheModelsTorquesProduceThePlannedAccelerations) {
+  // The feedforward of planned transitions: torques from the reduced equations for (a, alpha)
+  // at (u, w), applied to the simulator's robot over one short step, must give back a and
+  // alpha (the simulator integrates the full model; to first order in the step they agree).
+  // Wheel rates from (u, w): u = r (wl + wr) / 2, w = r (wr - wl) / (2 b).
+  const sim::RobotModel& m = test::robot();
+  const VelocityLoopParams p = test::velocity_loop_params();
+  for (const auto [u, w, a, alpha] : {std::array{0.0, 0.0, 0.5, 0.0}, std::array{0.8, 0.3, 0.4, -0.5},
+                                      std::array{-1.2, -0.4, -0.6, 0.9}, std::array{0.5, 0.8, 0.0, 0.0}}) {
+    sim::RobotState s;
+    s.wl_radps = (u - w * m.b()) / m.r();
+    s.wr_radps = (u + w * m.b()) / m.r();
+    const TorquePair need = inverse_dynamics(p, u, w, a, alpha);
+    sim::World world({m}, {s}, sim::InputMode::kTorque);
+    world.set_torque(0, {0.5 * (need.sum_nm - need.difference_nm),
+                         0.5 * (need.sum_nm + need.difference_nm)});
+    constexpr double kStep = 1e-5;
+    world.step(kStep);
+    const auto after = test::measure(world.state(0));
+    EXPECT_NEAR((after.speed_mps - u) / kStep, a, 1e-3) << u << " " << w;
+    EXPECT_NEAR((after.yaw_rate_radps - w) / kStep, alpha, 1e-3) << u << " " << w;
+  }
 }
 
 }  // namespace

@@ -9,10 +9,9 @@
 #   the 5 N m actuator limit, never a braking tick (no invalid or stale command).
 # noisy-leader-filtered (the same noise, received data through the followers' alpha-beta
 #   filter): the filter must keep its gain: RMS from 20 s below 0.08 m (0.05 m reached).
-# line-to-column (Fig. 27): the goal (every follower within 0.10 m of its column slot within
-#   15 s of the switch at 20 s, outlines at least 0.3 m apart) is NOT reached: docs/results.md.
-#   This guards what is reached, so that it does not get worse: within 0.10 m by 39.0 s (19 s
-#   after the switch) and outlines never closer than 0.15 m from the switch on.
+# line-to-column (Fig. 27, planned transition): every follower within 0.10 m of its column slot
+#   within 15 s of the switch at 20 s (settled by 35 s: the error never exceeds 0.10 m again),
+#   and outlines at least the 0.3 m safety distance apart from the switch on.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 scenario=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -46,12 +45,13 @@ for seed in range(1, 21):
             assert r["rms_error_after_window_m"] < 0.08, (seed, r)
             assert r["max_torque_nm"] <= 5.0 and r["braking_ticks"] == 0, (seed, r)
         elif scenario == "line-to-column":
-            assert r["settling_time_s"] < 39.0, (seed, r)
+            assert r["settling_time_s"] < 35.0, (seed, r)
             assert r["final_error_m"] < 0.1, (seed, r)
         else:
             sys.exit("no goals for " + scenario)
     if scenario == "line-to-column":
-        assert m["clearance"]["from_s"] == 20.0 and m["clearance"]["smallest_m"] > 0.15, (seed, m["clearance"])
+        c = m["clearance"]
+        assert c["from_s"] == 20.0 and c["safety_m"] == 0.3 and c["smallest_m"] > 0.3, (seed, c)
 print("%s, 20 seeds: worst settling %.2f s, RMS after window %.4f m, max after window %.3f m, "
       "max torque %.2f N m, clearance %.3f m" % (scenario, worst["settle"], worst["rms"],
       worst["max"], worst["torque"], worst["clearance"]))

@@ -392,7 +392,8 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   Reader cr(ctrl_file);
   const std::string cp = ctrl_file == path ? "controllers" : "";
   cr.only(ctrl, cp,
-          {"rules_dir", "follower", "kinematic", "desai", "tracker", "velocity_loop", "chain"});
+          {"rules_dir", "follower", "kinematic", "desai", "tracker", "velocity_loop", "chain",
+           "transition"});
   const std::string rules_dir =
       fs::absolute(relative_to(ctrl_file, cr.text(ctrl, cp, "rules_dir"))).lexically_normal();
   auto sub = [&](const char* key) { return cr.child(ctrl, cp, key, true); };
@@ -404,6 +405,26 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   if (chain.ignore_error_m <= chain.trust_error_m)
     cr.problem(chain_node["ignore_error_m"], Reader::join(pre("chain"), "ignore_error_m"),
                "must be larger than trust_error_m");
+  // Planned transitions (used by scenarios that ask for them): the defaults stand for absent keys.
+  formation::TransitionParams transition;
+  transition.footprint = sc.metrics.footprint;
+  {
+    const YAML::Node tn = cr.child(ctrl, cp, "transition", false);
+    const std::string tp = pre("transition");
+    cr.only(tn, tp,
+            {"max_speed_mps", "max_accel_mps2", "max_yaw_rate_radps", "merge_time_s",
+             "clearance_m", "at_slot_m", "grid_s", "horizon_s", "check_step_s"});
+    for (auto [key, value] :
+         {std::pair{"max_speed_mps", &transition.max_speed_mps},
+          std::pair{"max_accel_mps2", &transition.max_accel_mps2},
+          std::pair{"max_yaw_rate_radps", &transition.max_yaw_rate_radps},
+          std::pair{"merge_time_s", &transition.merge_time_s},
+          std::pair{"at_slot_m", &transition.at_slot_m}, std::pair{"grid_s", &transition.grid_s},
+          std::pair{"horizon_s", &transition.horizon_s},
+          std::pair{"check_step_s", &transition.check_step_s}})
+      *value = cr.positive(tn, tp, key, *value);
+    transition.clearance_m = cr.non_negative(tn, tp, "clearance_m", transition.clearance_m);
+  }
   const YAML::Node fo = sub("follower"), ki = sub("kinematic"), de = sub("desai"),
                    tr = sub("tracker"), vl = sub("velocity_loop");
   std::shared_ptr<const control::FollowerRules> follower_rules;
@@ -463,7 +484,11 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
 
   // Formation shapes and schedule.
   const YAML::Node form = r.child(root, "", "formation", true);
-  r.only(form, "formation", {"shapes_dir", "initial", "schedule"});
+  r.only(form, "formation", {"shapes_dir", "initial", "schedule", "transition"});
+  const std::string transition_kind = r.text(form, "formation", "transition", std::string("direct"));
+  if (transition_kind != "direct" && transition_kind != "planned")
+    r.problem(form["transition"], "formation.transition",
+              "'" + transition_kind + "' is not 'direct' (the paper's) or 'planned'");
   const std::string shapes_dir =
       fs::absolute(relative_to(path, r.text(form, "formation", "shapes_dir"))).lexically_normal();
   try {
@@ -690,6 +715,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     a.kinematic_rules = kinematic_rules;
     a.noise = noise;
     a.reference_filter = filter;
+    if (transition_kind == "planned") a.transition = transition;
     a.seed = sc.seed * 1000003ULL + id;
     for (const FollowerEntry& e : entries)
       if (e.id == id) a.controller = e.kind;

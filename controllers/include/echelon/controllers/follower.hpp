@@ -12,6 +12,7 @@
 
 #include "echelon/controllers/fuzzy.hpp"
 #include "echelon/controllers/planner.hpp"
+#include "echelon/controllers/tracking.hpp"
 #include "echelon/controllers/types.hpp"
 
 namespace echelon::control {
@@ -58,11 +59,21 @@ class FollowerController {
   void reset();
   FollowerCommand update(const RobotMeasurement& own, const RobotMeasurement& reference,
                          double reference_age_s, const FormationOffset& offset, double dt_s);
+  // Toward a target given directly (a planned formation transition, formation/transition.hpp)
+  // instead of the slot on the reference robot; `offset` is the assignment's (see
+  // HeadingPlanner::plan_toward).
+  // `feedforward` is added to the tables' torques: the model's torques for the target's
+  // planned accelerations (control::inverse_dynamics).
+  FollowerCommand update_toward(const RobotMeasurement& own, const VirtualFollower& target,
+                                const FormationOffset& offset, double dt_s,
+                                const TorquePair& feedforward = {});
 
   const FollowerParams& params() const { return params_; }
 
  private:
   WheelTorqueCommand brake(const RobotMeasurement& own) const;
+  // Eqs. (18)-(19) from the plan in cmd.diagnostics.plan.
+  void torques(const RobotMeasurement& own, FollowerCommand& cmd, const TorquePair& feedforward);
 
   FollowerParams params_;
   HeadingPlanner planner_;

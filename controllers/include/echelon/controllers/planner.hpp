@@ -49,6 +49,10 @@ class HeadingPlanner {
   // Inputs must be finite and dt > 0 (the controllers check before calling).
   Plan plan(const RobotMeasurement& own, const RobotMeasurement& reference,
             const FormationOffset& offset, double dt);
+  // The same toward a target given directly (a planned formation transition); `offset` is the
+  // assignment's, only to tell a new assignment (which restarts the differences) from the same.
+  Plan plan_toward(const RobotMeasurement& own, const VirtualFollower& target,
+                   const FormationOffset& offset, double dt);
 
  private:
   PlannerParams params_;

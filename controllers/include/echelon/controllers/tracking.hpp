@@ -38,6 +38,15 @@ struct VelocityTarget {
 WheelTorqueCommand velocity_loop(const VelocityLoopParams& p, const RobotMeasurement& own,
                                  const VelocityTarget& target);
 
+// The wheel torque sum and difference (tau_l + tau_r, tau_r - tau_l) the model needs for the
+// accelerations (a, alpha) at speed u and yaw rate w (the reduced equations, no limit).
+struct TorquePair {
+  double sum_nm = 0.0;
+  double difference_nm = 0.0;
+};
+TorquePair inverse_dynamics(const VelocityLoopParams& p, double u, double w, double accel_mps2,
+                            double yaw_accel_radps2);
+
 // Splits a torque sum and difference into wheel torques within the limit, keeping the
 // difference (steering) whole and giving the sum what is left.
 WheelTorqueCommand split_torque(double sum, double difference, double max_torque_nm);

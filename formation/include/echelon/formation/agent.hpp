@@ -14,6 +14,7 @@
 #include "echelon/controllers/tracking.hpp"
 #include "echelon/formation/plan.hpp"
 #include "echelon/formation/reference_filter.hpp"
+#include "echelon/formation/transition.hpp"
 
 namespace echelon::formation {
 
@@ -53,6 +54,8 @@ struct AgentSpec {
   std::shared_ptr<const control::KinematicRules> kinematic_rules;
   LinkNoise noise;
   std::optional<ReferenceFilterParams> reference_filter;  // none: use the data as received
+  // Planned transitions at formation switches (fuzzy followers); none: switch at once.
+  std::optional<TransitionParams> transition;
   std::uint64_t seed = 0;
 };
 
@@ -65,9 +68,6 @@ struct Decision {
   std::uint32_t reference_id = 0;
   double error_m = 0.0;  // to the desired pose, as this robot sees it
 };
-
-// Looks a robot's state up by id (nullptr when unknown or not received for this tick).
-using StateLookup = std::function<const control::RobotMeasurement*(std::uint32_t)>;
 
 class RobotAgent {
  public:
@@ -93,6 +93,9 @@ class RobotAgent {
   std::optional<ReferenceFilter> filter_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
+  // The transition into the plan of last_epoch_, while it lasts.
+  std::optional<Transition> transition_;
+  std::uint32_t last_epoch_ = UINT32_MAX;
   // The assignment the controller state belongs to; a change resets it.
   std::uint32_t last_reference_ = UINT32_MAX;
   control::FormationOffset last_offset_{};

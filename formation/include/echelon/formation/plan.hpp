@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,9 @@ struct Resolved {
 Resolved resolve(const Shape& shape, std::uint32_t leader_id,
                  const std::vector<std::uint32_t>& follower_ids, std::uint32_t epoch,
                  double switch_time_s);
+
+// Looks a robot's state up by id (nullptr when unknown or not received for this tick).
+using StateLookup = std::function<const control::RobotMeasurement*(std::uint32_t)>;
 
 // The plan in force at time t: the one with the latest switch time not after t (a later
 // epoch wins a tie). nullptr when none has started.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "echelon/formation/agent.hpp"
+#include "echelon/formation/footprint.hpp"
 #include "echelon/simulator/world.hpp"
 
 namespace echelon::formation {
@@ -72,13 +73,6 @@ struct RobotMetrics {
   std::uint64_t braking_ticks = 0;
 };
 
-// A robot's outline for collision checks: a rectangle centred on the axle midpoint p0, its
-// length along the heading.
-struct Footprint {
-  double length_m = 2.0;
-  double width_m = 1.5;
-};
-
 struct MetricsOptions {
   double window_start_s = 20.0;
   double settling_threshold_m = 0.1;
@@ -102,9 +96,5 @@ Closest closest_approach(const std::vector<TrajectoryRow>& rows, double from_s =
 // Between outlines (0 when they overlap: a collision).
 Closest smallest_clearance(const std::vector<TrajectoryRow>& rows, const Footprint& footprint,
                            double from_s = 0.0);
-
-// The gap between two robots' outlines at poses (x, y, phi); 0 when they overlap.
-double footprint_clearance(const Footprint& f, double xa, double ya, double phia, double xb,
-                           double yb, double phib);
 
 }  // namespace echelon::formation

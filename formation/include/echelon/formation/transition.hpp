@@ -1,0 +1,112 @@
+// Planned formation transitions (beyond the paper, opt-in per scenario): at a switch, instead of
+// chasing its new slot at once, every follower drives a planned trajectory to it, worked out
+// jointly for the whole formation so the outlines keep a clearance and nobody overshoots.
+//
+// Each moving follower brakes to rest, drives one smooth S-curve (forward or backward,
+// whichever way its new slot lies) to the point where its slot will be when the formation
+// re-forms, and accelerates onto the slot as it arrives. The curve starts just in time, at
+// once, or half-way between, whichever keeps the clearance (in that order of preference). All followers re-form at
+// one time t_r, the earliest on a grid at which every S-curve fits and every pair of planned
+// outlines keeps the clearance. The leader is predicted with its speed and yaw rate at the
+// switch (exact on straight lines and circles). docs/controller-design.md, "Planned
+// transitions", gives the reasons.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "echelon/controllers/planner.hpp"
+#include "echelon/formation/footprint.hpp"
+#include "echelon/formation/plan.hpp"
+
+namespace echelon::formation {
+
+struct TransitionParams {
+  double max_speed_mps = 1.5;     // along the S-curve
+  double max_accel_mps2 = 0.8;    // peak of every speed ramp
+  double max_yaw_rate_radps = 0.8;  // caps the S-curve's speed where it bends
+  double merge_time_s = 2.0;      // from rest onto the arriving slot
+  double clearance_m = 0.45;      // planned gap between outlines, above the safety distance
+  double at_slot_m = 0.3;         // a follower this close to its new slot keeps station live
+  double grid_s = 0.25;           // re-forming times tried
+  double horizon_s = 40.0;        // latest re-forming time tried, after the switch
+  double check_step_s = 0.1;      // clearance sampling
+  Footprint footprint;
+};
+
+struct Transition;
+class TransitionPath;
+
+// Plans the transition into `plan` from the states at its switch tick t0. nullopt when no
+// re-forming time within the horizon keeps the clearance (the followers then switch at once,
+// as the paper's do), or a follower would have to turn round, or the leader is unknown.
+std::optional<Transition> plan_transition(const Plan& plan, double t0_s, const StateLookup& states,
+                                          const TransitionParams& params,
+                                          double heading_blend_speed_mps);
+
+// One follower's planned motion, in world coordinates from the switch time t0.
+class TransitionPath {
+ public:
+  enum class Kind { kLive, kPlanned };  // live: already at its slot, keeps station as usual
+  TransitionPath() = default;
+
+  Kind kind() const { return kind_; }
+  std::uint32_t id() const { return id_; }
+  double end_s() const { return t_end_; }
+  // The target at time t in [t0, end_s()]: position, heading the robot should have, speed
+  // along that heading (negative while reversing).
+  control::VirtualFollower at(double t) const;
+  // Its rates there, for the model's feedforward torques: central differences over h, wide
+  // enough to smooth the kinks of the sampled curve (which 1 / h^2 would turn into chatter).
+  struct Motion {
+    double speed_mps, yaw_rate_radps, accel_mps2, yaw_accel_radps2;
+  };
+  Motion motion_at(double t, double h = 0.1) const;
+
+ private:
+  friend std::optional<Transition> plan_transition(const Plan&, double, const StateLookup&,
+                                                   const TransitionParams&, double);
+  control::VirtualFollower slot_at(double t) const;  // the predicted slot
+  // Brakes to rest and stays there (not planned yet).
+  void hold(const TransitionParams& params);
+  // Builds the S-curve and timing for re-forming at t_r; false when it does not fit.
+  bool build(double t_r, const TransitionParams& params);
+  // Arc-length table and speed law of the current tangents; false for a curve with a cusp.
+  bool time_curve(const TransitionParams& params);
+  control::VirtualFollower on_curve(double t) const;
+
+  Kind kind_ = Kind::kLive;
+  std::uint32_t id_ = 0;
+  // Predicted reference of the slot (constant speed and yaw rate from t0) and the offset.
+  control::RobotMeasurement leader0_{};
+  double t0_ = 0.0;
+  std::vector<control::FormationOffset> chain_;  // offsets from the leader down to this slot
+  double blend_speed_mps_ = 0.05;
+  // Brake: from speed v0 at pose start_ to rest over brake_s_.
+  control::RobotMeasurement start_{};
+  double brake_s_ = 0.0;
+  // S-curve: quintic Hermite from b_ to p_ (rest to rest), direction +1 forward / -1 reverse,
+  // tangents m0_, m1_ (best_scale_ times the chord); samples at u = i / (n - 1): arc length,
+  // du/ds, speed (limited by acceleration and yaw rate) and time from the curve's start.
+  double bx_ = 0, by_ = 0, px_ = 0, py_ = 0, park_heading_ = 0;
+  double m0x_ = 0, m0y_ = 0, m1x_ = 0, m1y_ = 0;
+  int direction_ = 1;
+  double best_scale_ = 0.5;
+  bool holding_ = false;
+  double start_share_ = 1.0;  // of the slack before the curve starts (1: just in time)
+  std::vector<double> arc_, du_ds_, speed_, time_;
+  double length_m_ = 0.0, curve_s_ = 0.0;
+  double end_speed_ = 0.0;  // > 0: the curve ends on the moving slot (no merge)
+  // Merge: from rest at p_ (the slot's place at t_r + merge/2) onto the slot over merge_s_.
+  double t_r_ = 0.0, merge_s_ = 0.0, t_end_ = 0.0;
+};
+
+struct Transition {
+  double t0_s = 0.0;
+  double end_s = 0.0;  // when the last follower is on its slot
+  std::vector<TransitionPath> paths;  // the followers of the plan
+  const TransitionPath* find(std::uint32_t id) const;
+};
+
+}  // namespace echelon::formation

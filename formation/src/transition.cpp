@@ -1,0 +1,367 @@
+#include "echelon/formation/transition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace echelon::formation {
+
+namespace {
+
+constexpr int kArcSamples = 129;
+
+// Smoothstep ramp 3 tau^2 - 2 tau^3 (0 -> 1, zero slope at both ends; peak slope 1.5) and its
+// integral tau^3 - tau^4 / 2 (1/2 at tau = 1).
+double ramp(double tau) { return tau * tau * (3.0 - 2.0 * tau); }
+double ramp_integral(double tau) { return tau * tau * tau * (1.0 - 0.5 * tau); }
+
+// Quintic Hermite with zero second derivatives at both ends: c(u) from b (tangent m0) to p
+// (tangent m1), and its derivative.
+struct Hermite {
+  double bx, by, m0x, m0y, m1x, m1y, px, py;
+  void at(double u, double& x, double& y) const {
+    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+    const double h00 = 1.0 - 10.0 * u3 + 15.0 * u4 - 6.0 * u5, h01 = 1.0 - h00;
+    const double h10 = u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5;
+    const double h11 = -4.0 * u3 + 7.0 * u4 - 3.0 * u5;
+    x = h00 * bx + h10 * m0x + h11 * m1x + h01 * px;
+    y = h00 * by + h10 * m0y + h11 * m1y + h01 * py;
+  }
+  void tangent(double u, double& x, double& y) const {
+    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u;
+    const double d01 = 30.0 * u2 - 60.0 * u3 + 30.0 * u4;
+    const double d10 = 1.0 - 18.0 * u2 + 32.0 * u3 - 15.0 * u4;
+    const double d11 = -12.0 * u2 + 28.0 * u3 - 15.0 * u4;
+    x = d01 * (px - bx) + d10 * m0x + d11 * m1x;
+    y = d01 * (py - by) + d10 * m0y + d11 * m1y;
+  }
+};
+
+// The reference robot moved on with constant speed and yaw rate for dt.
+control::RobotMeasurement predict(const control::RobotMeasurement& r, double dt) {
+  control::RobotMeasurement out = r;
+  const double w = r.yaw_rate_radps, v = r.speed_mps;
+  out.heading_rad = control::wrap_angle(r.heading_rad + w * dt);
+  if (std::abs(w * dt) < 1e-9) {
+    out.x_m += v * dt * std::cos(r.heading_rad);
+    out.y_m += v * dt * std::sin(r.heading_rad);
+  } else {
+    out.x_m += v / w * (std::sin(r.heading_rad + w * dt) - std::sin(r.heading_rad));
+    out.y_m -= v / w * (std::cos(r.heading_rad + w * dt) - std::cos(r.heading_rad));
+  }
+  return out;
+}
+
+control::VirtualFollower resting(double x, double y, double heading) {
+  return {x, y, heading, 0.0, std::cos(heading), std::sin(heading)};
+}
+
+}  // namespace
+
+const TransitionPath* Transition::find(std::uint32_t id) const {
+  for (const auto& p : paths)
+    if (p.id() == id) return &p;
+  return nullptr;
+}
+
+control::VirtualFollower TransitionPath::slot_at(double t) const {
+  control::RobotMeasurement ref = predict(leader0_, t - t0_);
+  control::VirtualFollower vf = resting(ref.x_m, ref.y_m, ref.heading_rad);
+  for (const auto& offset : chain_) {
+    vf = control::virtual_follower(ref, offset, blend_speed_mps_);
+    ref = {vf.x_m, vf.y_m, vf.heading_rad, vf.speed_mps, leader0_.yaw_rate_radps};
+  }
+  return vf;
+}
+
+void TransitionPath::hold(const TransitionParams& params) {
+  // Brake to rest along the heading: the smoothstep's peak deceleration is 1.5 v0 / T.
+  const double v0 = start_.speed_mps;
+  brake_s_ = 1.5 * std::abs(v0) / params.max_accel_mps2;
+  bx_ = start_.x_m + 0.5 * v0 * brake_s_ * std::cos(start_.heading_rad);
+  by_ = start_.y_m + 0.5 * v0 * brake_s_ * std::sin(start_.heading_rad);
+  holding_ = true;
+  t_r_ = t_end_ = std::numeric_limits<double>::infinity();
+}
+
+bool TransitionPath::build(double t_r, const TransitionParams& params) {
+  hold(params);
+  holding_ = false;
+  const double c0 = std::cos(start_.heading_rad), s0 = std::sin(start_.heading_rad);
+  merge_s_ = params.merge_time_s;
+  t_r_ = t_r;
+  t_end_ = t_r + merge_s_;
+  end_speed_ = 0.0;
+  control::VirtualFollower park = slot_at(t_r + 0.5 * merge_s_);
+  const double c1 = park.cos_heading, s1 = park.sin_heading;
+  // One curve turns the robot by up to about 105 deg; one that would have to turn round (the
+  // slot faces the other way) is not planned.
+  if (c0 * c1 + s0 * s1 < -0.25) return false;
+  direction_ = (park.x_m - bx_) * (c0 + c1) + (park.y_m - by_) * (s0 + s1) >= 0.0 ? 1 : -1;
+  // Forward onto a slot moving forward: the curve ends on the slot at its speed. Backward, the
+  // robot stops where the slot will pass and merges (it cannot reverse into a moving slot).
+  if (const control::VirtualFollower slot = slot_at(t_r); direction_ > 0 && slot.speed_mps > 0.0) {
+    park = slot;
+    end_speed_ = slot.speed_mps;
+    merge_s_ = 0.0;
+    t_end_ = t_r;
+  }
+  px_ = park.x_m, py_ = park.y_m, park_heading_ = park.heading_rad;
+  const double dx = px_ - bx_, dy = py_ - by_;
+  const double chord = std::hypot(dx, dy);
+  // The end tangents that make the curve quickest to drive.
+  double best = std::numeric_limits<double>::infinity();
+  for (double scale : {0.3, 0.5, 0.75, 1.0, 1.4}) {
+    const double l = scale * chord * direction_;
+    m0x_ = l * c0, m0y_ = l * s0, m1x_ = l * c1, m1y_ = l * s1;
+    if (time_curve(params) && curve_s_ < best) best = curve_s_, best_scale_ = scale;
+  }
+  if (!std::isfinite(best)) return false;
+  const double l = best_scale_ * chord * direction_;
+  m0x_ = l * c0, m0y_ = l * s0, m1x_ = l * c1, m1y_ = l * s1;
+  time_curve(params);
+  return t0_ + brake_s_ + curve_s_ <= t_r;
+}
+
+bool TransitionPath::time_curve(const TransitionParams& params) {
+  // Arc length, heading and the speed each sample allows (the yaw-rate cap where the curve
+  // bends); a curve whose tangent vanishes has a cusp and is refused.
+  const Hermite h{bx_, by_, m0x_, m0y_, m1x_, m1y_, px_, py_};
+  arc_.assign(kArcSamples, 0.0);
+  du_ds_.assign(kArcSamples, 0.0);
+  speed_.assign(kArcSamples, params.max_speed_mps);
+  time_.assign(kArcSamples, 0.0);
+  const double chord = std::hypot(px_ - bx_, py_ - by_);
+  const double du = 1.0 / (kArcSamples - 1);
+  const auto rate = [&](double u) {  // |c'(u)|
+    double tx, ty;
+    h.tangent(u, tx, ty);
+    return std::hypot(tx, ty);
+  };
+  double last_heading = 0.0;
+  for (int i = 0; i < kArcSamples; ++i) {
+    const double u = i * du;
+    double tx, ty;
+    h.tangent(u, tx, ty);
+    const double r = std::hypot(tx, ty);
+    if (chord > 1e-6 && r < 0.05 * chord) return false;
+    du_ds_[i] = r > 0.0 ? 1.0 / r : 0.0;
+    const double heading = std::atan2(ty, tx);
+    if (i > 0) {
+      // Simpson's rule on |c'|: the arc length to far better than the sampled curvature.
+      const double ds = du / 6.0 * (rate(u - du) + 4.0 * rate(u - 0.5 * du) + r);
+      arc_[i] = arc_[i - 1] + ds;
+      if (ds > 1e-9) {
+        const double v = params.max_yaw_rate_radps * ds /
+                         std::max(1e-9, std::abs(control::wrap_angle(heading - last_heading)));
+        speed_[i] = std::min(speed_[i], v);
+        speed_[i - 1] = std::min(speed_[i - 1], v);
+      }
+    }
+    last_heading = heading;
+  }
+  length_m_ = arc_.back();
+  // From rest to the end speed within the acceleration limit: forward, then backward pass.
+  const double a = params.max_accel_mps2;
+  speed_.front() = 0.0;
+  for (int i = 1; i < kArcSamples; ++i)
+    speed_[i] = std::min(speed_[i], std::sqrt(speed_[i - 1] * speed_[i - 1] +
+                                              2.0 * a * (arc_[i] - arc_[i - 1])));
+  if (speed_.back() < end_speed_) return false;
+  speed_.back() = end_speed_;
+  for (int i = kArcSamples - 2; i >= 0; --i)
+    speed_[i] = std::min(speed_[i], std::sqrt(speed_[i + 1] * speed_[i + 1] +
+                                              2.0 * a * (arc_[i + 1] - arc_[i])));
+  for (int i = 1; i < kArcSamples; ++i) {
+    const double vs = speed_[i - 1] + speed_[i];
+    time_[i] = time_[i - 1] + (vs > 0.0 ? 2.0 * (arc_[i] - arc_[i - 1]) / vs : 0.0);
+  }
+  curve_s_ = time_.back();
+  return true;
+}
+
+control::VirtualFollower TransitionPath::on_curve(double t) const {
+  // The sample interval of time t; constant acceleration within it.
+  const auto it = std::upper_bound(time_.begin(), time_.end(), t);
+  const std::size_t i =
+      std::clamp<std::size_t>(static_cast<std::size_t>(it - time_.begin()), 1, time_.size() - 1) - 1;
+  const double ds = arc_[i + 1] - arc_[i];
+  const double acc = ds > 0.0 ? (speed_[i + 1] * speed_[i + 1] - speed_[i] * speed_[i]) / (2.0 * ds) : 0.0;
+  const double tau = std::clamp(t - time_[i], 0.0, time_[i + 1] - time_[i]);
+  const double s = std::min(ds, speed_[i] * tau + 0.5 * acc * tau * tau);
+  const double v = speed_[i] + acc * tau;
+  // u(s) within the interval: cubic Hermite on the samples' u and du/ds = 1 / |c'(u)|, so the
+  // point moves along the curve at the speed law's rate (to fourth order, no kinks).
+  const double x = ds > 0.0 ? s / ds : 0.0, x2 = x * x, x3 = x2 * x;
+  const double u = ((2 * x3 - 3 * x2 + 1) * static_cast<double>(i) +
+                    (-2 * x3 + 3 * x2) * static_cast<double>(i + 1)) /
+                       (kArcSamples - 1) +
+                   ds * ((x3 - 2 * x2 + x) * du_ds_[i] + (x3 - x2) * du_ds_[i + 1]);
+  const Hermite h{bx_, by_, m0x_, m0y_, m1x_, m1y_, px_, py_};
+  double px, py, tx, ty;
+  h.at(u, px, py);
+  h.tangent(u, tx, ty);
+  if (std::hypot(tx, ty) < 1e-12) return resting(px, py, park_heading_);
+  control::VirtualFollower out = resting(px, py, std::atan2(direction_ * ty, direction_ * tx));
+  out.speed_mps = direction_ * v;
+  return out;
+}
+
+control::VirtualFollower TransitionPath::at(double t) const {
+  if (kind_ == Kind::kLive || t >= t_end_) return slot_at(t);  // also for a curve ending on it
+  const double since = std::max(0.0, t - t0_);
+  if (since < brake_s_) {
+    const double tau = since / brake_s_;
+    const double v0 = start_.speed_mps;
+    const double s = v0 * brake_s_ * (tau - ramp_integral(tau));
+    control::VirtualFollower out =
+        resting(start_.x_m + s * std::cos(start_.heading_rad),
+                start_.y_m + s * std::sin(start_.heading_rad), start_.heading_rad);
+    out.speed_mps = v0 * (1.0 - ramp(tau));
+    return out;
+  }
+  if (holding_) return resting(bx_, by_, start_.heading_rad);
+  // At rest where the brake ended until the curve starts (its share of the slack), then on
+  // the curve, then at rest at its end until t_r.
+  const double share = end_speed_ > 0.0 ? 1.0 : start_share_;  // ending on the slot: in time
+  const double curve_start = t0_ + brake_s_ + share * (t_r_ - t0_ - brake_s_ - curve_s_);
+  if (t < curve_start) return resting(bx_, by_, start_.heading_rad);
+  if (t < curve_start + curve_s_) return on_curve(t - curve_start);
+  if (t < t_r_) return resting(px_, py_, park_heading_);
+  // Merge: the slot's own path in warped time w(t), from its place at t_r + merge/2 (where
+  // the robot waits) with zero speed to the slot itself at t_r + merge with its speed.
+  const double tau = (t - t_r_) / merge_s_;
+  control::VirtualFollower out = slot_at(t_r_ + merge_s_ * (0.5 + ramp_integral(tau)));
+  out.speed_mps *= ramp(tau);
+  return out;
+}
+
+TransitionPath::Motion TransitionPath::motion_at(double t, double h) const {
+  const control::VirtualFollower a = at(t - h), b = at(t), c = at(t + h);
+  const double ab = control::wrap_angle(b.heading_rad - a.heading_rad);
+  const double bc = control::wrap_angle(c.heading_rad - b.heading_rad);
+  return {b.speed_mps, (ab + bc) / (2.0 * h), (c.speed_mps - a.speed_mps) / (2.0 * h),
+          (bc - ab) / (h * h)};
+}
+
+std::optional<Transition> plan_transition(const Plan& plan, double t0, const StateLookup& states,
+                                          const TransitionParams& params,
+                                          double heading_blend_speed_mps) {
+  const control::RobotMeasurement* leader = states(plan.leader_id);
+  if (!leader) return std::nullopt;
+  Transition out;
+  out.t0_s = t0;
+  for (const Assignment& a : plan.assignments) {
+    const control::RobotMeasurement* own = states(a.follower_id);
+    if (!own) continue;
+    TransitionPath p;
+    p.id_ = a.follower_id;
+    p.leader0_ = *leader;
+    p.t0_ = t0;
+    p.blend_speed_mps_ = heading_blend_speed_mps;
+    p.start_ = *own;
+    // The offsets from the leader down to this slot (a chain's predecessors first); a slot
+    // that does not hang on the leader (a robot outside the plan, a cycle) is not planned.
+    bool on_leader = false;
+    for (const Assignment* up = &a; up && p.chain_.size() <= plan.assignments.size();
+         up = plan.find(up->reference_id)) {
+      p.chain_.insert(p.chain_.begin(), up->offset);
+      if (up->reference_id == plan.leader_id) {
+        on_leader = true;
+        break;
+      }
+    }
+    if (!on_leader) continue;
+    const control::VirtualFollower slot = p.slot_at(t0);
+    p.kind_ = std::hypot(slot.x_m - own->x_m, slot.y_m - own->y_m) < params.at_slot_m
+                  ? TransitionPath::Kind::kLive
+                  : TransitionPath::Kind::kPlanned;
+    out.paths.push_back(std::move(p));
+  }
+  // Everyone the followers must keep clear of: each other and the leader (index n, predicted).
+  const std::size_t n = out.paths.size();
+  const auto pose_at = [&](std::size_t i, double t) {
+    if (i < n) return out.paths[i].at(t);
+    const control::RobotMeasurement l = predict(*leader, t - t0);
+    return resting(l.x_m, l.y_m, l.heading_rad);
+  };
+  const double reach = std::hypot(params.footprint.length_m, params.footprint.width_m);
+  const auto gap = [&](std::size_t i, std::size_t j, double t, double enough) {
+    const auto a = pose_at(i, t), b = pose_at(j, t);
+    // Outlines whose circumscribed circles are that far apart need no closer look.
+    if (std::hypot(a.x_m - b.x_m, a.y_m - b.y_m) > reach + enough) return enough;
+    return footprint_clearance(params.footprint, a.x_m, a.y_m, a.heading_rad, b.x_m, b.y_m,
+                               b.heading_rad);
+  };
+  std::vector<std::size_t> planned;
+  for (std::size_t i = 0; i < n; ++i)
+    if (out.paths[i].kind_ == TransitionPath::Kind::kPlanned) planned.push_back(i);
+  // Each pair keeps the planned clearance, or what it has at the start or will have in the
+  // new formation when that is less (the transition must not be what brings them closer).
+  for (std::size_t i : planned) out.paths[i].hold(params);
+  const double settled = t0 + params.horizon_s + params.merge_time_s + 1.0;
+  std::vector<double> needed((n + 1) * (n + 1));
+  for (std::size_t i = 0; i <= n; ++i)
+    for (std::size_t j = 0; j <= n; ++j) {
+      const auto slot = [&](std::size_t k) {
+        if (k < n) return out.paths[k].slot_at(settled);
+        const control::RobotMeasurement l = predict(*leader, settled - t0);
+        return resting(l.x_m, l.y_m, l.heading_rad);
+      };
+      const auto a = slot(i), b = slot(j);
+      const double in_formation = i == j ? 0.0
+                                         : footprint_clearance(params.footprint, a.x_m, a.y_m,
+                                                               a.heading_rad, b.x_m, b.y_m,
+                                                               b.heading_rad);
+      needed[i * (n + 1) + j] = std::min({params.clearance_m, in_formation,
+                                          i == j ? 0.0 : gap(i, j, t0, params.clearance_m)}) -
+                                1e-6;
+    }
+
+  // Prioritised planning: the followers one after the other, each at its earliest re-forming
+  // time that keeps clear of the leader and of those planned before it (each pair is checked
+  // when the later of the two is planned); over every order for small formations, the order
+  // with the earliest end wins.
+  std::vector<std::size_t> order = planned;
+  std::sort(order.begin(), order.end());
+  constexpr double kShares[] = {1.0, 0.0, 0.5};  // of the slack: just in time, at once, between
+  std::optional<std::vector<TransitionPath>> best;
+  double best_end = std::numeric_limits<double>::infinity();
+  do {
+    for (std::size_t i : planned) out.paths[i].hold(params);
+    double end = t0;
+    bool all = true;
+    for (std::size_t i : order) {
+      TransitionPath& p = out.paths[i];
+      bool found = false;
+      for (double t_r = t0 + params.grid_s; !found && t_r <= t0 + params.horizon_s + 1e-9;
+           t_r += params.grid_s) {
+        if (t_r >= best_end) break;  // it would end no earlier than an order already found
+        if (!p.build(t_r, params)) continue;
+        const double until = std::max(end, p.t_end_);
+        for (double share : kShares) {
+          if (p.end_speed_ > 0.0 && share != 1.0) break;  // ends on the slot: just in time only
+          p.start_share_ = share;
+          found = true;
+          for (double t = t0; found && t <= until; t += params.check_step_s)
+            for (std::size_t j = 0; found && j <= n; ++j)
+              if (j != i && (j == n || !out.paths[j].holding_))
+                found = gap(i, j, t, needed[i * (n + 1) + j]) >= needed[i * (n + 1) + j];
+          if (found) break;
+        }
+      }
+      if (!found) {
+        all = false;
+        break;
+      }
+      end = std::max(end, p.t_end_);
+    }
+    if (all && end < best_end) best_end = end, best = out.paths;
+  } while (planned.size() <= 4 && std::next_permutation(order.begin(), order.end()));
+  if (!best) return std::nullopt;
+  out.paths = std::move(*best);
+  out.end_s = best_end;
+  return out;
+}
+
+}  // namespace echelon::formation

@@ -1,0 +1,223 @@
+// Planned formation transitions: paths a wheeled robot can drive, within the limits, clear of
+// one another, starting where the robots are and ending on the new slots.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "echelon/formation/transition.hpp"
+
+namespace echelon::formation {
+namespace {
+
+constexpr double kBlend = 0.05;  // heading_blend_speed_mps of config/controllers.yaml
+constexpr double kDeg = M_PI / 180.0;
+
+Plan star(std::uint32_t epoch, std::initializer_list<std::pair<double, double>> slots) {
+  Plan p;
+  p.epoch = epoch;
+  p.leader_id = 0;
+  std::uint32_t id = 1;
+  for (const auto& [distance, angle_deg] : slots)
+    p.assignments.push_back({id++, 0, {distance, angle_deg * kDeg}});
+  return p;
+}
+// config/formations/line.yaml and column.yaml, three followers.
+Plan line() { return star(1, {{3.5, 90}, {3.5, -90}, {7.0, 90}}); }
+Plan column() { return star(2, {{3.5, 180}, {7.0, 180}, {10.5, 180}}); }
+
+struct Fleet {
+  std::map<std::uint32_t, control::RobotMeasurement> states;
+  StateLookup lookup() const {
+    return [this](std::uint32_t id) -> const control::RobotMeasurement* {
+      const auto it = states.find(id);
+      return it == states.end() ? nullptr : &it->second;
+    };
+  }
+};
+
+// The leader and every follower exactly on its slot of `plan`, moving with it.
+Fleet on_slots(const control::RobotMeasurement& leader, const Plan& plan) {
+  Fleet f;
+  f.states[0] = leader;
+  for (const auto& a : plan.assignments) {
+    const auto vf = control::virtual_follower(leader, a.offset, kBlend);
+    f.states[a.follower_id] = {vf.x_m, vf.y_m, vf.heading_rad, vf.speed_mps,
+                               leader.yaw_rate_radps};
+  }
+  return f;
+}
+
+// The leader of line-to-column at the switch: 10 m along +x at 0.5 m/s.
+const control::RobotMeasurement kStraight{10.0, 0.0, 0.0, 0.5, 0.0};
+// The circle-column leader (8 m radius at 0.5 m/s, counter-clockwise) a quarter lap on.
+const control::RobotMeasurement kCircling{8.0, 8.0, M_PI / 2, 0.5, 0.0625};
+
+// The leader at time t from its state at t0 with constant speed and yaw rate (straight line or
+// circular arc), and the slot at `offset` from it: what a plan must end on.
+control::VirtualFollower expected_slot(const control::RobotMeasurement& l0, double dt,
+                                       const control::FormationOffset& offset) {
+  control::RobotMeasurement l = l0;
+  if (l0.yaw_rate_radps == 0.0) {
+    l.x_m += l0.speed_mps * dt * std::cos(l0.heading_rad);
+    l.y_m += l0.speed_mps * dt * std::sin(l0.heading_rad);
+  } else {
+    // Around the centre of the circle, radius v / w to the left of the heading.
+    const double r = l0.speed_mps / l0.yaw_rate_radps;
+    const double cx = l0.x_m - r * std::sin(l0.heading_rad), cy = l0.y_m + r * std::cos(l0.heading_rad);
+    l.heading_rad = l0.heading_rad + l0.yaw_rate_radps * dt;
+    l.x_m = cx + r * std::sin(l.heading_rad);
+    l.y_m = cy - r * std::cos(l.heading_rad);
+  }
+  return control::virtual_follower(l, offset, kBlend);
+}
+
+const TransitionParams kParams{};  // the defaults are config/controllers.yaml's
+
+// Checks every planned path of `tr` for `plan` from `fleet` (see the test names below).
+void expect_drivable_and_on_slot(const Transition& tr, const Plan& plan, const Fleet& fleet,
+                                 const control::RobotMeasurement& leader) {
+  const double t0 = tr.t0_s;
+  for (const Assignment& a : plan.assignments) {
+    const TransitionPath* p = tr.find(a.follower_id);
+    ASSERT_NE(p, nullptr) << a.follower_id;
+    // It starts where the robot is, moving as it moves.
+    const control::RobotMeasurement& s = fleet.states.at(a.follower_id);
+    const auto start = p->at(t0);
+    EXPECT_NEAR(start.x_m, s.x_m, 1e-9);
+    EXPECT_NEAR(start.y_m, s.y_m, 1e-9);
+    EXPECT_NEAR(control::wrap_angle(start.heading_rad - s.heading_rad), 0.0, 1e-9);
+    EXPECT_NEAR(start.speed_mps, s.speed_mps, 1e-9);
+    // It ends on the slot, which moves on with the leader.
+    const auto end = p->at(p->end_s()), slot = expected_slot(leader, p->end_s() - t0, a.offset);
+    EXPECT_NEAR(end.x_m, slot.x_m, 1e-6) << a.follower_id;
+    EXPECT_NEAR(end.y_m, slot.y_m, 1e-6) << a.follower_id;
+    EXPECT_NEAR(control::wrap_angle(end.heading_rad - slot.heading_rad), 0.0, 1e-6);
+    EXPECT_NEAR(end.speed_mps, slot.speed_mps, 1e-6);
+    // Drivable: the position moves only along the heading, at the stated signed speed (no
+    // sideways motion, the nonholonomic constraint), continuously, within the limits.
+    constexpr double kDt = 1e-3;
+    double worst_side = 0.0, worst_along = 0.0, fastest = 0.0, hardest = 0.0, quickest_turn = 0.0;
+    for (double t = t0 + kDt; t < p->end_s() - kDt; t += kDt) {
+      const auto a0 = p->at(t - kDt), a1 = p->at(t), a2 = p->at(t + kDt);
+      const double vx = (a2.x_m - a0.x_m) / (2 * kDt), vy = (a2.y_m - a0.y_m) / (2 * kDt);
+      const double c = std::cos(a1.heading_rad), sn = std::sin(a1.heading_rad);
+      worst_side = std::max(worst_side, std::abs(-sn * vx + c * vy));
+      worst_along = std::max(worst_along, std::abs(c * vx + sn * vy - a1.speed_mps));
+      fastest = std::max(fastest, std::abs(a1.speed_mps));
+      hardest = std::max(hardest, std::abs(a2.speed_mps - a0.speed_mps) / (2 * kDt));
+      quickest_turn = std::max(
+          quickest_turn, std::abs(control::wrap_angle(a2.heading_rad - a0.heading_rad)) / (2 * kDt));
+    }
+    std::printf("[ measured ] robot %u: ends %.2f s after the switch; worst sideways %.1e m/s, "
+                "speed mismatch %.1e m/s; fastest %.2f m/s, accel %.2f m/s^2, yaw rate %.2f rad/s\n",
+                a.follower_id, p->end_s() - t0, worst_side, worst_along, fastest, hardest,
+                quickest_turn);
+    EXPECT_LT(worst_side, 1e-4);  // finite differences over 1 ms
+    EXPECT_LT(worst_along, 2e-3);
+    EXPECT_LE(fastest, kParams.max_speed_mps + 1e-9);
+    // The speed law's sample intervals have constant acceleration within the limit; the merge
+    // ramps to the slot's speed over merge_time_s (peak 1.5 v / T).
+    EXPECT_LE(hardest, std::max(kParams.max_accel_mps2, 1.5 * 0.5 / kParams.merge_time_s) + 0.02);
+    // The curvature cap: yaw rate from heading change per sample interval.
+    EXPECT_LE(quickest_turn, kParams.max_yaw_rate_radps * 1.05 + leader.yaw_rate_radps);
+  }
+}
+
+// The smallest gap between any two planned outlines (and the leader's), sampled every 10 ms.
+double smallest_gap(const Transition& tr, const control::RobotMeasurement& leader, double until) {
+  double smallest = INFINITY;
+  for (double t = tr.t0_s; t <= until; t += 0.01) {
+    std::vector<control::VirtualFollower> poses;
+    const auto l = expected_slot(leader, t - tr.t0_s, {0.0, 0.0});
+    poses.push_back(l);
+    for (const auto& p : tr.paths) poses.push_back(p.at(t));
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      for (std::size_t j = i + 1; j < poses.size(); ++j)
+        smallest = std::min(smallest, footprint_clearance(kParams.footprint, poses[i].x_m,
+                                                          poses[i].y_m, poses[i].heading_rad,
+                                                          poses[j].x_m, poses[j].y_m,
+                                                          poses[j].heading_rad));
+  }
+  return smallest;
+}
+
+TEST(Transition, LineToColumnBehindAStraightLeaderIsDrivableAndEndsOnTheSlots) {
+  const Fleet fleet = on_slots(kStraight, line());
+  const auto tr = plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(tr.has_value());
+  expect_drivable_and_on_slot(*tr, column(), fleet, kStraight);
+  // The goal is 15 s to within 0.1 m; the plan leaves the controller room.
+  EXPECT_LT(tr->end_s - 20.0, 13.0);
+  // The far follower (7 m abeam to 10.5 m behind) cannot get there forward in time: the slot
+  // is 3 m behind its start 15 s on (0.5 m/s x 15 s - 10.5 m); it reverses.
+  EXPECT_LT(tr->find(3)->at(22.0).speed_mps, 0.0);
+}
+
+TEST(Transition, PlannedOutlinesKeepTheClearance) {
+  const Fleet fleet = on_slots(kStraight, line());
+  const auto tr = plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(tr.has_value());
+  // The planner checks every check_step_s (0.1 s); between its samples the gap may dip a little
+  // below the planned 0.45 m, never to the 0.3 m safety distance.
+  const double gap = smallest_gap(*tr, kStraight, tr->end_s + 5.0);
+  std::printf("[ measured ] smallest planned gap between outlines %.3f m (planned %.2f m)\n", gap,
+              kParams.clearance_m);
+  EXPECT_GT(gap, kParams.clearance_m - 0.05);
+}
+
+TEST(Transition, ColumnBackToLineIsPlannedToo) {
+  const Fleet fleet = on_slots(kStraight, column());
+  const auto tr = plan_transition(line(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(tr.has_value());
+  expect_drivable_and_on_slot(*tr, line(), fleet, kStraight);
+  EXPECT_GT(smallest_gap(*tr, kStraight, tr->end_s + 5.0), kParams.clearance_m - 0.05);
+}
+
+TEST(Transition, OnACircleTheSlotsArePredictedAlongTheArc) {
+  const Fleet fleet = on_slots(kCircling, line());
+  const auto tr = plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(tr.has_value());
+  expect_drivable_and_on_slot(*tr, column(), fleet, kCircling);
+}
+
+TEST(Transition, FollowersAlreadyOnTheirSlotsKeepStation) {
+  const Fleet fleet = on_slots(kStraight, line());
+  const auto tr = plan_transition(line(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(tr.has_value());
+  for (const auto& p : tr->paths) EXPECT_EQ(p.kind(), TransitionPath::Kind::kLive) << p.id();
+  EXPECT_EQ(tr->end_s, 20.0);
+}
+
+TEST(Transition, AFollowerThatWouldHaveToTurnRoundIsNotPlanned) {
+  // Follower 1 faces against the leader: no single S-curve joins the two headings, so the
+  // followers switch as the paper's do (nullopt).
+  Fleet fleet = on_slots(kStraight, line());
+  fleet.states[1].heading_rad = M_PI;
+  fleet.states[1].speed_mps = -0.5;
+  EXPECT_FALSE(plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend).has_value());
+}
+
+TEST(Transition, WithoutTheLeaderThereIsNoPlan) {
+  Fleet fleet = on_slots(kStraight, line());
+  fleet.states.erase(0);
+  EXPECT_FALSE(plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend).has_value());
+}
+
+TEST(Transition, PlansRepeatExactly) {
+  // Every agent plans the whole formation from the same world sample: they must agree bit for
+  // bit, or their paths would not be the ones checked against each other.
+  const Fleet fleet = on_slots(kStraight, line());
+  const auto a = plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend);
+  const auto b = plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(a && b);
+  for (std::uint32_t id = 1; id <= 3; ++id)
+    for (double t = 20.0; t < a->end_s + 1.0; t += 0.37) {
+      EXPECT_EQ(a->find(id)->at(t).x_m, b->find(id)->at(t).x_m);
+      EXPECT_EQ(a->find(id)->at(t).heading_rad, b->find(id)->at(t).heading_rad);
+    }
+}
+
+}  // namespace
+}  // namespace echelon::formation
