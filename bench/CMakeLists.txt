@@ -14,3 +14,9 @@ target_compile_definitions(bench_controllers PRIVATE
 # The raw DDS baseline of the control loop (bench/dds_loop.sh runs it beside echelon).
 add_executable(bench_dds_pingpong bench_dds_pingpong.cpp)
 target_link_libraries(bench_dds_pingpong PRIVATE echelon_dds)
+
+# Planning a formation transition against one follower tick.
+add_executable(bench_transition bench_transition.cpp)
+target_link_libraries(bench_transition PRIVATE echelon_formation benchmark::benchmark)
+target_compile_definitions(bench_transition PRIVATE
+  ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -278,45 +278,76 @@ std::optional<Transition> plan_transition(const Plan& plan, double t0, const Sta
                   : TransitionPath::Kind::kPlanned;
     out.paths.push_back(std::move(p));
   }
-  // Everyone the followers must keep clear of: each other and the leader (index n, predicted).
+  // Everyone the followers must keep clear of: each other and the leader (index n, predicted),
+  // sampled every check_step_s from t0 (a follower's samples once it is planned or live).
   const std::size_t n = out.paths.size();
-  const auto pose_at = [&](std::size_t i, double t) {
-    if (i < n) return out.paths[i].at(t);
-    const control::RobotMeasurement l = predict(*leader, t - t0);
-    return resting(l.x_m, l.y_m, l.heading_rad);
+  const std::size_t steps =
+      static_cast<std::size_t>((params.horizon_s + params.merge_time_s) / params.check_step_s) + 2;
+  const auto time_of = [&](std::size_t k) { return t0 + static_cast<double>(k) * params.check_step_s; };
+  std::vector<std::vector<control::VirtualFollower>> poses(n + 1);
+  const auto sample = [&](std::size_t i) {
+    poses[i].resize(steps);
+    for (std::size_t k = 0; k < steps; ++k) {
+      if (i < n) {
+        poses[i][k] = out.paths[i].at(time_of(k));
+      } else {
+        const control::RobotMeasurement l = predict(*leader, time_of(k) - t0);
+        poses[i][k] = resting(l.x_m, l.y_m, l.heading_rad);
+      }
+    }
   };
   const double reach = std::hypot(params.footprint.length_m, params.footprint.width_m);
-  const auto gap = [&](std::size_t i, std::size_t j, double t, double enough) {
-    const auto a = pose_at(i, t), b = pose_at(j, t);
+  const auto gap = [&](const control::VirtualFollower& a, const control::VirtualFollower& b,
+                       double enough) {
     // Outlines whose circumscribed circles are that far apart need no closer look.
     if (std::hypot(a.x_m - b.x_m, a.y_m - b.y_m) > reach + enough) return enough;
     return footprint_clearance(params.footprint, a.x_m, a.y_m, a.heading_rad, b.x_m, b.y_m,
                                b.heading_rad);
   };
   std::vector<std::size_t> planned;
-  for (std::size_t i = 0; i < n; ++i)
-    if (out.paths[i].kind_ == TransitionPath::Kind::kPlanned) planned.push_back(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (out.paths[i].kind_ == TransitionPath::Kind::kPlanned) {
+      planned.push_back(i);
+      out.paths[i].hold(params);
+    } else {
+      sample(i);
+    }
+  }
+  sample(n);
   // Each pair keeps the planned clearance, or what it has at the start or will have in the
   // new formation when that is less (the transition must not be what brings them closer).
-  for (std::size_t i : planned) out.paths[i].hold(params);
   const double settled = t0 + params.horizon_s + params.merge_time_s + 1.0;
-  std::vector<double> needed((n + 1) * (n + 1));
+  const auto final_pose = [&](std::size_t k) {
+    if (k < n) return out.paths[k].slot_at(settled);
+    const control::RobotMeasurement l = predict(*leader, settled - t0);
+    return resting(l.x_m, l.y_m, l.heading_rad);
+  };
+  const auto start_pose = [&](std::size_t k) {
+    return k < n ? out.paths[k].at(t0) : poses[n][0];
+  };
+  std::vector<double> needed((n + 1) * (n + 1), 0.0);
   for (std::size_t i = 0; i <= n; ++i)
-    for (std::size_t j = 0; j <= n; ++j) {
-      const auto slot = [&](std::size_t k) {
-        if (k < n) return out.paths[k].slot_at(settled);
-        const control::RobotMeasurement l = predict(*leader, settled - t0);
-        return resting(l.x_m, l.y_m, l.heading_rad);
-      };
-      const auto a = slot(i), b = slot(j);
-      const double in_formation = i == j ? 0.0
-                                         : footprint_clearance(params.footprint, a.x_m, a.y_m,
-                                                               a.heading_rad, b.x_m, b.y_m,
-                                                               b.heading_rad);
-      needed[i * (n + 1) + j] = std::min({params.clearance_m, in_formation,
-                                          i == j ? 0.0 : gap(i, j, t0, params.clearance_m)}) -
-                                1e-6;
+    for (std::size_t j = 0; j <= n; ++j)
+      if (i != j)
+        needed[i * (n + 1) + j] =
+            std::min({params.clearance_m, gap(final_pose(i), final_pose(j), params.clearance_m),
+                      gap(start_pose(i), start_pose(j), params.clearance_m)}) -
+            1e-6;
+
+  // A follower's path for each re-forming time on the grid, built once for every order below.
+  const std::size_t grid = static_cast<std::size_t>(params.horizon_s / params.grid_s + 1e-9);
+  std::vector<std::vector<std::optional<TransitionPath>>> built(n);
+  const auto build = [&](std::size_t i, std::size_t g) -> const std::optional<TransitionPath>& {
+    auto& cache = built[i];
+    if (cache.empty()) cache.resize(grid + 1);
+    if (!cache[g]) {
+      TransitionPath p = out.paths[i];
+      // An unbuildable time is remembered as a holding path.
+      if (!p.build(t0 + static_cast<double>(g) * params.grid_s, params)) p.hold(params);
+      cache[g] = std::move(p);
     }
+    return cache[g];
+  };
 
   // Prioritised planning: the followers one after the other, each at its earliest re-forming
   // time that keeps clear of the leader and of those planned before it (each pair is checked
@@ -327,34 +358,43 @@ std::optional<Transition> plan_transition(const Plan& plan, double t0, const Sta
   constexpr double kShares[] = {1.0, 0.0, 0.5};  // of the slack: just in time, at once, between
   std::optional<std::vector<TransitionPath>> best;
   double best_end = std::numeric_limits<double>::infinity();
+  std::vector<bool> fixed(n + 1, false);
   do {
-    for (std::size_t i : planned) out.paths[i].hold(params);
+    for (std::size_t i = 0; i <= n; ++i) fixed[i] = i == n || out.paths[i].kind_ == TransitionPath::Kind::kLive;
     double end = t0;
     bool all = true;
     for (std::size_t i : order) {
-      TransitionPath& p = out.paths[i];
       bool found = false;
-      for (double t_r = t0 + params.grid_s; !found && t_r <= t0 + params.horizon_s + 1e-9;
-           t_r += params.grid_s) {
+      for (std::size_t g = 1; !found && g <= grid; ++g) {
+        const double t_r = t0 + static_cast<double>(g) * params.grid_s;
         if (t_r >= best_end) break;  // it would end no earlier than an order already found
-        if (!p.build(t_r, params)) continue;
+        const std::optional<TransitionPath>& candidate = build(i, g);
+        if (candidate->holding_) continue;
+        TransitionPath p = *candidate;
         const double until = std::max(end, p.t_end_);
         for (double share : kShares) {
           if (p.end_speed_ > 0.0 && share != 1.0) break;  // ends on the slot: just in time only
           p.start_share_ = share;
           found = true;
-          for (double t = t0; found && t <= until; t += params.check_step_s)
+          for (std::size_t k = 0; found && k < steps && time_of(k) <= until; ++k) {
+            const control::VirtualFollower own = p.at(time_of(k));
             for (std::size_t j = 0; found && j <= n; ++j)
-              if (j != i && (j == n || !out.paths[j].holding_))
-                found = gap(i, j, t, needed[i * (n + 1) + j]) >= needed[i * (n + 1) + j];
+              if (j != i && fixed[j])
+                found = gap(own, poses[j][k], needed[i * (n + 1) + j]) >= needed[i * (n + 1) + j];
+          }
           if (found) break;
+        }
+        if (found) {
+          out.paths[i] = std::move(p);
+          sample(i);
+          fixed[i] = true;
         }
       }
       if (!found) {
         all = false;
         break;
       }
-      end = std::max(end, p.t_end_);
+      end = std::max(end, out.paths[i].t_end_);
     }
     if (all && end < best_end) best_end = end, best = out.paths;
   } while (planned.size() <= 4 && std::next_permutation(order.begin(), order.end()));

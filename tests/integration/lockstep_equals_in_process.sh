@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A lockstep run over DDS (separate processes) and the in-process run of the same resolved
-# scenario must give byte-identical trajectories. Runs in its own network namespace and domain.
+# scenario must give byte-identical trajectories (a circle, then the planned line-to-column
+# switch). Runs in its own network namespace and domain.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -17,3 +18,11 @@ if awk -F, 'NR > 1 && $16 != 0 { bad++ } END { exit !bad }' "$out/dds/trajectory
   exit 1
 fi
 echo "identical: $rows lines"
+# The same for a planned formation switch: every robot's agent plans the whole formation from
+# its own copy of the world sample, and the plans must agree with the in-process run's.
+"$root/scripts/netns-run" "$echelon" --log-level warn run "$root/scenarios/line-to-column.yaml" \
+  --out "$out/switch-dds" --domain "$domain"
+"$echelon" --log-level warn run "$out/switch-dds/scenario.yaml" --out "$out/switch-in-process" \
+  --in-process
+cmp "$out/switch-dds/trajectory.csv" "$out/switch-in-process/trajectory.csv"
+echo "identical with a planned switch: $(wc -l < "$out/switch-dds/trajectory.csv") lines"
