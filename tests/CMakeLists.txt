@@ -23,6 +23,7 @@ target_compile_definitions(test_controllers PRIVATE ECHELON_CONFIG_DIR="${PROJEC
 echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_filter.cpp
               formation/test_transition.cpp)
 target_link_libraries(test_formation PRIVATE echelon_formation)
+target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 add_test(NAME structure.pure_cores
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_pure_cores.sh ${PROJECT_SOURCE_DIR})

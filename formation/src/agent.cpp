@@ -99,12 +99,18 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
   if (plan->epoch != last_epoch_) {
     // Planned only at a switch this agent sees happen: not into the first plan it knows (the
     // starting formation, or one in force before a late start), where the others may not.
-    const bool switch_seen = last_epoch_ != UINT32_MAX && t - plan->switch_time_s < dt;
+    const bool first = last_epoch_ == UINT32_MAX, switch_seen = t - plan->switch_time_s < dt;
     last_epoch_ = plan->epoch;
     transition_.reset();
-    if (spec_.transition && fuzzy_ && switch_seen)
+    const bool plans = spec_.transition && fuzzy_ && !first && plan->find(spec_.id);
+    if (plans && !switch_seen) d.switched = Decision::Switch::kMissedSwitchTick;
+    if (plans && switch_seen) {
       transition_ = plan_transition(*plan, t, states, *spec_.transition,
                                     spec_.follower.planner.heading_blend_speed_mps);
+      const TransitionPath* own_path = transition_ ? transition_->find(spec_.id) : nullptr;
+      d.switched = own_path ? Decision::Switch::kPlanned : Decision::Switch::kUnplanned;
+      d.on_slot_s = own_path && own_path->kind() == TransitionPath::Kind::kPlanned ? own_path->end_s() : t;
+    }
   }
   const Assignment* a = plan->find(spec_.id);
   if (!a) return brake(control::CommandStatus::kOk);  // not in the formation: hold still

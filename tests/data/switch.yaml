@@ -1,4 +1,5 @@
-# Line abreast, switched to a wedge at run time by `echelon formation set` (lockstep paced at 4x).
+# Line abreast, switched to a wedge at run time by `echelon formation set` (lockstep paced at 4x),
+# with a planned transition: every agent plans it when the requested plan takes effect.
 name: runtime-switch
 description: straight leader at 0.5 m/s, three followers in a line until an operator asks for a wedge
 duration_s: 40
@@ -6,7 +7,7 @@ seed: 3
 timing: {mode: lockstep, control_period_s: 0.02, physics_substeps: 20, realtime_factor: 4.0}
 robot_model: ../../config/robots/table1.yaml
 controllers: ../../config/controllers.yaml
-formation: {shapes_dir: ../../config/formations, initial: line, schedule: []}
+formation: {shapes_dir: ../../config/formations, initial: line, schedule: [], transition: planned}
 leader:
   id: 0
   path: {geometry: {kind: line, length_m: 100}, speed: [[0, 0], [2, 0.5]]}

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "echelon/formation/agent.hpp"
 #include "echelon/formation/transition.hpp"
 
 namespace echelon::formation {
@@ -217,6 +218,45 @@ TEST(Transition, PlansRepeatExactly) {
       EXPECT_EQ(a->find(id)->at(t).x_m, b->find(id)->at(t).x_m);
       EXPECT_EQ(a->find(id)->at(t).heading_rad, b->find(id)->at(t).heading_rad);
     }
+}
+
+// A follower's agent that plans its transitions (the loader's settings for the fuzzy follower).
+RobotAgent planning_agent(std::uint32_t id) {
+  AgentSpec spec;
+  spec.id = id;
+  spec.follower = {5.0, 0.5, 20.0, 20.0, {0.1, kBlend, true}};
+  spec.follower_rules = std::make_shared<control::FollowerRules>(
+      control::FollowerRules::load(std::string(ECHELON_CONFIG_DIR) + "/rules"));
+  spec.transition = kParams;
+  return RobotAgent(spec);
+}
+
+TEST(Transition, AnAgentPlansAtTheSwitchTickAndSaysWhenItWillBeOnItsSlot) {
+  std::vector<Plan> plans = {line(), column()};
+  plans[1].switch_time_s = 20.0;
+  const Fleet fleet = on_slots(kStraight, line());
+  RobotAgent agent = planning_agent(3);
+  // The starting formation is not a switch.
+  auto d = agent.decide(19.98, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
+  EXPECT_EQ(d.switched, Decision::Switch::kNone);
+  d = agent.decide(20.0, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
+  EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
+  const auto expected = plan_transition(plans[1], 20.0, fleet.lookup(), kParams, kBlend);
+  EXPECT_EQ(d.on_slot_s, expected->find(3)->end_s());
+  d = agent.decide(20.02, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
+  EXPECT_EQ(d.switched, Decision::Switch::kNone);  // said once
+}
+
+TEST(Transition, AnAgentThatMissedTheSwitchTickSwitchesAtOnceAndSaysSo) {
+  // Its states at a later tick are not the ones the others planned from: its own plan would
+  // not be the one they checked theirs against.
+  std::vector<Plan> plans = {line(), column()};
+  plans[1].switch_time_s = 20.0;
+  const Fleet fleet = on_slots(kStraight, line());
+  RobotAgent agent = planning_agent(3);
+  agent.decide(19.98, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
+  const auto d = agent.decide(20.04, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
+  EXPECT_EQ(d.switched, Decision::Switch::kMissedSwitchTick);
 }
 
 }  // namespace

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # An operator switches a running formation (line -> wedge) with `echelon formation set`; the
-# followers converge to the new formation. A request for an unknown shape is refused with the
+# followers plan the transition and converge to the new formation. A request for an unknown shape is refused with the
 # reason and disturbs nothing, as is one with a NaN switch time. Runs inside a private network namespace.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
   set -euo pipefail
-  "$ECHELON" --log-level warn run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" &
+  "$ECHELON" run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
   run=$!
   trap "kill $run 2>/dev/null || true" EXIT  # a failed check must not leave the run going
   sleep 1
@@ -29,6 +29,10 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
   grep -q "leader" "$OUT/status.txt"
   wait $run
 '
+# Every follower planned its transition when the requested plan took effect (the scenario asks
+# for planned transitions; a fallback to the immediate switch is logged as a warning).
+grep "planned transition into .wedge." "$out/run.log"
+[ "$(grep -c "planned transition into .wedge." "$out/run.log")" -eq 3 ]
 # After the switch (about 10 s into the run) every follower settles on its wedge slot: in the
 # last 6 s (from 34 s) the error stays below 0.1 m.
 python3 - "$out/run/trajectory.csv" <<'PY'

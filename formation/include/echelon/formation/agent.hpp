@@ -67,6 +67,13 @@ struct Decision {
   Role role = Role::kUnassigned;
   std::uint32_t reference_id = 0;
   double error_m = 0.0;  // to the desired pose, as this robot sees it
+  // On the tick a plan takes effect for a follower that plans its transitions: whether it got
+  // a planned path (on its slot from on_slot_s) or switches at once: no path kept the
+  // clearance, or the agent missed the switch tick (a dropped real-time sample), whose states
+  // every agent must plan from.
+  enum class Switch : std::uint8_t { kNone, kPlanned, kUnplanned, kMissedSwitchTick };
+  Switch switched = Switch::kNone;
+  double on_slot_s = 0.0;
 };
 
 class RobotAgent {
