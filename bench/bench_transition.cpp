@@ -50,7 +50,16 @@ const control::RobotMeasurement kCircling{8.0, 8.0, M_PI / 2, 0.5, 0.0625};
 const formation::Plan kLine = star(1, {{3.5, 90}, {3.5, -90}, {7.0, 90}});
 const formation::Plan kColumn = star(2, {{3.5, 180}, {7.0, 180}, {10.5, 180}});
 
+// Five followers: one order, the farthest to go first (config/formations/line.yaml, column.yaml).
+const formation::Plan kLineFive = star(1, {{3.5, 90}, {3.5, -90}, {7.0, 90}, {7.0, -90}, {10.5, 90}});
+const formation::Plan kColumnFive =
+    star(2, {{3.5, 180}, {7.0, 180}, {10.5, 180}, {14.0, 180}, {17.5, 180}});
+
 void BM_PlanLineToColumn(benchmark::State& s) { plan_switch(s, kStraight, kLine, kColumn); }
+void BM_PlanLineToColumnFive(benchmark::State& s) {
+  plan_switch(s, kStraight, kLineFive, kColumnFive);
+}
+BENCHMARK(BM_PlanLineToColumnFive)->Unit(benchmark::kMillisecond);
 void BM_PlanColumnToLine(benchmark::State& s) { plan_switch(s, kStraight, kColumn, kLine); }
 void BM_PlanLineToColumnOnACircle(benchmark::State& s) { plan_switch(s, kCircling, kLine, kColumn); }
 BENCHMARK(BM_PlanLineToColumn)->Unit(benchmark::kMillisecond);

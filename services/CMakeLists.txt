@@ -5,7 +5,8 @@ add_library(echelon_common
   common/src/log.cpp
   common/src/csv.cpp
   common/src/scenario.cpp
-  common/src/results.cpp)
+  common/src/results.cpp
+  common/src/switch_log.cpp)
 target_include_directories(echelon_common PUBLIC common/include
                                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(echelon_common PUBLIC echelon_formation spdlog::spdlog yaml-cpp)

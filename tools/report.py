@@ -281,6 +281,13 @@ def main():
     if os.path.exists(os.path.join(a.out, "noise-sweep.csv")):
         noise_sweep_figure(a.out)
         figures += ["", "## Noise level sweep (tools/noise_sweep.sh)", "", "![noise sweep](noise-sweep.png)"]
+    study = os.path.join(a.out, "switch-study.md")
+    if os.path.exists(study):
+        with open(study) as f:
+            figures += ["", "## Switches of five followers, immediate against planned (tools/switch_study.sh)",
+                        "", "Settled: from the switch at 25 s until every follower stays within 0.1 m; "
+                        "clearance: the smallest gap between outlines from the switch on; mean / worst.",
+                        "", f.read().strip()]
     if os.path.isdir(os.path.join(a.out, "validation")):
         validation_figure(a.out)
         figures += ["", "## The model against MuJoCo (Figs. 3-6)", "", "![validation](validation.png)"]

@@ -33,7 +33,8 @@ bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint
 }
 
 std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
-                                          const std::function<void(double)>& progress) {
+                                          const std::function<void(double)>& progress,
+                                          const SwitchObserver& switched) {
   if (spec.robots.size() != spec.agents.size())
     throw std::invalid_argument("run: robots and agents differ in number");
   const std::size_t n = spec.robots.size();
@@ -68,6 +69,7 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
     const Plan* plan = plan_at(spec.plans, t);
     for (std::size_t i = 0; i < n; ++i) {
       const Decision d = agents[i].decide(t, period, measured[i], lookup, plan);
+      if (switched && plan && d.switched != Decision::Switch::kNone) switched(spec.robots[i].id, *plan, t, d);
       const sim::RobotState& s = world.state(i);
       TrajectoryRow row{k, t, spec.robots[i].id, s.x0_m, s.y0_m, s.phi_rad,
                         measured[i].speed_mps, measured[i].yaw_rate_radps, s.wl_radps,

@@ -351,15 +351,28 @@ std::optional<Transition> plan_transition(const Plan& plan, double t0, const Sta
 
   // Prioritised planning: the followers one after the other, each at its earliest re-forming
   // time that keeps clear of the leader and of those planned before it (each pair is checked
-  // when the later of the two is planned); over every order for small formations, the order
-  // with the earliest end wins.
+  // when the later of the two is planned). Small formations try every order and the earliest
+  // end wins; larger ones start with the farthest to go and, while an order fails, move the
+  // follower that found no path to the front (up to one retry per follower).
   std::vector<std::size_t> order = planned;
   std::sort(order.begin(), order.end());
+  const bool every_order = planned.size() <= 4;
+  if (!every_order) {
+    // The farthest to go first: the others fit around the hardest path more easily.
+    const auto to_go = [&](std::size_t i) {
+      const control::VirtualFollower slot = out.paths[i].slot_at(t0);
+      return std::hypot(slot.x_m - out.paths[i].start_.x_m, slot.y_m - out.paths[i].start_.y_m);
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return to_go(a) > to_go(b); });
+  }
   constexpr double kShares[] = {1.0, 0.0, 0.5};  // of the slack: just in time, at once, between
   std::optional<std::vector<TransitionPath>> best;
   double best_end = std::numeric_limits<double>::infinity();
   std::vector<bool> fixed(n + 1, false);
-  do {
+  std::size_t retries = planned.size();
+  for (bool more = true; more;) {
+    std::size_t failed = n;
     for (std::size_t i = 0; i <= n; ++i) fixed[i] = i == n || out.paths[i].kind_ == TransitionPath::Kind::kLive;
     double end = t0;
     bool all = true;
@@ -392,12 +405,20 @@ std::optional<Transition> plan_transition(const Plan& plan, double t0, const Sta
       }
       if (!found) {
         all = false;
+        failed = i;
         break;
       }
       end = std::max(end, out.paths[i].t_end_);
     }
     if (all && end < best_end) best_end = end, best = out.paths;
-  } while (planned.size() <= 4 && std::next_permutation(order.begin(), order.end()));
+    if (every_order) {
+      more = std::next_permutation(order.begin(), order.end());
+    } else {
+      more = !all && retries-- > 0 && failed != order.front();
+      if (more) std::rotate(order.begin(), std::find(order.begin(), order.end(), failed),
+                            std::find(order.begin(), order.end(), failed) + 1);
+    }
+  }
   if (!best) return std::nullopt;
   out.paths = std::move(*best);
   out.end_s = best_end;

@@ -20,6 +20,7 @@
 #include "echelon/common/plans.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
+#include "echelon/common/switch_log.hpp"
 
 namespace echelon::service {
 
@@ -111,16 +112,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       return it == measured_.end() ? nullptr : &it->second;
     };
     const formation::Decision d = agent_.decide(t, period_, own->second, lookup, plan);
-    if (d.switched == formation::Decision::Switch::kPlanned)
-      log::info("robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s: on its slot "
-                "at t = {:.2f} s", o_.robot_id, plan->shape, plan->epoch, t, d.on_slot_s);
-    if (d.switched == formation::Decision::Switch::kMissedSwitchTick)
-      log::warn("robot {}: first saw plan '{}' (epoch {}) at t = {:.2f} s, after its switch tick; "
-                "switching at once, as the paper's followers do", o_.robot_id, plan->shape,
-                plan->epoch, t);
-    if (d.switched == formation::Decision::Switch::kUnplanned)
-      log::warn("robot {}: no transition into '{}' keeps the clearance within the horizon; "
-                "switching at once, as the paper's followers do", o_.robot_id, plan->shape);
+    if (plan) log::switch_outcome(o_.robot_id, *plan, t, d);
     msg::WheelTorque out;
     out.robot_id(o_.robot_id);
     out.tick(world.tick());

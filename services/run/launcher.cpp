@@ -17,6 +17,7 @@
 #include "echelon/common/log.hpp"
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
+#include "echelon/common/switch_log.hpp"
 
 extern char** environ;
 
@@ -66,9 +67,9 @@ void terminate(std::vector<Child>& children, int signal) {
 
 int in_process(const Scenario& sc, const std::string& out) {
   const auto started = std::chrono::steady_clock::now();
-  const auto rows = formation::run_in_process(sc.run, [&](double t) {
-    log::debug("t = {:.1f} / {:.0f} s", t, sc.run.duration_s);
-  });
+  const auto rows = formation::run_in_process(
+      sc.run, [&](double t) { log::debug("t = {:.1f} / {:.0f} s", t, sc.run.duration_s); },
+      log::switch_outcome);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   results::write_trajectory((fs::path(out) / "trajectory.csv").string(), rows);

@@ -36,8 +36,9 @@ struct Command {
 // tick, when every live robot has answered the tick it waits for, not once per robot.
 class TorqueBoard : public dds::fdds::DataReaderListener {
  public:
-  explicit TorqueBoard(const std::vector<formation::RobotSetup>& robots)
-      : robots_(robots), latest_(robots.size()), live_(robots.size(), true) {
+  // final_tick: the run's last tick; a robot that has answered it and goes is done, not lost.
+  TorqueBoard(const std::vector<formation::RobotSetup>& robots, std::uint64_t final_tick)
+      : robots_(robots), final_tick_(final_tick), latest_(robots.size()), live_(robots.size(), true) {
     for (std::size_t i = 0; i < robots.size(); ++i) index_[robots[i].id] = i;
   }
 
@@ -72,7 +73,11 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       const auto it = publisher_of_.find(status.last_publication_handle);
       if (it != publisher_of_.end() && live_[it->second]) {
         live_[it->second] = false;
-        log::warn("robot {} left: zero torque from now on", robots_[it->second].id);
+        const Command& c = latest_[it->second];
+        if (c.valid && c.tick >= final_tick_)
+          log::debug("robot {} finished", robots_[it->second].id);
+        else
+          log::warn("robot {} left: zero torque from now on", robots_[it->second].id);
       }
     }
     cv_.notify_all();
@@ -123,6 +128,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
   }
 
   const std::vector<formation::RobotSetup>& robots_;
+  const std::uint64_t final_tick_;
   std::map<std::uint32_t, std::size_t> index_;
   std::mutex mutex_;
   std::condition_variable cv_;
@@ -151,7 +157,8 @@ int run_sim(const Options& o) {
 
   const bool lockstep = sc.mode == TimingMode::kLockstep;
   // Listeners outlive the participant: they may run until it is deleted.
-  TorqueBoard torques(robots);
+  const auto ticks = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s));
+  TorqueBoard torques(robots, ticks);
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim");
   const auto topics = dds::make_topics(p);
@@ -189,7 +196,6 @@ int run_sim(const Options& o) {
 
   const double period = sc.run.control_period_s;
   const double h = period / sc.run.physics_substeps;
-  const auto ticks = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / period));
   const auto lifespan_ticks = static_cast<std::uint64_t>(std::ceil(sc.torque_lifespan_s / period));
   const auto wall_start = Clock::now();
   auto last_report = wall_start;

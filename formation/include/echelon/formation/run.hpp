@@ -56,8 +56,12 @@ bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint
 
 // Runs the whole scenario in lockstep in this process. `progress` (may be empty) is called
 // with the sim time now and then.
+// `switched` (may be empty) hears of every robot's formation switch (Decision::switched).
+using SwitchObserver =
+    std::function<void(std::uint32_t robot, const Plan& plan, double t, const Decision& d)>;
 std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
-                                          const std::function<void(double)>& progress = {});
+                                          const std::function<void(double)>& progress = {},
+                                          const SwitchObserver& switched = {});
 
 struct RobotMetrics {
   std::uint32_t robot = 0;

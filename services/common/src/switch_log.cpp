@@ -1,0 +1,27 @@
+#include "echelon/common/switch_log.hpp"
+
+#include "echelon/common/log.hpp"
+
+namespace echelon::log {
+
+void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
+                    const formation::Decision& d) {
+  using S = formation::Decision::Switch;
+  switch (d.switched) {
+    case S::kNone: return;
+    case S::kPlanned:
+      info("robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s: on its slot at "
+           "t = {:.2f} s", robot, plan.shape, plan.epoch, t, d.on_slot_s);
+      return;
+    case S::kUnplanned:
+      warn("robot {}: no transition into '{}' keeps the clearance within the horizon; switching "
+           "at once, as the paper's followers do", robot, plan.shape);
+      return;
+    case S::kMissedSwitchTick:
+      warn("robot {}: first saw plan '{}' (epoch {}) at t = {:.2f} s, after its switch tick; "
+           "switching at once, as the paper's followers do", robot, plan.shape, plan.epoch, t);
+      return;
+  }
+}
+
+}  // namespace echelon::log
