@@ -109,6 +109,8 @@ bool TransitionPath::build(double t_r, const TransitionParams& params) {
   px_ = park.x_m, py_ = park.y_m, park_heading_ = park.heading_rad;
   const double dx = px_ - bx_, dy = py_ - by_;
   const double chord = std::hypot(dx, dy);
+  // No curve is shorter than its chord: too early a t_r needs no closer look.
+  if (t0_ + brake_s_ + chord / params.max_speed_mps > t_r) return false;
   // The end tangents that make the curve quickest to drive.
   double best = std::numeric_limits<double>::infinity();
   for (double scale : {0.3, 0.5, 0.75, 1.0, 1.4}) {
@@ -136,29 +138,29 @@ bool TransitionPath::time_curve(const TransitionParams& params) {
   const auto rate = [&](double u) {  // |c'(u)|
     double tx, ty;
     h.tangent(u, tx, ty);
-    return std::hypot(tx, ty);
+    return std::sqrt(tx * tx + ty * ty);
   };
-  double last_heading = 0.0;
+  double last_tx = 0.0, last_ty = 0.0, last_r = 0.0;
   for (int i = 0; i < kArcSamples; ++i) {
     const double u = i * du;
     double tx, ty;
     h.tangent(u, tx, ty);
-    const double r = std::hypot(tx, ty);
+    const double r = std::sqrt(tx * tx + ty * ty);
     if (chord > 1e-6 && r < 0.05 * chord) return false;
     du_ds_[i] = r > 0.0 ? 1.0 / r : 0.0;
-    const double heading = std::atan2(ty, tx);
     if (i > 0) {
       // Simpson's rule on |c'|: the arc length to far better than the sampled curvature.
-      const double ds = du / 6.0 * (rate(u - du) + 4.0 * rate(u - 0.5 * du) + r);
+      const double ds = du / 6.0 * (last_r + 4.0 * rate(u - 0.5 * du) + r);
       arc_[i] = arc_[i - 1] + ds;
+      // The turn between the two samples' tangents caps the speed by the yaw-rate limit.
+      const double turn = std::atan2(std::abs(last_tx * ty - last_ty * tx), last_tx * tx + last_ty * ty);
       if (ds > 1e-9) {
-        const double v = params.max_yaw_rate_radps * ds /
-                         std::max(1e-9, std::abs(control::wrap_angle(heading - last_heading)));
+        const double v = params.max_yaw_rate_radps * ds / std::max(1e-9, turn);
         speed_[i] = std::min(speed_[i], v);
         speed_[i - 1] = std::min(speed_[i - 1], v);
       }
     }
-    last_heading = heading;
+    last_tx = tx, last_ty = ty, last_r = r;
   }
   length_m_ = arc_.back();
   // From rest to the end speed within the acceleration limit: forward, then backward pass.
@@ -244,24 +246,101 @@ TransitionPath::Motion TransitionPath::motion_at(double t, double h) const {
           (bc - ab) / (h * h)};
 }
 
-std::optional<Transition> plan_transition(const Plan& plan, double t0, const StateLookup& states,
-                                          const TransitionParams& params,
-                                          double heading_blend_speed_mps) {
-  const control::RobotMeasurement* leader = states(plan.leader_id);
-  if (!leader) return std::nullopt;
-  Transition out;
-  out.t0_s = t0;
-  for (const Assignment& a : plan.assignments) {
-    const control::RobotMeasurement* own = states(a.follower_id);
-    if (!own) continue;
+namespace detail {
+
+// The joint search behind plan_transition: every follower's path, everyone's poses sampled
+// every check_step_s from t0 (a follower's once its path is fixed), and the gap each pair must
+// keep. Index n is the leader, predicted.
+class TransitionSearch {
+ public:
+  TransitionSearch(const Plan& plan, double t0, const control::RobotMeasurement& leader,
+                   const StateLookup& states, const TransitionParams& params, double blend)
+      : t0_(t0), leader_(leader), params_(params),
+        steps_(static_cast<std::size_t>((params.horizon_s + params.merge_time_s) /
+                                        params.check_step_s) + 2),
+        grid_(static_cast<std::size_t>(params.horizon_s / params.grid_s + 1e-9)),
+        reach_(std::hypot(params.footprint.length_m, params.footprint.width_m)) {
+    for (const Assignment& a : plan.assignments)
+      if (const control::RobotMeasurement* own = states(a.follower_id))
+        if (auto p = start_path(plan, a, *own, blend)) paths_.push_back(std::move(*p));
+    n_ = paths_.size();
+    poses_.resize(n_ + 1);
+    built_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (paths_[i].kind_ == TransitionPath::Kind::kPlanned) {
+        planned_.push_back(i);
+        paths_[i].hold(params_);
+      } else {
+        sample(i);
+      }
+    }
+    sample(n_);
+    needed_.assign((n_ + 1) * (n_ + 1), 0.0);
+    for (std::size_t i = 0; i <= n_; ++i)
+      for (std::size_t j = 0; j <= n_; ++j)
+        if (i != j) needed_[i * (n_ + 1) + j] = pair_clearance(i, j);
+  }
+
+  // Prioritised planning: the followers one after the other, each at its earliest re-forming
+  // time that keeps clear of the leader and of those planned before it (each pair is checked
+  // when the later of the two is planned). Small formations try every order and the earliest
+  // end wins; larger ones start with the farthest to go and, while an order fails, move the
+  // follower that found no path to the front (up to one retry per follower).
+  std::optional<Transition> run() {
+    std::vector<std::size_t> order = planned_;
+    const bool every_order = planned_.size() <= 4;
+    if (!every_order) {
+      // The farthest to go first: the others fit around the hardest path more easily.
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return to_go(a) > to_go(b); });
+    }
+    std::optional<std::vector<TransitionPath>> best;
+    double best_end = std::numeric_limits<double>::infinity();
+    std::size_t retries = planned_.size();
+    for (bool more = true; more;) {
+      fixed_.assign(n_ + 1, false);
+      fixed_[n_] = true;
+      for (std::size_t i = 0; i < n_; ++i) fixed_[i] = paths_[i].kind_ == TransitionPath::Kind::kLive;
+      double end = t0_;
+      std::optional<std::size_t> failed;
+      for (std::size_t i : order) {
+        if (!plan_one(i, end, best_end)) {
+          failed = i;
+          break;
+        }
+        end = std::max(end, paths_[i].t_end_);
+      }
+      if (!failed && end < best_end) best_end = end, best = paths_;
+      if (every_order) {
+        more = std::next_permutation(order.begin(), order.end());
+      } else {
+        more = failed && retries-- > 0 && *failed != order.front();
+        if (more) {
+          const auto at = std::find(order.begin(), order.end(), *failed);
+          std::rotate(order.begin(), at, at + 1);
+        }
+      }
+    }
+    if (!best) return std::nullopt;
+    Transition out;
+    out.t0_s = t0_;
+    out.end_s = best_end;
+    out.paths = std::move(*best);
+    return out;
+  }
+
+ private:
+  // Follower a's path before any planning: where it starts, and the offsets from the leader
+  // down to its slot (a chain's predecessors first). None for a slot that does not hang on the
+  // leader (a robot outside the plan, a cycle).
+  std::optional<TransitionPath> start_path(const Plan& plan, const Assignment& a,
+                                           const control::RobotMeasurement& own, double blend) {
     TransitionPath p;
     p.id_ = a.follower_id;
-    p.leader0_ = *leader;
-    p.t0_ = t0;
-    p.blend_speed_mps_ = heading_blend_speed_mps;
-    p.start_ = *own;
-    // The offsets from the leader down to this slot (a chain's predecessors first); a slot
-    // that does not hang on the leader (a robot outside the plan, a cycle) is not planned.
+    p.leader0_ = leader_;
+    p.t0_ = t0_;
+    p.blend_speed_mps_ = blend;
+    p.start_ = own;
     bool on_leader = false;
     for (const Assignment* up = &a; up && p.chain_.size() <= plan.assignments.size();
          up = plan.find(up->reference_id)) {
@@ -271,158 +350,124 @@ std::optional<Transition> plan_transition(const Plan& plan, double t0, const Sta
         break;
       }
     }
-    if (!on_leader) continue;
-    const control::VirtualFollower slot = p.slot_at(t0);
-    p.kind_ = std::hypot(slot.x_m - own->x_m, slot.y_m - own->y_m) < params.at_slot_m
+    if (!on_leader) return std::nullopt;
+    const control::VirtualFollower slot = p.slot_at(t0_);
+    p.kind_ = std::hypot(slot.x_m - own.x_m, slot.y_m - own.y_m) < params_.at_slot_m
                   ? TransitionPath::Kind::kLive
                   : TransitionPath::Kind::kPlanned;
-    out.paths.push_back(std::move(p));
+    return p;
   }
-  // Everyone the followers must keep clear of: each other and the leader (index n, predicted),
-  // sampled every check_step_s from t0 (a follower's samples once it is planned or live).
-  const std::size_t n = out.paths.size();
-  const std::size_t steps =
-      static_cast<std::size_t>((params.horizon_s + params.merge_time_s) / params.check_step_s) + 2;
-  const auto time_of = [&](std::size_t k) { return t0 + static_cast<double>(k) * params.check_step_s; };
-  std::vector<std::vector<control::VirtualFollower>> poses(n + 1);
-  const auto sample = [&](std::size_t i) {
-    poses[i].resize(steps);
-    for (std::size_t k = 0; k < steps; ++k) {
-      if (i < n) {
-        poses[i][k] = out.paths[i].at(time_of(k));
-      } else {
-        const control::RobotMeasurement l = predict(*leader, time_of(k) - t0);
-        poses[i][k] = resting(l.x_m, l.y_m, l.heading_rad);
-      }
-    }
-  };
-  const double reach = std::hypot(params.footprint.length_m, params.footprint.width_m);
-  const auto gap = [&](const control::VirtualFollower& a, const control::VirtualFollower& b,
-                       double enough) {
-    // Outlines whose circumscribed circles are that far apart need no closer look.
-    if (std::hypot(a.x_m - b.x_m, a.y_m - b.y_m) > reach + enough) return enough;
-    return footprint_clearance(params.footprint, a.x_m, a.y_m, a.heading_rad, b.x_m, b.y_m,
-                               b.heading_rad);
-  };
-  std::vector<std::size_t> planned;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (out.paths[i].kind_ == TransitionPath::Kind::kPlanned) {
-      planned.push_back(i);
-      out.paths[i].hold(params);
-    } else {
-      sample(i);
-    }
-  }
-  sample(n);
-  // Each pair keeps the planned clearance, or what it has at the start or will have in the
-  // new formation when that is less (the transition must not be what brings them closer).
-  const double settled = t0 + params.horizon_s + params.merge_time_s + 1.0;
-  const auto final_pose = [&](std::size_t k) {
-    if (k < n) return out.paths[k].slot_at(settled);
-    const control::RobotMeasurement l = predict(*leader, settled - t0);
-    return resting(l.x_m, l.y_m, l.heading_rad);
-  };
-  const auto start_pose = [&](std::size_t k) {
-    return k < n ? out.paths[k].at(t0) : poses[n][0];
-  };
-  std::vector<double> needed((n + 1) * (n + 1), 0.0);
-  for (std::size_t i = 0; i <= n; ++i)
-    for (std::size_t j = 0; j <= n; ++j)
-      if (i != j)
-        needed[i * (n + 1) + j] =
-            std::min({params.clearance_m, gap(final_pose(i), final_pose(j), params.clearance_m),
-                      gap(start_pose(i), start_pose(j), params.clearance_m)}) -
-            1e-6;
 
-  // A follower's path for each re-forming time on the grid, built once for every order below.
-  const std::size_t grid = static_cast<std::size_t>(params.horizon_s / params.grid_s + 1e-9);
-  std::vector<std::vector<std::optional<TransitionPath>>> built(n);
-  const auto build = [&](std::size_t i, std::size_t g) -> const std::optional<TransitionPath>& {
-    auto& cache = built[i];
-    if (cache.empty()) cache.resize(grid + 1);
+  double time_of(std::size_t k) const { return t0_ + static_cast<double>(k) * params_.check_step_s; }
+
+  control::VirtualFollower leader_at(double t) const {
+    const control::RobotMeasurement l = predict(leader_, t - t0_);
+    return resting(l.x_m, l.y_m, l.heading_rad);
+  }
+
+  void sample(std::size_t i) {
+    poses_[i].resize(steps_);
+    for (std::size_t k = 0; k < steps_; ++k)
+      poses_[i][k] = i < n_ ? paths_[i].at(time_of(k)) : leader_at(time_of(k));
+  }
+
+  double to_go(std::size_t i) const {
+    const control::VirtualFollower slot = paths_[i].slot_at(t0_);
+    return std::hypot(slot.x_m - paths_[i].start_.x_m, slot.y_m - paths_[i].start_.y_m);
+  }
+
+  // The gap between two outlines, or `enough` when their circumscribed circles are that far
+  // apart (no closer look needed).
+  double gap(const control::VirtualFollower& a, const control::VirtualFollower& b,
+             double enough) const {
+    if (std::hypot(a.x_m - b.x_m, a.y_m - b.y_m) > reach_ + enough) return enough;
+    return footprint_clearance(params_.footprint, a.x_m, a.y_m, a.heading_rad, b.x_m, b.y_m,
+                               b.heading_rad);
+  }
+
+  // What pair (i, j) must keep: the planned clearance, or what it has at the start or will have
+  // in the new formation when that is less (the transition must not be what brings them closer).
+  double pair_clearance(std::size_t i, std::size_t j) const {
+    const double settled = t0_ + params_.horizon_s + params_.merge_time_s + 1.0;
+    const auto final_pose = [&](std::size_t k) {
+      return k < n_ ? paths_[k].slot_at(settled) : leader_at(settled);
+    };
+    const auto start_pose = [&](std::size_t k) { return k < n_ ? paths_[k].at(t0_) : poses_[n_][0]; };
+    const double c = params_.clearance_m;
+    return std::min({c, gap(final_pose(i), final_pose(j), c), gap(start_pose(i), start_pose(j), c)}) -
+           1e-6;
+  }
+
+  // Follower i's path for re-forming at grid point g, built once for every order.
+  const TransitionPath& built(std::size_t i, std::size_t g) {
+    auto& cache = built_[i];
+    if (cache.empty()) cache.resize(grid_ + 1);
     if (!cache[g]) {
-      TransitionPath p = out.paths[i];
+      TransitionPath p = paths_[i];
       // An unbuildable time is remembered as a holding path.
-      if (!p.build(t0 + static_cast<double>(g) * params.grid_s, params)) p.hold(params);
+      if (!p.build(t0_ + static_cast<double>(g) * params_.grid_s, params_)) p.hold(params_);
       cache[g] = std::move(p);
     }
-    return cache[g];
-  };
+    return *cache[g];
+  }
 
-  // Prioritised planning: the followers one after the other, each at its earliest re-forming
-  // time that keeps clear of the leader and of those planned before it (each pair is checked
-  // when the later of the two is planned). Small formations try every order and the earliest
-  // end wins; larger ones start with the farthest to go and, while an order fails, move the
-  // follower that found no path to the front (up to one retry per follower).
-  std::vector<std::size_t> order = planned;
-  std::sort(order.begin(), order.end());
-  const bool every_order = planned.size() <= 4;
-  if (!every_order) {
-    // The farthest to go first: the others fit around the hardest path more easily.
-    const auto to_go = [&](std::size_t i) {
-      const control::VirtualFollower slot = out.paths[i].slot_at(t0);
-      return std::hypot(slot.x_m - out.paths[i].start_.x_m, slot.y_m - out.paths[i].start_.y_m);
-    };
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return to_go(a) > to_go(b); });
+  // Whether p keeps clear of every fixed robot from t0 to `until`.
+  bool clear(std::size_t i, const TransitionPath& p, double until) const {
+    for (std::size_t k = 0; k < steps_ && time_of(k) <= until; ++k) {
+      const control::VirtualFollower own = p.at(time_of(k));
+      for (std::size_t j = 0; j <= n_; ++j)
+        if (j != i && fixed_[j] && gap(own, poses_[j][k], needed_[i * (n_ + 1) + j]) <
+                                       needed_[i * (n_ + 1) + j])
+          return false;
+    }
+    return true;
   }
-  constexpr double kShares[] = {1.0, 0.0, 0.5};  // of the slack: just in time, at once, between
-  std::optional<std::vector<TransitionPath>> best;
-  double best_end = std::numeric_limits<double>::infinity();
-  std::vector<bool> fixed(n + 1, false);
-  std::size_t retries = planned.size();
-  for (bool more = true; more;) {
-    std::size_t failed = n;
-    for (std::size_t i = 0; i <= n; ++i) fixed[i] = i == n || out.paths[i].kind_ == TransitionPath::Kind::kLive;
-    double end = t0;
-    bool all = true;
-    for (std::size_t i : order) {
-      bool found = false;
-      for (std::size_t g = 1; !found && g <= grid; ++g) {
-        const double t_r = t0 + static_cast<double>(g) * params.grid_s;
-        if (t_r >= best_end) break;  // it would end no earlier than an order already found
-        const std::optional<TransitionPath>& candidate = build(i, g);
-        if (candidate->holding_) continue;
-        TransitionPath p = *candidate;
-        const double until = std::max(end, p.t_end_);
-        for (double share : kShares) {
-          if (p.end_speed_ > 0.0 && share != 1.0) break;  // ends on the slot: just in time only
-          p.start_share_ = share;
-          found = true;
-          for (std::size_t k = 0; found && k < steps && time_of(k) <= until; ++k) {
-            const control::VirtualFollower own = p.at(time_of(k));
-            for (std::size_t j = 0; found && j <= n; ++j)
-              if (j != i && fixed[j])
-                found = gap(own, poses[j][k], needed[i * (n + 1) + j]) >= needed[i * (n + 1) + j];
-          }
-          if (found) break;
-        }
-        if (found) {
-          out.paths[i] = std::move(p);
+
+  // Follower i at its earliest re-forming time (before best_end) that keeps clear of the fixed
+  // robots, its curve starting just in time, at once or half-way between; fixes it then.
+  bool plan_one(std::size_t i, double end, double best_end) {
+    constexpr double kShares[] = {1.0, 0.0, 0.5};  // of the slack before the curve starts
+    for (std::size_t g = 1; g <= grid_; ++g) {
+      if (t0_ + static_cast<double>(g) * params_.grid_s >= best_end) return false;
+      const TransitionPath& candidate = built(i, g);
+      if (candidate.holding_) continue;
+      TransitionPath p = candidate;
+      for (double share : kShares) {
+        if (p.end_speed_ > 0.0 && share != 1.0) break;  // ends on the slot: just in time only
+        p.start_share_ = share;
+        if (clear(i, p, std::max(end, p.t_end_))) {
+          paths_[i] = std::move(p);
           sample(i);
-          fixed[i] = true;
+          fixed_[i] = true;
+          return true;
         }
       }
-      if (!found) {
-        all = false;
-        failed = i;
-        break;
-      }
-      end = std::max(end, out.paths[i].t_end_);
     }
-    if (all && end < best_end) best_end = end, best = out.paths;
-    if (every_order) {
-      more = std::next_permutation(order.begin(), order.end());
-    } else {
-      more = !all && retries-- > 0 && failed != order.front();
-      if (more) std::rotate(order.begin(), std::find(order.begin(), order.end(), failed),
-                            std::find(order.begin(), order.end(), failed) + 1);
-    }
+    return false;
   }
-  if (!best) return std::nullopt;
-  out.paths = std::move(*best);
-  out.end_s = best_end;
-  return out;
+
+  const double t0_;
+  const control::RobotMeasurement leader_;
+  const TransitionParams& params_;
+  const std::size_t steps_, grid_;
+  const double reach_;  // the diagonal of an outline: two circumscribed circles' radii
+  std::size_t n_ = 0;
+  std::vector<TransitionPath> paths_;
+  std::vector<std::size_t> planned_;
+  std::vector<std::vector<control::VirtualFollower>> poses_;
+  std::vector<double> needed_;
+  std::vector<std::vector<std::optional<TransitionPath>>> built_;
+  std::vector<bool> fixed_;
+};
+
+}  // namespace detail
+
+std::optional<Transition> plan_transition(const Plan& plan, double t0, const StateLookup& states,
+                                          const TransitionParams& params,
+                                          double heading_blend_speed_mps) {
+  const control::RobotMeasurement* leader = states(plan.leader_id);
+  if (!leader) return std::nullopt;
+  return detail::TransitionSearch(plan, t0, *leader, states, params, heading_blend_speed_mps).run();
 }
 
 }  // namespace echelon::formation

@@ -37,6 +37,9 @@ struct TransitionParams {
 
 struct Transition;
 class TransitionPath;
+namespace detail {
+class TransitionSearch;  // plan_transition's search (transition.cpp)
+}
 
 // Plans the transition into `plan` from the states at its switch tick t0. nullopt when no
 // re-forming time within the horizon keeps the clearance (the followers then switch at once,
@@ -65,8 +68,7 @@ class TransitionPath {
   Motion motion_at(double t, double h = 0.1) const;
 
  private:
-  friend std::optional<Transition> plan_transition(const Plan&, double, const StateLookup&,
-                                                   const TransitionParams&, double);
+  friend class detail::TransitionSearch;
   control::VirtualFollower slot_at(double t) const;  // the predicted slot
   // Brakes to rest and stays there (not planned yet).
   void hold(const TransitionParams& params);
