@@ -32,7 +32,8 @@ velocity_loop:                  # tracker and kinematic baselines
   yaw_gain_per_s: 4.0
 transition:                     # planned formation switches (formation.transition: planned)
   max_speed_mps: 1.5            # along a follower's S-curve
-  max_accel_mps2: 0.8
+  max_accel_mps2: 0.8           # along the S-curve and the merge
+  brake_mps2: 2.5               # the brake that starts every path (the actuators give ~3)
   max_yaw_rate_radps: 0.8
   merge_time_s: 2.0             # from rest onto the arriving slot
   clearance_m: 0.45             # planned gap between outlines (the safety distance is 0.3 m)
@@ -40,3 +41,5 @@ transition:                     # planned formation switches (formation.transiti
   grid_s: 0.25                  # re-forming times tried, from the switch on
   horizon_s: 40.0
   check_step_s: 0.1
+  replan_error_m: 0.15          # a follower pushed this far off its path: everyone replans
+  replan_interval_s: 1.0        # at most this often

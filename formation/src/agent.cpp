@@ -110,6 +110,21 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
       const TransitionPath* own_path = transition_ ? transition_->find(spec_.id) : nullptr;
       d.switched = own_path ? Decision::Switch::kPlanned : Decision::Switch::kUnplanned;
       d.on_slot_s = own_path && own_path->kind() == TransitionPath::Kind::kPlanned ? own_path->end_s() : t;
+      last_replan_s_ = t;
+    }
+  } else if (transition_ && t - last_replan_s_ >= spec_.transition->replan_interval_s) {
+    // Every agent sees every follower in the same world sample, so they all decide alike.
+    if (const auto stray = transition_->strayed(t, states, spec_.transition->replan_error_m)) {
+      last_replan_s_ = t;
+      if (auto again = plan_transition(*plan, t, states, *spec_.transition,
+                                       spec_.follower.planner.heading_blend_speed_mps)) {
+        transition_ = std::move(again);
+        const TransitionPath* own_path = transition_->find(spec_.id);
+        d.switched = Decision::Switch::kReplanned;
+        d.on_slot_s = own_path && own_path->kind() == TransitionPath::Kind::kPlanned ? own_path->end_s() : t;
+        d.strayed_id = stray->id;
+        d.strayed_m = stray->error_m;
+      }
     }
   }
   const Assignment* a = plan->find(spec_.id);

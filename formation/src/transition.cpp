@@ -64,6 +64,20 @@ const TransitionPath* Transition::find(std::uint32_t id) const {
   return nullptr;
 }
 
+std::optional<Transition::Stray> Transition::strayed(double t, const StateLookup& states,
+                                                    double limit) const {
+  std::optional<Stray> worst;
+  for (const auto& p : paths) {
+    if (p.kind() != TransitionPath::Kind::kPlanned || t >= p.end_s()) continue;
+    const control::RobotMeasurement* actual = states(p.id());
+    if (!actual) continue;
+    const control::VirtualFollower target = p.at(t);
+    const double e = std::hypot(actual->x_m - target.x_m, actual->y_m - target.y_m);
+    if (e > limit && (!worst || e > worst->error_m)) worst = Stray{p.id(), e};
+  }
+  return worst;
+}
+
 control::VirtualFollower TransitionPath::slot_at(double t) const {
   control::RobotMeasurement ref = predict(leader0_, t - t0_);
   control::VirtualFollower vf = resting(ref.x_m, ref.y_m, ref.heading_rad);
@@ -77,7 +91,7 @@ control::VirtualFollower TransitionPath::slot_at(double t) const {
 void TransitionPath::hold(const TransitionParams& params) {
   // Brake to rest along the heading: the smoothstep's peak deceleration is 1.5 v0 / T.
   const double v0 = start_.speed_mps;
-  brake_s_ = 1.5 * std::abs(v0) / params.max_accel_mps2;
+  brake_s_ = 1.5 * std::abs(v0) / params.brake_mps2;
   bx_ = start_.x_m + 0.5 * v0 * brake_s_ * std::cos(start_.heading_rad);
   by_ = start_.y_m + 0.5 * v0 * brake_s_ * std::sin(start_.heading_rad);
   holding_ = true;

@@ -118,9 +118,14 @@ void expect_drivable_and_on_slot(const Transition& tr, const Plan& plan, const F
     EXPECT_LT(worst_side, 1e-4);  // finite differences over 1 ms
     EXPECT_LT(worst_along, 2e-3);
     EXPECT_LE(fastest, kParams.max_speed_mps + 1e-9);
-    // The speed law's sample intervals have constant acceleration within the limit; the merge
-    // ramps to the slot's speed over merge_time_s (peak 1.5 v / T).
-    EXPECT_LE(hardest, std::max(kParams.max_accel_mps2, 1.5 * 0.5 / kParams.merge_time_s) + 0.02);
+    // The brake's peak is brake_mps2; the curve's sample intervals have constant acceleration
+    // within max_accel_mps2; the merge ramps to the slot's speed over merge_time_s (peak
+    // 1.5 v / T).
+    EXPECT_LE(hardest, std::max({kParams.brake_mps2, kParams.max_accel_mps2,
+                                 1.5 * 0.5 / kParams.merge_time_s}) + 0.02);
+    if (start.speed_mps != 0.0) {
+      EXPECT_GT(hardest, 0.98 * kParams.brake_mps2);  // the brake reaches its peak
+    }
     // The curvature cap: yaw rate from heading change per sample interval.
     EXPECT_LE(quickest_turn, kParams.max_yaw_rate_radps * 1.05 + leader.yaw_rate_radps);
   }
@@ -257,6 +262,60 @@ TEST(Transition, AnAgentThatMissedTheSwitchTickSwitchesAtOnceAndSaysSo) {
   agent.decide(19.98, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
   const auto d = agent.decide(20.04, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
   EXPECT_EQ(d.switched, Decision::Switch::kMissedSwitchTick);
+}
+
+TEST(Transition, AFollowerPushedOffItsPathIsNamedWithHowFar) {
+  const Fleet fleet = on_slots(kStraight, line());
+  const auto tr = plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(tr.has_value());
+  // Everyone exactly on its path at t = 23 s: nobody strayed.
+  const double t = 23.0;
+  Fleet moved;
+  moved.states[0] = fleet.states.at(0);
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    const auto p = tr->find(id)->at(t);
+    moved.states[id] = {p.x_m, p.y_m, p.heading_rad, p.speed_mps, 0.0};
+  }
+  EXPECT_FALSE(tr->strayed(t, moved.lookup(), 0.15).has_value());
+  // Robot 2 pushed 0.3 m sideways, robot 3 0.2 m: robot 2 is named, with 0.3 m.
+  moved.states[2].y_m += 0.3;
+  moved.states[3].x_m -= 0.2;
+  const auto stray = tr->strayed(t, moved.lookup(), 0.15);
+  ASSERT_TRUE(stray.has_value());
+  EXPECT_EQ(stray->id, 2u);
+  EXPECT_NEAR(stray->error_m, 0.3, 1e-12);
+  // A follower past the end of its path is on its slot, not on a path to stray from.
+  EXPECT_FALSE(tr->strayed(tr->end_s + 1.0, moved.lookup(), 0.15).has_value());
+}
+
+TEST(Transition, AnAgentReplansWhenAFollowerStraysAndSaysWhoAndHowFar) {
+  std::vector<Plan> plans = {line(), column()};
+  plans[1].switch_time_s = 20.0;
+  const Fleet fleet = on_slots(kStraight, line());
+  RobotAgent agent = planning_agent(1);
+  agent.decide(19.98, 0.02, fleet.states.at(1), fleet.lookup(), &plans[0]);
+  agent.decide(20.0, 0.02, fleet.states.at(1), fleet.lookup(), &plans[1]);
+  const auto tr = plan_transition(plans[1], 20.0, fleet.lookup(), kParams, kBlend);
+  // At 22 s robot 3 is 0.4 m behind where its path has it (everyone else on theirs).
+  Fleet later;
+  later.states[0] = {kStraight.x_m + 2.0 * kStraight.speed_mps, 0.0, 0.0, kStraight.speed_mps, 0.0};
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    const auto p = tr->find(id)->at(22.0);
+    later.states[id] = {p.x_m, p.y_m, p.heading_rad, p.speed_mps, 0.0};
+  }
+  later.states[3].x_m -= 0.4 * std::cos(later.states[3].heading_rad);
+  later.states[3].y_m -= 0.4 * std::sin(later.states[3].heading_rad);
+  const auto d = agent.decide(22.0, 0.02, later.states.at(1), later.lookup(), &plans[1]);
+  EXPECT_EQ(d.switched, Decision::Switch::kReplanned);
+  EXPECT_EQ(d.strayed_id, 3u);
+  EXPECT_NEAR(d.strayed_m, 0.4, 1e-9);
+  // The new plan is the one every agent computes from this sample.
+  const auto again = plan_transition(plans[1], 22.0, later.lookup(), kParams, kBlend);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(d.on_slot_s, again->find(1)->end_s());
+  // Not again within replan_interval_s, however far robot 3 still is.
+  EXPECT_EQ(agent.decide(22.5, 0.02, later.states.at(1), later.lookup(), &plans[1]).switched,
+            Decision::Switch::kNone);
 }
 
 }  // namespace

@@ -12,6 +12,9 @@
 # line-to-column (Fig. 27, planned transition): every follower within 0.10 m of its column slot
 #   within 15 s of the switch at 20 s (settled by 35 s: the error never exceeds 0.10 m again),
 #   and outlines at least the 0.3 m safety distance apart from the switch on.
+# line-to-column-push (the same with robot 1 shoved for 2 s in mid-transition, beyond the
+#   paper): the same goal, met by replanning when a follower strays from its path (without the
+#   replan it settles 17.8 s after the switch).
 set -euo pipefail
 echelon=$1 root=$2 out=$3 scenario=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -44,12 +47,12 @@ for seed in range(1, 21):
         elif scenario == "noisy-leader-filtered":
             assert r["rms_error_after_window_m"] < 0.08, (seed, r)
             assert r["max_torque_nm"] <= 5.0 and r["braking_ticks"] == 0, (seed, r)
-        elif scenario == "line-to-column":
+        elif scenario in ("line-to-column", "line-to-column-push"):
             assert r["settling_time_s"] < 35.0, (seed, r)
             assert r["final_error_m"] < 0.1, (seed, r)
         else:
             sys.exit("no goals for " + scenario)
-    if scenario == "line-to-column":
+    if scenario in ("line-to-column", "line-to-column-push"):
         c = m["clearance"]
         assert c["from_s"] == 20.0 and c["safety_m"] == 0.3 and c["smallest_m"] > 0.3, (seed, c)
 print("%s, 20 seeds: worst settling %.2f s, RMS after window %.4f m, max after window %.3f m, "

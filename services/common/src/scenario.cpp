@@ -412,16 +412,20 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     const YAML::Node tn = cr.child(ctrl, cp, "transition", false);
     const std::string tp = pre("transition");
     cr.only(tn, tp,
-            {"max_speed_mps", "max_accel_mps2", "max_yaw_rate_radps", "merge_time_s",
-             "clearance_m", "at_slot_m", "grid_s", "horizon_s", "check_step_s"});
+            {"max_speed_mps", "max_accel_mps2", "brake_mps2", "max_yaw_rate_radps", "merge_time_s",
+             "clearance_m", "at_slot_m", "grid_s", "horizon_s", "check_step_s", "replan_error_m",
+             "replan_interval_s"});
     for (auto [key, value] :
          {std::pair{"max_speed_mps", &transition.max_speed_mps},
           std::pair{"max_accel_mps2", &transition.max_accel_mps2},
+          std::pair{"brake_mps2", &transition.brake_mps2},
           std::pair{"max_yaw_rate_radps", &transition.max_yaw_rate_radps},
           std::pair{"merge_time_s", &transition.merge_time_s},
           std::pair{"at_slot_m", &transition.at_slot_m}, std::pair{"grid_s", &transition.grid_s},
           std::pair{"horizon_s", &transition.horizon_s},
-          std::pair{"check_step_s", &transition.check_step_s}})
+          std::pair{"check_step_s", &transition.check_step_s},
+          std::pair{"replan_error_m", &transition.replan_error_m},
+          std::pair{"replan_interval_s", &transition.replan_interval_s}})
       *value = cr.positive(tn, tp, key, *value);
     transition.clearance_m = cr.non_negative(tn, tp, "clearance_m", transition.clearance_m);
   }

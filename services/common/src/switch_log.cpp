@@ -13,6 +13,11 @@ void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
       info("robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s: on its slot at "
            "t = {:.2f} s", robot, plan.shape, plan.epoch, t, d.on_slot_s);
       return;
+    case S::kReplanned:
+      info("robot {}: replanned the transition into '{}' at t = {:.2f} s (robot {} was {:.2f} m off "
+           "its path): on its slot at t = {:.2f} s", robot, plan.shape, t, d.strayed_id,
+           d.strayed_m, d.on_slot_s);
+      return;
     case S::kUnplanned:
       warn("robot {}: no transition into '{}' keeps the clearance within the horizon; switching "
            "at once, as the paper's followers do", robot, plan.shape);

@@ -71,9 +71,12 @@ struct Decision {
   // a planned path (on its slot from on_slot_s) or switches at once: no path kept the
   // clearance, or the agent missed the switch tick (a dropped real-time sample), whose states
   // every agent must plan from.
-  enum class Switch : std::uint8_t { kNone, kPlanned, kUnplanned, kMissedSwitchTick };
+  // kReplanned: a follower (strayed_id, strayed_m off its path) made every agent replan.
+  enum class Switch : std::uint8_t { kNone, kPlanned, kUnplanned, kMissedSwitchTick, kReplanned };
   Switch switched = Switch::kNone;
   double on_slot_s = 0.0;
+  std::uint32_t strayed_id = 0;
+  double strayed_m = 0.0;
 };
 
 class RobotAgent {
@@ -103,6 +106,7 @@ class RobotAgent {
   // The transition into the plan of last_epoch_, while it lasts.
   std::optional<Transition> transition_;
   std::uint32_t last_epoch_ = UINT32_MAX;
+  double last_replan_s_ = 0.0;
   // The assignment the controller state belongs to; a change resets it.
   std::uint32_t last_reference_ = UINT32_MAX;
   control::FormationOffset last_offset_{};

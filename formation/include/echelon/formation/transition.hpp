@@ -24,7 +24,10 @@ namespace echelon::formation {
 
 struct TransitionParams {
   double max_speed_mps = 1.5;     // along the S-curve
-  double max_accel_mps2 = 0.8;    // peak of every speed ramp
+  double max_accel_mps2 = 0.8;    // peak of every speed ramp on a curve and the merge
+  // Peak deceleration of the brake that starts every path: hard, so that a robot moving fast
+  // (a replan, below) stops within little room; the actuators give about 3 m/s^2.
+  double brake_mps2 = 2.5;
   double max_yaw_rate_radps = 0.8;  // caps the S-curve's speed where it bends
   double merge_time_s = 2.0;      // from rest onto the arriving slot
   double clearance_m = 0.45;      // planned gap between outlines, above the safety distance
@@ -32,6 +35,10 @@ struct TransitionParams {
   double grid_s = 0.25;           // re-forming times tried
   double horizon_s = 40.0;        // latest re-forming time tried, after the switch
   double check_step_s = 0.1;      // clearance sampling
+  // A follower pushed this far off its path makes every agent replan (from the same world
+  // sample), at most once per replan_interval_s; the old plan stays when no new one fits.
+  double replan_error_m = 0.15;
+  double replan_interval_s = 1.0;
   Footprint footprint;
 };
 
@@ -109,6 +116,13 @@ struct Transition {
   double end_s = 0.0;  // when the last follower is on its slot
   std::vector<TransitionPath> paths;  // the followers of the plan
   const TransitionPath* find(std::uint32_t id) const;
+  // The follower farthest off its path at t (still on it, before its end) if that is more than
+  // `limit`, with how far; nullopt otherwise.
+  struct Stray {
+    std::uint32_t id;
+    double error_m;
+  };
+  std::optional<Stray> strayed(double t, const StateLookup& states, double limit) const;
 };
 
 }  // namespace echelon::formation
