@@ -71,6 +71,48 @@ control::RobotMeasurement RobotAgent::station_reference(const control::RobotMeas
   return out;
 }
 
+void RobotAgent::update_transition(double t, double dt, const Plan& plan,
+                                   const StateLookup& states, Decision& d) {
+  const auto replan = [&] {
+    return plan_transition(plan, t, states, *spec_.transition,
+                           spec_.follower.planner.heading_blend_speed_mps);
+  };
+  const auto own_slot_time = [&] {
+    const TransitionPath* own = transition_ ? transition_->find(spec_.id) : nullptr;
+    return own && own->kind() == TransitionPath::Kind::kPlanned ? own->end_s() : t;
+  };
+  if (plan.epoch != last_epoch_) {
+    // Planned only at a switch this agent sees happen: not into the first plan it knows (the
+    // starting formation, or one in force before a late start), where the others may not.
+    const bool first = last_epoch_ == UINT32_MAX, switch_seen = t - plan.switch_time_s < dt;
+    last_epoch_ = plan.epoch;
+    transition_.reset();
+    if (!spec_.transition || !fuzzy_ || first || !plan.find(spec_.id)) return;
+    if (!switch_seen) {
+      d.switched = Decision::Switch::kMissedSwitchTick;
+      return;
+    }
+    transition_ = replan();
+    last_replan_s_ = t;
+    d.switched = transition_ && transition_->find(spec_.id) ? Decision::Switch::kPlanned
+                                                            : Decision::Switch::kUnplanned;
+    d.on_slot_s = own_slot_time();
+    return;
+  }
+  if (!transition_ || t - last_replan_s_ < spec_.transition->replan_interval_s) return;
+  // Every agent sees every follower in the same world sample, so they all decide alike.
+  const auto stray = transition_->strayed(t, states, spec_.transition->replan_error_m);
+  if (!stray) return;
+  last_replan_s_ = t;
+  auto again = replan();
+  if (!again) return;  // the old plan stays; tried again after the interval
+  transition_ = std::move(again);
+  d.switched = Decision::Switch::kReplanned;
+  d.on_slot_s = own_slot_time();
+  d.strayed_id = stray->id;
+  d.strayed_m = stray->error_m;
+}
+
 Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement& own,
                             const StateLookup& states, const Plan* plan) {
   Decision d;
@@ -96,37 +138,7 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
     d.error_m = std::hypot(cmd.e_x, cmd.e_y);
     return d;
   }
-  if (plan->epoch != last_epoch_) {
-    // Planned only at a switch this agent sees happen: not into the first plan it knows (the
-    // starting formation, or one in force before a late start), where the others may not.
-    const bool first = last_epoch_ == UINT32_MAX, switch_seen = t - plan->switch_time_s < dt;
-    last_epoch_ = plan->epoch;
-    transition_.reset();
-    const bool plans = spec_.transition && fuzzy_ && !first && plan->find(spec_.id);
-    if (plans && !switch_seen) d.switched = Decision::Switch::kMissedSwitchTick;
-    if (plans && switch_seen) {
-      transition_ = plan_transition(*plan, t, states, *spec_.transition,
-                                    spec_.follower.planner.heading_blend_speed_mps);
-      const TransitionPath* own_path = transition_ ? transition_->find(spec_.id) : nullptr;
-      d.switched = own_path ? Decision::Switch::kPlanned : Decision::Switch::kUnplanned;
-      d.on_slot_s = own_path && own_path->kind() == TransitionPath::Kind::kPlanned ? own_path->end_s() : t;
-      last_replan_s_ = t;
-    }
-  } else if (transition_ && t - last_replan_s_ >= spec_.transition->replan_interval_s) {
-    // Every agent sees every follower in the same world sample, so they all decide alike.
-    if (const auto stray = transition_->strayed(t, states, spec_.transition->replan_error_m)) {
-      last_replan_s_ = t;
-      if (auto again = plan_transition(*plan, t, states, *spec_.transition,
-                                       spec_.follower.planner.heading_blend_speed_mps)) {
-        transition_ = std::move(again);
-        const TransitionPath* own_path = transition_->find(spec_.id);
-        d.switched = Decision::Switch::kReplanned;
-        d.on_slot_s = own_path && own_path->kind() == TransitionPath::Kind::kPlanned ? own_path->end_s() : t;
-        d.strayed_id = stray->id;
-        d.strayed_m = stray->error_m;
-      }
-    }
-  }
+  update_transition(t, dt, *plan, states, d);
   const Assignment* a = plan->find(spec_.id);
   if (!a) return brake(control::CommandStatus::kOk);  // not in the formation: hold still
   d.role = Role::kFollower;

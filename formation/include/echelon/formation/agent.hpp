@@ -95,6 +95,11 @@ class RobotAgent {
                                               std::uint32_t reference_id, const Plan& plan,
                                               const StateLookup& states,
                                               std::size_t depth = 0) const;
+  // At a new plan: plans the transition into it (when this agent plans them); while one lasts:
+  // replans when a follower strays. Reports either in d.switched.
+  void update_transition(double t, double dt, const Plan& plan, const StateLookup& states,
+                         Decision& d);
+
   AgentSpec spec_;
   std::unique_ptr<control::PathTracker> tracker_;
   std::unique_ptr<control::FollowerController> fuzzy_;
