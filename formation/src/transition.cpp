@@ -78,12 +78,18 @@ std::optional<Transition::Stray> Transition::strayed(double t, const StateLookup
   return worst;
 }
 
+control::RobotMeasurement TransitionPath::leader_at(double t) const {
+  if (!leader_path_) return predict(leader0_, t - t0_);
+  const control::PathSample s = leader_path_->sample(t);
+  return {s.x_m, s.y_m, s.heading_rad, s.speed_mps, s.yaw_rate_radps};
+}
+
 control::VirtualFollower TransitionPath::slot_at(double t) const {
-  control::RobotMeasurement ref = predict(leader0_, t - t0_);
+  control::RobotMeasurement ref = leader_at(t);
   control::VirtualFollower vf = resting(ref.x_m, ref.y_m, ref.heading_rad);
   for (const auto& offset : chain_) {
     vf = control::virtual_follower(ref, offset, blend_speed_mps_);
-    ref = {vf.x_m, vf.y_m, vf.heading_rad, vf.speed_mps, leader0_.yaw_rate_radps};
+    ref = {vf.x_m, vf.y_m, vf.heading_rad, vf.speed_mps, ref.yaw_rate_radps};
   }
   return vf;
 }
@@ -94,6 +100,8 @@ void TransitionPath::hold(const TransitionParams& params) {
   brake_s_ = 1.5 * std::abs(v0) / params.brake_mps2;
   bx_ = start_.x_m + 0.5 * v0 * brake_s_ * std::cos(start_.heading_rad);
   by_ = start_.y_m + 0.5 * v0 * brake_s_ * std::sin(start_.heading_rad);
+  pivot_s_ = 0.0;
+  curve_heading_ = start_.heading_rad;
   holding_ = true;
   t_r_ = t_end_ = std::numeric_limits<double>::infinity();
 }
@@ -101,15 +109,45 @@ void TransitionPath::hold(const TransitionParams& params) {
 bool TransitionPath::build(double t_r, const TransitionParams& params) {
   hold(params);
   holding_ = false;
-  const double c0 = std::cos(start_.heading_rad), s0 = std::sin(start_.heading_rad);
   merge_s_ = params.merge_time_s;
   t_r_ = t_r;
+  // The curve starts along the robot's heading, or, after a turn on the spot, along the slot's
+  // (a robot facing away from its slot turns first); the quicker of the two that fits.
+  const double theta0 = start_.heading_rad;
+  const double slot_heading = slot_at(t_r + 0.5 * merge_s_).heading_rad;
+  double best = std::numeric_limits<double>::infinity(), best_heading = theta0;
+  const bool aligned = std::abs(control::wrap_angle(slot_heading - theta0)) < 1e-9;
+  const double candidates[] = {theta0, slot_heading};
+  for (int c = 0; c < (aligned ? 1 : 2); ++c) {  // aligned: the second would be the same curve
+    const double heading = candidates[c];
+    const double turn = std::abs(control::wrap_angle(heading - theta0));
+    curve_heading_ = heading;
+    pivot_s_ = turn < 1e-9 ? 0.0
+                           : std::max(1.5 * turn / params.max_yaw_rate_radps,
+                                      std::sqrt(6.0 * turn / params.max_yaw_accel_radps2));
+    if (shape_curve(params) && pivot_s_ + curve_s_ < best) best = pivot_s_ + curve_s_, best_heading = heading;
+  }
+  if (!std::isfinite(best)) return false;
+  if (best_heading != curve_heading_) {
+    const double turn = std::abs(control::wrap_angle(best_heading - theta0));
+    curve_heading_ = best_heading;
+    pivot_s_ = turn < 1e-9 ? 0.0
+                           : std::max(1.5 * turn / params.max_yaw_rate_radps,
+                                      std::sqrt(6.0 * turn / params.max_yaw_accel_radps2));
+    shape_curve(params);
+  }
+  return t0_ + brake_s_ + pivot_s_ + curve_s_ <= t_r;
+}
+
+bool TransitionPath::shape_curve(const TransitionParams& params) {
+  const double c0 = std::cos(curve_heading_), s0 = std::sin(curve_heading_);
+  const double t_r = t_r_;
+  merge_s_ = params.merge_time_s;
   t_end_ = t_r + merge_s_;
   end_speed_ = 0.0;
   control::VirtualFollower park = slot_at(t_r + 0.5 * merge_s_);
   const double c1 = park.cos_heading, s1 = park.sin_heading;
-  // One curve turns the robot by up to about 105 deg; one that would have to turn round (the
-  // slot faces the other way) is not planned.
+  // One curve turns the robot by up to about 105 deg; more needs the turn on the spot.
   if (c0 * c1 + s0 * s1 < -0.25) return false;
   direction_ = (park.x_m - bx_) * (c0 + c1) + (park.y_m - by_) * (s0 + s1) >= 0.0 ? 1 : -1;
   // Forward onto a slot moving forward: the curve ends on the slot at its speed. Backward, the
@@ -121,10 +159,9 @@ bool TransitionPath::build(double t_r, const TransitionParams& params) {
     t_end_ = t_r;
   }
   px_ = park.x_m, py_ = park.y_m, park_heading_ = park.heading_rad;
-  const double dx = px_ - bx_, dy = py_ - by_;
-  const double chord = std::hypot(dx, dy);
+  const double chord = std::hypot(px_ - bx_, py_ - by_);
   // No curve is shorter than its chord: too early a t_r needs no closer look.
-  if (t0_ + brake_s_ + chord / params.max_speed_mps > t_r) return false;
+  if (t0_ + brake_s_ + pivot_s_ + chord / params.max_speed_mps > t_r) return false;
   // The end tangents that make the curve quickest to drive.
   double best = std::numeric_limits<double>::infinity();
   for (double scale : {0.3, 0.5, 0.75, 1.0, 1.4}) {
@@ -136,7 +173,7 @@ bool TransitionPath::build(double t_r, const TransitionParams& params) {
   const double l = best_scale_ * chord * direction_;
   m0x_ = l * c0, m0y_ = l * s0, m1x_ = l * c1, m1y_ = l * s1;
   time_curve(params);
-  return t0_ + brake_s_ + curve_s_ <= t_r;
+  return true;
 }
 
 bool TransitionPath::time_curve(const TransitionParams& params) {
@@ -237,11 +274,18 @@ control::VirtualFollower TransitionPath::at(double t) const {
     return out;
   }
   if (holding_) return resting(bx_, by_, start_.heading_rad);
-  // At rest where the brake ended until the curve starts (its share of the slack), then on
-  // the curve, then at rest at its end until t_r.
+  // The turn on the spot, then at rest where the brake ended until the curve starts (its share
+  // of the slack), then on the curve, then at rest at its end until t_r.
+  if (since < brake_s_ + pivot_s_) {
+    const double tau = (since - brake_s_) / pivot_s_;
+    return resting(bx_, by_,
+                   start_.heading_rad +
+                       control::wrap_angle(curve_heading_ - start_.heading_rad) * ramp(tau));
+  }
   const double share = end_speed_ > 0.0 ? 1.0 : start_share_;  // ending on the slot: in time
-  const double curve_start = t0_ + brake_s_ + share * (t_r_ - t0_ - brake_s_ - curve_s_);
-  if (t < curve_start) return resting(bx_, by_, start_.heading_rad);
+  const double ready = t0_ + brake_s_ + pivot_s_;
+  const double curve_start = ready + share * (t_r_ - ready - curve_s_);
+  if (t < curve_start) return resting(bx_, by_, curve_heading_);
   if (t < curve_start + curve_s_) return on_curve(t - curve_start);
   if (t < t_r_) return resting(px_, py_, park_heading_);
   // Merge: the slot's own path in warped time w(t), from its place at t_r + merge/2 (where
@@ -268,8 +312,9 @@ namespace detail {
 class TransitionSearch {
  public:
   TransitionSearch(const Plan& plan, double t0, const control::RobotMeasurement& leader,
+                   std::shared_ptr<const control::ReferencePath> leader_path,
                    const StateLookup& states, const TransitionParams& params, double blend)
-      : t0_(t0), leader_(leader), params_(params),
+      : t0_(t0), leader_(leader), leader_path_(std::move(leader_path)), params_(params),
         steps_(static_cast<std::size_t>((params.horizon_s + params.merge_time_s) /
                                         params.check_step_s) + 2),
         grid_(static_cast<std::size_t>(params.horizon_s / params.grid_s + 1e-9)),
@@ -352,6 +397,7 @@ class TransitionSearch {
     TransitionPath p;
     p.id_ = a.follower_id;
     p.leader0_ = leader_;
+    p.leader_path_ = leader_path_;
     p.t0_ = t0_;
     p.blend_speed_mps_ = blend;
     p.start_ = own;
@@ -375,7 +421,9 @@ class TransitionSearch {
   double time_of(std::size_t k) const { return t0_ + static_cast<double>(k) * params_.check_step_s; }
 
   control::VirtualFollower leader_at(double t) const {
-    const control::RobotMeasurement l = predict(leader_, t - t0_);
+    TransitionPath p;
+    p.leader0_ = leader_, p.leader_path_ = leader_path_, p.t0_ = t0_;
+    const control::RobotMeasurement l = p.leader_at(t);
     return resting(l.x_m, l.y_m, l.heading_rad);
   }
 
@@ -462,6 +510,7 @@ class TransitionSearch {
 
   const double t0_;
   const control::RobotMeasurement leader_;
+  const std::shared_ptr<const control::ReferencePath> leader_path_;
   const TransitionParams& params_;
   const std::size_t steps_, grid_;
   const double reach_;  // the diagonal of an outline: two circumscribed circles' radii
@@ -476,12 +525,14 @@ class TransitionSearch {
 
 }  // namespace detail
 
-std::optional<Transition> plan_transition(const Plan& plan, double t0, const StateLookup& states,
-                                          const TransitionParams& params,
-                                          double heading_blend_speed_mps) {
+std::optional<Transition> plan_transition(
+    const Plan& plan, double t0, const StateLookup& states, const TransitionParams& params,
+    double heading_blend_speed_mps, std::shared_ptr<const control::ReferencePath> leader_path) {
   const control::RobotMeasurement* leader = states(plan.leader_id);
   if (!leader) return std::nullopt;
-  return detail::TransitionSearch(plan, t0, *leader, states, params, heading_blend_speed_mps).run();
+  return detail::TransitionSearch(plan, t0, *leader, std::move(leader_path), states, params,
+                                  heading_blend_speed_mps)
+      .run();
 }
 
 }  // namespace echelon::formation

@@ -196,13 +196,28 @@ TEST(Transition, FollowersAlreadyOnTheirSlotsKeepStation) {
   EXPECT_EQ(tr->end_s, 20.0);
 }
 
-TEST(Transition, AFollowerThatWouldHaveToTurnRoundIsNotPlanned) {
-  // Follower 1 faces against the leader: no single S-curve joins the two headings, so the
-  // followers switch as the paper's do (nullopt).
+TEST(Transition, AFollowerFacingAwayTurnsOnTheSpotFirst) {
+  // Follower 1 faces against the leader, reversing at 0.5 m/s (so still moving along the
+  // leader): no single S-curve joins its heading to its slot's, so it brakes, turns on the
+  // spot to the slot's heading, and then drives its curve.
   Fleet fleet = on_slots(kStraight, line());
   fleet.states[1].heading_rad = M_PI;
   fleet.states[1].speed_mps = -0.5;
-  EXPECT_FALSE(plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend).has_value());
+  const auto tr = plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(tr.has_value());
+  expect_drivable_and_on_slot(*tr, column(), fleet, kStraight);
+  const TransitionPath& p = *tr->find(1);
+  // The brake takes 1.5 v / brake_mps2 = 0.3 s; then, over the turn, the robot stays put.
+  const auto after_brake = p.at(20.0 + 1.5 * 0.5 / kParams.brake_mps2 + 1e-6);
+  bool turned = false;
+  for (double t = 20.4; t < 23.0; t += 0.1) {
+    const auto q = p.at(t);
+    EXPECT_NEAR(q.x_m, after_brake.x_m, 1e-9) << t;
+    EXPECT_NEAR(q.y_m, after_brake.y_m, 1e-9) << t;
+    EXPECT_EQ(q.speed_mps, 0.0) << t;
+    turned = turned || std::abs(control::wrap_angle(q.heading_rad - M_PI)) > 1.0;
+  }
+  EXPECT_TRUE(turned);
 }
 
 TEST(Transition, WithoutTheLeaderThereIsNoPlan) {

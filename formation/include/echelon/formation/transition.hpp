@@ -16,6 +16,9 @@
 #include <optional>
 #include <vector>
 
+#include <memory>
+
+#include "echelon/controllers/paths.hpp"
 #include "echelon/controllers/planner.hpp"
 #include "echelon/formation/footprint.hpp"
 #include "echelon/formation/plan.hpp"
@@ -28,7 +31,8 @@ struct TransitionParams {
   // Peak deceleration of the brake that starts every path: hard, so that a robot moving fast
   // (a replan, below) stops within little room; the actuators give about 3 m/s^2.
   double brake_mps2 = 2.5;
-  double max_yaw_rate_radps = 0.8;  // caps the S-curve's speed where it bends
+  double max_yaw_rate_radps = 0.8;  // caps the S-curve's speed where it bends, and a turn
+  double max_yaw_accel_radps2 = 1.0;  // a turn on the spot
   double merge_time_s = 2.0;      // from rest onto the arriving slot
   double clearance_m = 0.45;      // planned gap between outlines, above the safety distance
   double at_slot_m = 0.3;         // a follower this close to its new slot keeps station live
@@ -48,12 +52,14 @@ namespace detail {
 class TransitionSearch;  // plan_transition's search (transition.cpp)
 }
 
-// Plans the transition into `plan` from the states at its switch tick t0. nullopt when no
-// re-forming time within the horizon keeps the clearance (the followers then switch at once,
-// as the paper's do), or a follower would have to turn round, or the leader is unknown.
-std::optional<Transition> plan_transition(const Plan& plan, double t0_s, const StateLookup& states,
-                                          const TransitionParams& params,
-                                          double heading_blend_speed_mps);
+// Plans the transition into `plan` from the states at its switch tick t0. The leader is
+// predicted along `leader_path` when given (the scenario's, which every agent loads), else with
+// its speed and yaw rate at t0. nullopt when no re-forming time within the horizon keeps the
+// clearance (the followers then switch at once, as the paper's do) or the leader is unknown.
+std::optional<Transition> plan_transition(
+    const Plan& plan, double t0_s, const StateLookup& states, const TransitionParams& params,
+    double heading_blend_speed_mps,
+    std::shared_ptr<const control::ReferencePath> leader_path = nullptr);
 
 // One follower's planned motion, in world coordinates from the switch time t0.
 class TransitionPath {
@@ -81,20 +87,26 @@ class TransitionPath {
   void hold(const TransitionParams& params);
   // Builds the S-curve and timing for re-forming at t_r; false when it does not fit.
   bool build(double t_r, const TransitionParams& params);
+  // The curve from B with heading curve_heading_ to the park pose; false when none fits.
+  bool shape_curve(const TransitionParams& params);
   // Arc-length table and speed law of the current tangents; false for a curve with a cusp.
   bool time_curve(const TransitionParams& params);
   control::VirtualFollower on_curve(double t) const;
 
   Kind kind_ = Kind::kLive;
   std::uint32_t id_ = 0;
-  // Predicted reference of the slot (constant speed and yaw rate from t0) and the offset.
+  // The leader: along its path when known, else at constant speed and yaw rate from t0.
+  control::RobotMeasurement leader_at(double t) const;
   control::RobotMeasurement leader0_{};
+  std::shared_ptr<const control::ReferencePath> leader_path_;
   double t0_ = 0.0;
   std::vector<control::FormationOffset> chain_;  // offsets from the leader down to this slot
   double blend_speed_mps_ = 0.05;
-  // Brake: from speed v0 at pose start_ to rest over brake_s_.
+  // Brake: from speed v0 at pose start_ to rest over brake_s_; then a turn on the spot to
+  // curve_heading_ over pivot_s_ (none when the curve starts along the robot's heading).
   control::RobotMeasurement start_{};
   double brake_s_ = 0.0;
+  double pivot_s_ = 0.0, curve_heading_ = 0.0;
   // S-curve: quintic Hermite from b_ to p_ (rest to rest), direction +1 forward / -1 reverse,
   // tangents m0_, m1_ (best_scale_ times the chord); samples at u = i / (n - 1): arc length,
   // du/ds, speed (limited by acceleration and yaw rate) and time from the curve's start.
