@@ -69,7 +69,8 @@ echelon_dds_test(integration.realtime_mode_holds_the_formation realtime.sh 45)
 
 echelon_dds_test(integration.killed_robot_does_not_stop_the_run robot_failure.sh 44)
 
-foreach(scenario circle-column noisy-leader noisy-leader-filtered line-to-column line-to-column-push)
+foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
+        line-to-column-push)
   add_test(NAME experiments.${scenario}_goals_over_20_seeds
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiment_goals.sh
                    $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}

@@ -75,21 +75,22 @@ void RobotAgent::update_transition(double t, double dt, const Plan& plan,
                                    const StateLookup& states, Decision& d) {
   const auto replan = [&] {
     return plan_transition(plan, t, states, *spec_.transition,
-                           spec_.follower.planner.heading_blend_speed_mps);
+                           spec_.follower.planner.heading_blend_speed_mps, spec_.leader_path);
   };
   const auto own_slot_time = [&] {
     const TransitionPath* own = transition_ ? transition_->find(spec_.id) : nullptr;
     return own && own->kind() == TransitionPath::Kind::kPlanned ? own->end_s() : t;
   };
   if (plan.epoch != last_epoch_) {
-    // Planned only at a switch this agent sees happen: not into the first plan it knows (the
-    // starting formation, or one in force before a late start), where the others may not.
+    // Planned only at a switch this agent sees happen, from the states of its tick, which
+    // every agent has: the starting formation at the first tick too, but not a plan already in
+    // force when this agent started late (the others planned without it).
     const bool first = last_epoch_ == UINT32_MAX, switch_seen = t - plan.switch_time_s < dt;
     last_epoch_ = plan.epoch;
     transition_.reset();
-    if (!spec_.transition || !fuzzy_ || first || !plan.find(spec_.id)) return;
+    if (!spec_.transition || !fuzzy_ || !plan.find(spec_.id)) return;
     if (!switch_seen) {
-      d.switched = Decision::Switch::kMissedSwitchTick;
+      if (!first) d.switched = Decision::Switch::kMissedSwitchTick;
       return;
     }
     transition_ = replan();

@@ -274,18 +274,19 @@ control::VirtualFollower TransitionPath::at(double t) const {
     return out;
   }
   if (holding_) return resting(bx_, by_, start_.heading_rad);
-  // The turn on the spot, then at rest where the brake ended until the curve starts (its share
-  // of the slack), then on the curve, then at rest at its end until t_r.
-  if (since < brake_s_ + pivot_s_) {
-    const double tau = (since - brake_s_) / pivot_s_;
+  // At rest where the brake ended until the turn on the spot and the curve start (their share
+  // of the slack), then the turn, the curve, and at rest at its end until t_r.
+  const double share = end_speed_ > 0.0 ? 1.0 : start_share_;  // ending on the slot: in time
+  const double ready = t0_ + brake_s_;
+  const double turn_start = ready + share * (t_r_ - ready - pivot_s_ - curve_s_);
+  const double curve_start = turn_start + pivot_s_;
+  if (t < turn_start) return resting(bx_, by_, start_.heading_rad);
+  if (t < curve_start) {
+    const double tau = (t - turn_start) / pivot_s_;
     return resting(bx_, by_,
                    start_.heading_rad +
                        control::wrap_angle(curve_heading_ - start_.heading_rad) * ramp(tau));
   }
-  const double share = end_speed_ > 0.0 ? 1.0 : start_share_;  // ending on the slot: in time
-  const double ready = t0_ + brake_s_ + pivot_s_;
-  const double curve_start = ready + share * (t_r_ - ready - curve_s_);
-  if (t < curve_start) return resting(bx_, by_, curve_heading_);
   if (t < curve_start + curve_s_) return on_curve(t - curve_start);
   if (t < t_r_) return resting(px_, py_, park_heading_);
   // Merge: the slot's own path in warped time w(t), from its place at t_r + merge/2 (where

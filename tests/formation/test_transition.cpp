@@ -256,7 +256,8 @@ TEST(Transition, AnAgentPlansAtTheSwitchTickAndSaysWhenItWillBeOnItsSlot) {
   plans[1].switch_time_s = 20.0;
   const Fleet fleet = on_slots(kStraight, line());
   RobotAgent agent = planning_agent(3);
-  // The starting formation is not a switch.
+  // A plan already in force when the agent starts (here at 19.98 s) is not planned: the
+  // others planned it, if at all, from states this agent never saw.
   auto d = agent.decide(19.98, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
   EXPECT_EQ(d.switched, Decision::Switch::kNone);
   d = agent.decide(20.0, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
@@ -265,6 +266,18 @@ TEST(Transition, AnAgentPlansAtTheSwitchTickAndSaysWhenItWillBeOnItsSlot) {
   EXPECT_EQ(d.on_slot_s, expected->find(3)->end_s());
   d = agent.decide(20.02, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
   EXPECT_EQ(d.switched, Decision::Switch::kNone);  // said once
+}
+
+TEST(Transition, AnAgentPlansTheStartingFormationAtTheFirstTick) {
+  // At t = 0 every agent has the same first world sample: the approach from the starts is a
+  // transition like any other. Follower 3 starts 2 m short of its slot, at rest.
+  std::vector<Plan> plans = {line()};
+  Fleet fleet = on_slots({0.0, 0.0, 0.0, 0.0, 0.0}, line());
+  fleet.states[3].x_m -= 2.0;
+  RobotAgent agent = planning_agent(3);
+  const auto d = agent.decide(0.0, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
+  EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
+  EXPECT_GT(d.on_slot_s, 0.0);
 }
 
 TEST(Transition, AnAgentThatMissedTheSwitchTickSwitchesAtOnceAndSaysSo) {

@@ -4,6 +4,10 @@
 #   experiment_goals.sh ECHELON ROOT OUT SCENARIO
 # circle-column (Figs. 22-23): every follower within 0.10 m of its desired pose by 20 s and its
 #   RMS error from 20 s below 0.05 m, in every seed (random starts within 3 m of the slots).
+# circle-column-planned (the same with the approach from the random starts planned, beyond the
+#   paper): the same goals, and no two outlines ever touch, the approach included (the paper's
+#   pursuit touches in 6 seeds of 20). One seed's starts leave no plan that keeps the gap (it
+#   falls back to pursuit, closest 0.07 m), so the 0.3 m safety distance is not asserted here.
 # noisy-leader (Fig. 28, noise 5 cm / 0.02 rad / 0.05 m/s per tick): error and torques stay
 #   bounded: RMS from 20 s below 0.30 m, largest error from 20 s below 0.80 m, torques within
 #   the 5 N m actuator limit, never a braking tick (no invalid or stale command).
@@ -36,7 +40,7 @@ for seed in range(1, 21):
         worst["rms"] = max(worst["rms"], r["rms_error_after_window_m"])
         worst["max"] = max(worst["max"], r["max_error_after_window_m"])
         worst["torque"] = max(worst["torque"], r["max_torque_nm"])
-        if scenario == "circle-column":
+        if scenario in ("circle-column", "circle-column-planned"):
             assert r["settling_time_s"] < 20.0, (seed, r)
             assert r["rms_error_after_window_m"] < 0.05, (seed, r)
         elif scenario == "noisy-leader":
@@ -52,6 +56,8 @@ for seed in range(1, 21):
             assert r["final_error_m"] < 0.1, (seed, r)
         else:
             sys.exit("no goals for " + scenario)
+    if scenario == "circle-column-planned":
+        assert m["contact"]["smallest_clearance_m"] > 0.0, (seed, m["contact"])
     if scenario in ("line-to-column", "line-to-column-push"):
         c = m["clearance"]
         assert c["from_s"] == 20.0 and c["safety_m"] == 0.3 and c["smallest_m"] > 0.3, (seed, c)

@@ -719,7 +719,10 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     a.kinematic_rules = kinematic_rules;
     a.noise = noise;
     a.reference_filter = filter;
-    if (transition_kind == "planned") a.transition = transition;
+    if (transition_kind == "planned") {
+      a.transition = transition;
+      a.leader_path = sc.run.path;
+    }
     a.seed = sc.seed * 1000003ULL + id;
     for (const FollowerEntry& e : entries)
       if (e.id == id) a.controller = e.kind;

@@ -56,6 +56,9 @@ struct AgentSpec {
   std::optional<ReferenceFilterParams> reference_filter;  // none: use the data as received
   // Planned transitions at formation switches (fuzzy followers); none: switch at once.
   std::optional<TransitionParams> transition;
+  // The leader's reference path, which the scenario gives every agent: transitions predict the
+  // leader along it (else with its speed and yaw rate at the switch).
+  std::shared_ptr<const control::ReferencePath> leader_path;
   std::uint64_t seed = 0;
 };
 

@@ -1,0 +1,34 @@
+# Figs. 22-23 with a planned approach (beyond the paper): at t = 0 every follower's agent plans
+# its way from its random start to its column slot (turn on the spot if it faces away, one
+# S-curve, merge), clear of the others and of the leader, which it predicts along its path.
+# Compared with circle-column.yaml (the paper's pursuit), whose outlines touch in 6 seeds of 20
+# (docs/results.md).
+name: circle-column-planned
+description: "Figs. 22-23 with the approach from the random starts planned: each follower turns, curves and merges onto its slot, clear of the others"
+duration_s: 60
+seed: 7
+timing:
+  mode: lockstep              # lockstep | realtime
+  control_period_s: 0.02      # 50 Hz control
+  physics_substeps: 20        # 1 ms integration step
+robot_model: ../config/robots/table1.yaml
+controllers: ../config/controllers.yaml
+formation:
+  shapes_dir: ../config/formations
+  initial: column
+  schedule: []
+  transition: planned         # the approach from the random starts is planned too
+leader:
+  id: 0
+  path:
+    geometry: {kind: circle, radius_m: 8.0}
+    speed: [[0, 0], [2, 0.5]]   # (t s, v m/s): ramp up over 2 s, then cruise
+followers:
+  - {id: 1, controller: fuzzy}
+  - {id: 2, controller: fuzzy}
+  - {id: 3, controller: fuzzy}
+initial_poses:
+  random: {radius_m: 3.0, min_separation_m: 2.6}
+metrics:
+  window_start_s: 20
+  settling_threshold_m: 0.1
