@@ -85,12 +85,12 @@ void RobotAgent::update_transition(double t, double dt, const Plan& plan,
     // Planned only at a switch this agent sees happen, from the states of its tick, which
     // every agent has: the starting formation at the first tick too, but not a plan already in
     // force when this agent started late (the others planned without it).
-    const bool first = last_epoch_ == UINT32_MAX, switch_seen = t - plan.switch_time_s < dt;
+    const bool switch_seen = t - plan.switch_time_s < dt;
     last_epoch_ = plan.epoch;
     transition_.reset();
     if (!spec_.transition || !fuzzy_ || !plan.find(spec_.id)) return;
     if (!switch_seen) {
-      if (!first) d.switched = Decision::Switch::kMissedSwitchTick;
+      d.switched = Decision::Switch::kMissedSwitchTick;
       return;
     }
     transition_ = replan();

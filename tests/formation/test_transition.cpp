@@ -257,9 +257,9 @@ TEST(Transition, AnAgentPlansAtTheSwitchTickAndSaysWhenItWillBeOnItsSlot) {
   const Fleet fleet = on_slots(kStraight, line());
   RobotAgent agent = planning_agent(3);
   // A plan already in force when the agent starts (here at 19.98 s) is not planned: the
-  // others planned it, if at all, from states this agent never saw.
+  // others planned it from states this agent never saw. It says so.
   auto d = agent.decide(19.98, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
-  EXPECT_EQ(d.switched, Decision::Switch::kNone);
+  EXPECT_EQ(d.switched, Decision::Switch::kMissedSwitchTick);
   d = agent.decide(20.0, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
   EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
   const auto expected = plan_transition(plans[1], 20.0, fleet.lookup(), kParams, kBlend);

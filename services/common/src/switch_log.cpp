@@ -23,8 +23,9 @@ void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
            "at once, as the paper's followers do", robot, plan.shape);
       return;
     case S::kMissedSwitchTick:
-      warn("robot {}: first saw plan '{}' (epoch {}) at t = {:.2f} s, after its switch tick; "
-           "switching at once, as the paper's followers do", robot, plan.shape, plan.epoch, t);
+      warn("robot {}: first saw plan '{}' (epoch {}) at t = {:.2f} s, after it took effect; "
+           "not planning its way (the others planned from a tick it missed), switching at once as "
+           "the paper's followers do", robot, plan.shape, plan.epoch, t);
       return;
   }
 }
