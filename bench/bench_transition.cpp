@@ -31,7 +31,9 @@ void plan_switch(benchmark::State& state, const control::RobotMeasurement& leade
   std::map<std::uint32_t, control::RobotMeasurement> states{{0, leader}};
   for (const auto& a : from.assignments) {
     const auto vf = control::virtual_follower(leader, a.offset, kBlend);
-    states[a.follower_id] = {vf.x_m, vf.y_m, vf.heading_rad, vf.speed_mps, leader.yaw_rate_radps};
+    // A settled follower's heading is off its slot's by a little (0.01 rad), as in the runs.
+    states[a.follower_id] = {vf.x_m, vf.y_m, vf.heading_rad + 0.01, vf.speed_mps,
+                             leader.yaw_rate_radps};
   }
   const formation::StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
     const auto it = states.find(id);

@@ -111,31 +111,22 @@ bool TransitionPath::build(double t_r, const TransitionParams& params) {
   holding_ = false;
   merge_s_ = params.merge_time_s;
   t_r_ = t_r;
-  // The curve starts along the robot's heading, or, after a turn on the spot, along the slot's
-  // (a robot facing away from its slot turns first); the quicker of the two that fits.
+  // The curve starts along the robot's heading or, when no curve from there fits (a robot
+  // facing away from its slot), after a turn on the spot, along the slot's.
   const double theta0 = start_.heading_rad;
   const double slot_heading = slot_at(t_r + 0.5 * merge_s_).heading_rad;
-  double best = std::numeric_limits<double>::infinity(), best_heading = theta0;
   const bool aligned = std::abs(control::wrap_angle(slot_heading - theta0)) < 1e-9;
   const double candidates[] = {theta0, slot_heading};
-  for (int c = 0; c < (aligned ? 1 : 2); ++c) {  // aligned: the second would be the same curve
-    const double heading = candidates[c];
-    const double turn = std::abs(control::wrap_angle(heading - theta0));
-    curve_heading_ = heading;
+  bool shaped = false;
+  for (int c = 0; c < (aligned ? 1 : 2) && !shaped; ++c) {  // aligned: the same curve twice
+    const double turn = std::abs(control::wrap_angle(candidates[c] - theta0));
+    curve_heading_ = candidates[c];
     pivot_s_ = turn < 1e-9 ? 0.0
                            : std::max(1.5 * turn / params.max_yaw_rate_radps,
                                       std::sqrt(6.0 * turn / params.max_yaw_accel_radps2));
-    if (shape_curve(params) && pivot_s_ + curve_s_ < best) best = pivot_s_ + curve_s_, best_heading = heading;
+    shaped = shape_curve(params);
   }
-  if (!std::isfinite(best)) return false;
-  if (best_heading != curve_heading_) {
-    const double turn = std::abs(control::wrap_angle(best_heading - theta0));
-    curve_heading_ = best_heading;
-    pivot_s_ = turn < 1e-9 ? 0.0
-                           : std::max(1.5 * turn / params.max_yaw_rate_radps,
-                                      std::sqrt(6.0 * turn / params.max_yaw_accel_radps2));
-    shape_curve(params);
-  }
+  if (!shaped) return false;
   return t0_ + brake_s_ + pivot_s_ + curve_s_ <= t_r;
 }
 
