@@ -53,7 +53,8 @@ const formation::Plan kLine = star(1, {{3.5, 90}, {3.5, -90}, {7.0, 90}});
 const formation::Plan kColumn = star(2, {{3.5, 180}, {7.0, 180}, {10.5, 180}});
 
 // Five followers: one order, the farthest to go first (config/formations/line.yaml, column.yaml).
-const formation::Plan kLineFive = star(1, {{3.5, 90}, {3.5, -90}, {7.0, 90}, {7.0, -90}, {10.5, 90}});
+const formation::Plan kLineFive =
+    star(1, {{3.5, 90}, {3.5, -90}, {7.0, 90}, {7.0, -90}, {10.5, 90}});
 const formation::Plan kColumnFive =
     star(2, {{3.5, 180}, {7.0, 180}, {10.5, 180}, {14.0, 180}, {17.5, 180}});
 
@@ -63,16 +64,18 @@ void BM_PlanLineToColumnFive(benchmark::State& s) {
 }
 BENCHMARK(BM_PlanLineToColumnFive)->Unit(benchmark::kMillisecond);
 void BM_PlanColumnToLine(benchmark::State& s) { plan_switch(s, kStraight, kColumn, kLine); }
-void BM_PlanLineToColumnOnACircle(benchmark::State& s) { plan_switch(s, kCircling, kLine, kColumn); }
+void BM_PlanLineToColumnOnACircle(benchmark::State& s) {
+  plan_switch(s, kCircling, kLine, kColumn);
+}
 BENCHMARK(BM_PlanLineToColumn)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanColumnToLine)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanLineToColumnOnACircle)->Unit(benchmark::kMillisecond);
 
 // Baseline: one tick of the paper's follower (geometry, planner, five fuzzy systems).
 void BM_FollowerTick(benchmark::State& state) {
-  control::FollowerController c({5.0, 0.5, 20.0, 20.0, {0.1, kBlend, true}},
-                                control::FollowerRules::load(std::string(ECHELON_CONFIG_DIR) +
-                                                             "/rules"));
+  control::FollowerController c(
+      {5.0, 0.5, 20.0, 20.0, {0.1, kBlend, true}},
+      control::FollowerRules::load(std::string(ECHELON_CONFIG_DIR) + "/rules"));
   const control::RobotMeasurement own{6.0, 0.5, 0.1, 0.45, 0.0};
   for (auto _ : state) benchmark::DoNotOptimize(c.update(own, kStraight, 0.0, {3.5, M_PI}, 0.02));
 }

@@ -166,14 +166,15 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
   switch (spec_.controller) {
     case ControllerKind::kFuzzy: {
       const TransitionPath* path = transition_ ? transition_->find(spec_.id) : nullptr;
-      const bool planned = path && path->kind() == TransitionPath::Kind::kPlanned && t < path->end_s();
+      const bool planned =
+          path && path->kind() == TransitionPath::Kind::kPlanned && t < path->end_s();
       control::FollowerCommand cmd;
       if (planned) {
         // On the planned path, the model's torques for its accelerations come on top of the
         // tables' (which would otherwise need an error to produce them, and lag).
         const TransitionPath::Motion m = path->motion_at(t);
-        cmd = fuzzy_->update_toward(own, path->at(t), a->offset, dt,
-                                    control::inverse_dynamics(spec_.loop, m.speed_mps,
+        cmd = fuzzy_->update_toward(own, m.target, a->offset, dt,
+                                    control::inverse_dynamics(spec_.loop, m.target.speed_mps,
                                                               m.yaw_rate_radps, m.accel_mps2,
                                                               m.yaw_accel_radps2));
       } else {

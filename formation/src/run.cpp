@@ -69,7 +69,8 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
     const Plan* plan = plan_at(spec.plans, t);
     for (std::size_t i = 0; i < n; ++i) {
       const Decision d = agents[i].decide(t, period, measured[i], lookup, plan);
-      if (switched && plan && d.switched != Decision::Switch::kNone) switched(spec.robots[i].id, *plan, t, d);
+      if (switched && plan && d.switched != Decision::Switch::kNone)
+        switched(spec.robots[i].id, *plan, t, d);
       const sim::RobotState& s = world.state(i);
       TrajectoryRow row{k, t, spec.robots[i].id, s.x0_m, s.y0_m, s.phi_rad,
                         measured[i].speed_mps, measured[i].yaw_rate_radps, s.wl_radps,

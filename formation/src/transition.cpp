@@ -52,6 +52,22 @@ control::RobotMeasurement predict(const control::RobotMeasurement& r, double dt)
   return out;
 }
 
+// The leader at t from its state at t0: along its path when known, else at constant speed and
+// yaw rate.
+control::RobotMeasurement predict_leader(const control::RobotMeasurement& at_t0,
+                                         const control::ReferencePath* path, double t0, double t) {
+  if (!path) return predict(at_t0, t - t0);
+  const control::PathSample s = path->sample(t);
+  return {s.x_m, s.y_m, s.heading_rad, s.speed_mps, s.yaw_rate_radps};
+}
+
+// The duration of a turn on the spot by `turn` rad within the yaw rate and acceleration limits
+// (smoothstep in heading: peak rate 1.5 turn / T, peak acceleration 6 turn / T^2).
+double turn_time(double turn, const TransitionParams& params) {
+  return std::max(1.5 * turn / params.max_yaw_rate_radps,
+                  std::sqrt(6.0 * turn / params.max_yaw_accel_radps2));
+}
+
 control::VirtualFollower resting(double x, double y, double heading) {
   return {x, y, heading, 0.0, std::cos(heading), std::sin(heading)};
 }
@@ -65,7 +81,7 @@ const TransitionPath* Transition::find(std::uint32_t id) const {
 }
 
 std::optional<Transition::Stray> Transition::strayed(double t, const StateLookup& states,
-                                                    double limit) const {
+                                                     double limit) const {
   std::optional<Stray> worst;
   for (const auto& p : paths) {
     if (p.kind() != TransitionPath::Kind::kPlanned || t >= p.end_s()) continue;
@@ -79,9 +95,7 @@ std::optional<Transition::Stray> Transition::strayed(double t, const StateLookup
 }
 
 control::RobotMeasurement TransitionPath::leader_at(double t) const {
-  if (!leader_path_) return predict(leader0_, t - t0_);
-  const control::PathSample s = leader_path_->sample(t);
-  return {s.x_m, s.y_m, s.heading_rad, s.speed_mps, s.yaw_rate_radps};
+  return predict_leader(leader0_, leader_path_.get(), t0_, t);
 }
 
 control::VirtualFollower TransitionPath::slot_at(double t) const {
@@ -111,22 +125,16 @@ bool TransitionPath::build(double t_r, const TransitionParams& params) {
   holding_ = false;
   merge_s_ = params.merge_time_s;
   t_r_ = t_r;
-  // The curve starts along the robot's heading or, when no curve from there fits (a robot
-  // facing away from its slot), after a turn on the spot, along the slot's.
-  const double theta0 = start_.heading_rad;
-  const double slot_heading = slot_at(t_r + 0.5 * merge_s_).heading_rad;
-  const bool aligned = std::abs(control::wrap_angle(slot_heading - theta0)) < 1e-9;
-  const double candidates[] = {theta0, slot_heading};
-  bool shaped = false;
-  for (int c = 0; c < (aligned ? 1 : 2) && !shaped; ++c) {  // aligned: the same curve twice
-    const double turn = std::abs(control::wrap_angle(candidates[c] - theta0));
-    curve_heading_ = candidates[c];
-    pivot_s_ = turn < 1e-9 ? 0.0
-                           : std::max(1.5 * turn / params.max_yaw_rate_radps,
-                                      std::sqrt(6.0 * turn / params.max_yaw_accel_radps2));
-    shaped = shape_curve(params);
+  // The curve starts along the robot's heading (as hold() left it) or, when no curve from there
+  // fits (a robot facing away from its slot), after a turn on the spot, along the slot's.
+  if (!shape_curve(params)) {
+    const double slot_heading = slot_at(t_r + 0.5 * merge_s_).heading_rad;
+    const double turn = std::abs(control::wrap_angle(slot_heading - start_.heading_rad));
+    if (turn < 1e-9) return false;  // the same curve again
+    curve_heading_ = slot_heading;
+    pivot_s_ = turn_time(turn, params);
+    if (!shape_curve(params)) return false;
   }
-  if (!shaped) return false;
   return t0_ + brake_s_ + pivot_s_ + curve_s_ <= t_r;
 }
 
@@ -195,7 +203,8 @@ bool TransitionPath::time_curve(const TransitionParams& params) {
       const double ds = du / 6.0 * (last_r + 4.0 * rate(u - 0.5 * du) + r);
       arc_[i] = arc_[i - 1] + ds;
       // The turn between the two samples' tangents caps the speed by the yaw-rate limit.
-      const double turn = std::atan2(std::abs(last_tx * ty - last_ty * tx), last_tx * tx + last_ty * ty);
+      const double turn =
+          std::atan2(std::abs(last_tx * ty - last_ty * tx), last_tx * tx + last_ty * ty);
       if (ds > 1e-9) {
         const double v = params.max_yaw_rate_radps * ds / std::max(1e-9, turn);
         speed_[i] = std::min(speed_[i], v);
@@ -209,13 +218,13 @@ bool TransitionPath::time_curve(const TransitionParams& params) {
   const double a = params.max_accel_mps2;
   speed_.front() = 0.0;
   for (int i = 1; i < kArcSamples; ++i)
-    speed_[i] = std::min(speed_[i], std::sqrt(speed_[i - 1] * speed_[i - 1] +
-                                              2.0 * a * (arc_[i] - arc_[i - 1])));
+    speed_[i] = std::min(
+        speed_[i], std::sqrt(speed_[i - 1] * speed_[i - 1] + 2.0 * a * (arc_[i] - arc_[i - 1])));
   if (speed_.back() < end_speed_) return false;
   speed_.back() = end_speed_;
   for (int i = kArcSamples - 2; i >= 0; --i)
-    speed_[i] = std::min(speed_[i], std::sqrt(speed_[i + 1] * speed_[i + 1] +
-                                              2.0 * a * (arc_[i + 1] - arc_[i])));
+    speed_[i] = std::min(
+        speed_[i], std::sqrt(speed_[i + 1] * speed_[i + 1] + 2.0 * a * (arc_[i + 1] - arc_[i])));
   for (int i = 1; i < kArcSamples; ++i) {
     const double vs = speed_[i - 1] + speed_[i];
     time_[i] = time_[i - 1] + (vs > 0.0 ? 2.0 * (arc_[i] - arc_[i - 1]) / vs : 0.0);
@@ -228,9 +237,11 @@ control::VirtualFollower TransitionPath::on_curve(double t) const {
   // The sample interval of time t; constant acceleration within it.
   const auto it = std::upper_bound(time_.begin(), time_.end(), t);
   const std::size_t i =
-      std::clamp<std::size_t>(static_cast<std::size_t>(it - time_.begin()), 1, time_.size() - 1) - 1;
+      std::clamp<std::size_t>(static_cast<std::size_t>(it - time_.begin()), 1, time_.size() - 1) -
+      1;
   const double ds = arc_[i + 1] - arc_[i];
-  const double acc = ds > 0.0 ? (speed_[i + 1] * speed_[i + 1] - speed_[i] * speed_[i]) / (2.0 * ds) : 0.0;
+  const double acc =
+      ds > 0.0 ? (speed_[i + 1] * speed_[i + 1] - speed_[i] * speed_[i]) / (2.0 * ds) : 0.0;
   const double tau = std::clamp(t - time_[i], 0.0, time_[i + 1] - time_[i]);
   const double s = std::min(ds, speed_[i] * tau + 0.5 * acc * tau * tau);
   const double v = speed_[i] + acc * tau;
@@ -274,9 +285,9 @@ control::VirtualFollower TransitionPath::at(double t) const {
   if (t < turn_start) return resting(bx_, by_, start_.heading_rad);
   if (t < curve_start) {
     const double tau = (t - turn_start) / pivot_s_;
-    return resting(bx_, by_,
-                   start_.heading_rad +
-                       control::wrap_angle(curve_heading_ - start_.heading_rad) * ramp(tau));
+    return resting(
+        bx_, by_,
+        start_.heading_rad + control::wrap_angle(curve_heading_ - start_.heading_rad) * ramp(tau));
   }
   if (t < curve_start + curve_s_) return on_curve(t - curve_start);
   if (t < t_r_) return resting(px_, py_, park_heading_);
@@ -292,8 +303,7 @@ TransitionPath::Motion TransitionPath::motion_at(double t, double h) const {
   const control::VirtualFollower a = at(t - h), b = at(t), c = at(t + h);
   const double ab = control::wrap_angle(b.heading_rad - a.heading_rad);
   const double bc = control::wrap_angle(c.heading_rad - b.heading_rad);
-  return {b.speed_mps, (ab + bc) / (2.0 * h), (c.speed_mps - a.speed_mps) / (2.0 * h),
-          (bc - ab) / (h * h)};
+  return {b, (ab + bc) / (2.0 * h), (c.speed_mps - a.speed_mps) / (2.0 * h), (bc - ab) / (h * h)};
 }
 
 namespace detail {
@@ -306,9 +316,13 @@ class TransitionSearch {
   TransitionSearch(const Plan& plan, double t0, const control::RobotMeasurement& leader,
                    std::shared_ptr<const control::ReferencePath> leader_path,
                    const StateLookup& states, const TransitionParams& params, double blend)
-      : t0_(t0), leader_(leader), leader_path_(std::move(leader_path)), params_(params),
+      : t0_(t0),
+        leader_(leader),
+        leader_path_(std::move(leader_path)),
+        params_(params),
         steps_(static_cast<std::size_t>((params.horizon_s + params.merge_time_s) /
-                                        params.check_step_s) + 2),
+                                        params.check_step_s) +
+               2),
         grid_(static_cast<std::size_t>(params.horizon_s / params.grid_s + 1e-9)),
         reach_(std::hypot(params.footprint.length_m, params.footprint.width_m)) {
     for (const Assignment& a : plan.assignments)
@@ -351,7 +365,8 @@ class TransitionSearch {
     for (bool more = true; more;) {
       fixed_.assign(n_ + 1, false);
       fixed_[n_] = true;
-      for (std::size_t i = 0; i < n_; ++i) fixed_[i] = paths_[i].kind_ == TransitionPath::Kind::kLive;
+      for (std::size_t i = 0; i < n_; ++i)
+        fixed_[i] = paths_[i].kind_ == TransitionPath::Kind::kLive;
       double end = t0_;
       std::optional<std::size_t> failed;
       for (std::size_t i : order) {
@@ -410,12 +425,12 @@ class TransitionSearch {
     return p;
   }
 
-  double time_of(std::size_t k) const { return t0_ + static_cast<double>(k) * params_.check_step_s; }
+  double time_of(std::size_t k) const {
+    return t0_ + static_cast<double>(k) * params_.check_step_s;
+  }
 
   control::VirtualFollower leader_at(double t) const {
-    TransitionPath p;
-    p.leader0_ = leader_, p.leader_path_ = leader_path_, p.t0_ = t0_;
-    const control::RobotMeasurement l = p.leader_at(t);
+    const control::RobotMeasurement l = predict_leader(leader_, leader_path_.get(), t0_, t);
     return resting(l.x_m, l.y_m, l.heading_rad);
   }
 
@@ -446,9 +461,12 @@ class TransitionSearch {
     const auto final_pose = [&](std::size_t k) {
       return k < n_ ? paths_[k].slot_at(settled) : leader_at(settled);
     };
-    const auto start_pose = [&](std::size_t k) { return k < n_ ? paths_[k].at(t0_) : poses_[n_][0]; };
+    const auto start_pose = [&](std::size_t k) {
+      return k < n_ ? paths_[k].at(t0_) : poses_[n_][0];
+    };
     const double c = params_.clearance_m;
-    return std::min({c, gap(final_pose(i), final_pose(j), c), gap(start_pose(i), start_pose(j), c)}) -
+    return std::min(
+               {c, gap(final_pose(i), final_pose(j), c), gap(start_pose(i), start_pose(j), c)}) -
            1e-6;
   }
 
@@ -470,8 +488,8 @@ class TransitionSearch {
     for (std::size_t k = 0; k < steps_ && time_of(k) <= until; ++k) {
       const control::VirtualFollower own = p.at(time_of(k));
       for (std::size_t j = 0; j <= n_; ++j)
-        if (j != i && fixed_[j] && gap(own, poses_[j][k], needed_[i * (n_ + 1) + j]) <
-                                       needed_[i * (n_ + 1) + j])
+        if (j != i && fixed_[j] &&
+            gap(own, poses_[j][k], needed_[i * (n_ + 1) + j]) < needed_[i * (n_ + 1) + j])
           return false;
     }
     return true;

@@ -44,8 +44,7 @@ Fleet on_slots(const control::RobotMeasurement& leader, const Plan& plan) {
   f.states[0] = leader;
   for (const auto& a : plan.assignments) {
     const auto vf = control::virtual_follower(leader, a.offset, kBlend);
-    f.states[a.follower_id] = {vf.x_m, vf.y_m, vf.heading_rad, vf.speed_mps,
-                               leader.yaw_rate_radps};
+    f.states[a.follower_id] = {vf.x_m, vf.y_m, vf.heading_rad, vf.speed_mps, leader.yaw_rate_radps};
   }
   return f;
 }
@@ -66,7 +65,8 @@ control::VirtualFollower expected_slot(const control::RobotMeasurement& l0, doub
   } else {
     // Around the centre of the circle, radius v / w to the left of the heading.
     const double r = l0.speed_mps / l0.yaw_rate_radps;
-    const double cx = l0.x_m - r * std::sin(l0.heading_rad), cy = l0.y_m + r * std::cos(l0.heading_rad);
+    const double cx = l0.x_m - r * std::sin(l0.heading_rad),
+                 cy = l0.y_m + r * std::cos(l0.heading_rad);
     l.heading_rad = l0.heading_rad + l0.yaw_rate_radps * dt;
     l.x_m = cx + r * std::sin(l.heading_rad);
     l.y_m = cy - r * std::cos(l.heading_rad);
@@ -108,13 +108,14 @@ void expect_drivable_and_on_slot(const Transition& tr, const Plan& plan, const F
       worst_along = std::max(worst_along, std::abs(c * vx + sn * vy - a1.speed_mps));
       fastest = std::max(fastest, std::abs(a1.speed_mps));
       hardest = std::max(hardest, std::abs(a2.speed_mps - a0.speed_mps) / (2 * kDt));
-      quickest_turn = std::max(
-          quickest_turn, std::abs(control::wrap_angle(a2.heading_rad - a0.heading_rad)) / (2 * kDt));
+      quickest_turn =
+          std::max(quickest_turn,
+                   std::abs(control::wrap_angle(a2.heading_rad - a0.heading_rad)) / (2 * kDt));
     }
-    std::printf("[ measured ] robot %u: ends %.2f s after the switch; worst sideways %.1e m/s, "
-                "speed mismatch %.1e m/s; fastest %.2f m/s, accel %.2f m/s^2, yaw rate %.2f rad/s\n",
-                a.follower_id, p->end_s() - t0, worst_side, worst_along, fastest, hardest,
-                quickest_turn);
+    std::printf(
+        "[ measured ] robot %u: ends %.2f s after the switch; worst sideways %.1e m/s, "
+        "speed mismatch %.1e m/s; fastest %.2f m/s, accel %.2f m/s^2, yaw rate %.2f rad/s\n",
+        a.follower_id, p->end_s() - t0, worst_side, worst_along, fastest, hardest, quickest_turn);
     EXPECT_LT(worst_side, 1e-4);  // finite differences over 1 ms
     EXPECT_LT(worst_along, 2e-3);
     EXPECT_LE(fastest, kParams.max_speed_mps + 1e-9);
@@ -122,7 +123,8 @@ void expect_drivable_and_on_slot(const Transition& tr, const Plan& plan, const F
     // within max_accel_mps2; the merge ramps to the slot's speed over merge_time_s (peak
     // 1.5 v / T).
     EXPECT_LE(hardest, std::max({kParams.brake_mps2, kParams.max_accel_mps2,
-                                 1.5 * 0.5 / kParams.merge_time_s}) + 0.02);
+                                 1.5 * 0.5 / kParams.merge_time_s}) +
+                           0.02);
     if (start.speed_mps != 0.0) {
       EXPECT_GT(hardest, 0.98 * kParams.brake_mps2);  // the brake reaches its peak
     }
@@ -141,10 +143,10 @@ double smallest_gap(const Transition& tr, const control::RobotMeasurement& leade
     for (const auto& p : tr.paths) poses.push_back(p.at(t));
     for (std::size_t i = 0; i < poses.size(); ++i)
       for (std::size_t j = i + 1; j < poses.size(); ++j)
-        smallest = std::min(smallest, footprint_clearance(kParams.footprint, poses[i].x_m,
-                                                          poses[i].y_m, poses[i].heading_rad,
-                                                          poses[j].x_m, poses[j].y_m,
-                                                          poses[j].heading_rad));
+        smallest =
+            std::min(smallest, footprint_clearance(kParams.footprint, poses[i].x_m, poses[i].y_m,
+                                                   poses[i].heading_rad, poses[j].x_m, poses[j].y_m,
+                                                   poses[j].heading_rad));
   }
   return smallest;
 }
@@ -251,9 +253,27 @@ RobotAgent planning_agent(std::uint32_t id) {
   return RobotAgent(spec);
 }
 
-TEST(Transition, AnAgentPlansAtTheSwitchTickAndSaysWhenItWillBeOnItsSlot) {
+// The line at t = 0, the column from t = 20 s (line-to-column's schedule).
+std::vector<Plan> line_then_column() {
   std::vector<Plan> plans = {line(), column()};
   plans[1].switch_time_s = 20.0;
+  return plans;
+}
+
+// The leader (straight, from kStraight at 20 s) and every follower exactly where `tr` has it at t.
+Fleet on_paths(const Transition& tr, double t) {
+  Fleet f;
+  f.states[0] = {kStraight.x_m + (t - 20.0) * kStraight.speed_mps, 0.0, 0.0, kStraight.speed_mps,
+                 0.0};
+  for (const auto& path : tr.paths) {
+    const auto p = path.at(t);
+    f.states[path.id()] = {p.x_m, p.y_m, p.heading_rad, p.speed_mps, 0.0};
+  }
+  return f;
+}
+
+TEST(Transition, AnAgentPlansAtTheSwitchTickAndSaysWhenItWillBeOnItsSlot) {
+  const std::vector<Plan> plans = line_then_column();
   const Fleet fleet = on_slots(kStraight, line());
   RobotAgent agent = planning_agent(3);
   // A plan already in force when the agent starts (here at 19.98 s) is not planned: the
@@ -283,8 +303,7 @@ TEST(Transition, AnAgentPlansTheStartingFormationAtTheFirstTick) {
 TEST(Transition, AnAgentThatMissedTheSwitchTickSwitchesAtOnceAndSaysSo) {
   // Its states at a later tick are not the ones the others planned from: its own plan would
   // not be the one they checked theirs against.
-  std::vector<Plan> plans = {line(), column()};
-  plans[1].switch_time_s = 20.0;
+  const std::vector<Plan> plans = line_then_column();
   const Fleet fleet = on_slots(kStraight, line());
   RobotAgent agent = planning_agent(3);
   agent.decide(19.98, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
@@ -298,12 +317,7 @@ TEST(Transition, AFollowerPushedOffItsPathIsNamedWithHowFar) {
   ASSERT_TRUE(tr.has_value());
   // Everyone exactly on its path at t = 23 s: nobody strayed.
   const double t = 23.0;
-  Fleet moved;
-  moved.states[0] = fleet.states.at(0);
-  for (std::uint32_t id = 1; id <= 3; ++id) {
-    const auto p = tr->find(id)->at(t);
-    moved.states[id] = {p.x_m, p.y_m, p.heading_rad, p.speed_mps, 0.0};
-  }
+  Fleet moved = on_paths(*tr, t);
   EXPECT_FALSE(tr->strayed(t, moved.lookup(), 0.15).has_value());
   // Robot 2 pushed 0.3 m sideways, robot 3 0.2 m: robot 2 is named, with 0.3 m.
   moved.states[2].y_m += 0.3;
@@ -317,20 +331,14 @@ TEST(Transition, AFollowerPushedOffItsPathIsNamedWithHowFar) {
 }
 
 TEST(Transition, AnAgentReplansWhenAFollowerStraysAndSaysWhoAndHowFar) {
-  std::vector<Plan> plans = {line(), column()};
-  plans[1].switch_time_s = 20.0;
+  const std::vector<Plan> plans = line_then_column();
   const Fleet fleet = on_slots(kStraight, line());
   RobotAgent agent = planning_agent(1);
   agent.decide(19.98, 0.02, fleet.states.at(1), fleet.lookup(), &plans[0]);
   agent.decide(20.0, 0.02, fleet.states.at(1), fleet.lookup(), &plans[1]);
   const auto tr = plan_transition(plans[1], 20.0, fleet.lookup(), kParams, kBlend);
   // At 22 s robot 3 is 0.4 m behind where its path has it (everyone else on theirs).
-  Fleet later;
-  later.states[0] = {kStraight.x_m + 2.0 * kStraight.speed_mps, 0.0, 0.0, kStraight.speed_mps, 0.0};
-  for (std::uint32_t id = 1; id <= 3; ++id) {
-    const auto p = tr->find(id)->at(22.0);
-    later.states[id] = {p.x_m, p.y_m, p.heading_rad, p.speed_mps, 0.0};
-  }
+  Fleet later = on_paths(*tr, 22.0);
   later.states[3].x_m -= 0.4 * std::cos(later.states[3].heading_rad);
   later.states[3].y_m -= 0.4 * std::sin(later.states[3].heading_rad);
   const auto d = agent.decide(22.0, 0.02, later.states.at(1), later.lookup(), &plans[1]);

@@ -8,24 +8,32 @@ void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
                     const formation::Decision& d) {
   using S = formation::Decision::Switch;
   switch (d.switched) {
-    case S::kNone: return;
+    case S::kNone:
+      return;
     case S::kPlanned:
-      info("robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s: on its slot at "
-           "t = {:.2f} s", robot, plan.shape, plan.epoch, t, d.on_slot_s);
+      info(
+          "robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s: on its slot at "
+          "t = {:.2f} s",
+          robot, plan.shape, plan.epoch, t, d.on_slot_s);
       return;
     case S::kReplanned:
-      info("robot {}: replanned the transition into '{}' at t = {:.2f} s (robot {} was {:.2f} m off "
-           "its path): on its slot at t = {:.2f} s", robot, plan.shape, t, d.strayed_id,
-           d.strayed_m, d.on_slot_s);
+      info(
+          "robot {}: replanned the transition into '{}' at t = {:.2f} s (robot {} was {:.2f} m off "
+          "its path): on its slot at t = {:.2f} s",
+          robot, plan.shape, t, d.strayed_id, d.strayed_m, d.on_slot_s);
       return;
     case S::kUnplanned:
-      warn("robot {}: no transition into '{}' keeps the clearance within the horizon; switching "
-           "at once, as the paper's followers do", robot, plan.shape);
+      warn(
+          "robot {}: no transition into '{}' keeps the clearance within the horizon; switching "
+          "at once, as the paper's followers do",
+          robot, plan.shape);
       return;
     case S::kMissedSwitchTick:
-      warn("robot {}: first saw plan '{}' (epoch {}) at t = {:.2f} s, after it took effect; "
-           "not planning its way (the others planned from a tick it missed), switching at once as "
-           "the paper's followers do", robot, plan.shape, plan.epoch, t);
+      warn(
+          "robot {}: first saw plan '{}' (epoch {}) at t = {:.2f} s, after it took effect; "
+          "not planning its way (the others planned from a tick it missed), switching at once as "
+          "the paper's followers do",
+          robot, plan.shape, plan.epoch, t);
       return;
   }
 }

@@ -1,15 +1,15 @@
-// Planned formation transitions (beyond the paper, opt-in per scenario): at a switch, instead of
-// chasing its new slot at once, every follower drives a planned trajectory to it, worked out
-// jointly for the whole formation so the outlines keep a clearance and nobody overshoots.
+// Planned formation transitions (beyond the paper, opt-in per scenario): at a switch, and for
+// the approach from the starts, instead of chasing its new slot at once every follower drives a
+// planned path to it, worked out jointly for the whole formation so that the outlines keep a
+// clearance and nobody overshoots.
 //
-// Each moving follower brakes to rest, drives one smooth S-curve (forward or backward,
-// whichever way its new slot lies) to the point where its slot will be when the formation
-// re-forms, and accelerates onto the slot as it arrives. The curve starts just in time, at
-// once, or half-way between, whichever keeps the clearance (in that order of preference). All followers re-form at
-// one time t_r, the earliest on a grid at which every S-curve fits and every pair of planned
-// outlines keeps the clearance. The leader is predicted with its speed and yaw rate at the
-// switch (exact on straight lines and circles). docs/controller-design.md, "Planned
-// transitions", gives the reasons.
+// Each moving follower brakes to rest, turns on the spot if no curve from its heading fits,
+// drives one smooth S-curve (forward or backward, whichever way its slot lies) and ends on the
+// moving slot, or stops where the slot will pass and accelerates onto it. The followers are
+// planned one after another, each at its earliest re-forming time on a grid that keeps clear of
+// the leader and of those planned before it; the curve starts just in time, at once or half-way
+// between. The leader is predicted along its path when known, else with its speed and yaw rate
+// at the switch. docs/controller-design.md, "Planned transitions", gives the reasons.
 #pragma once
 
 #include <cstdint>
@@ -26,19 +26,19 @@
 namespace echelon::formation {
 
 struct TransitionParams {
-  double max_speed_mps = 1.5;     // along the S-curve
-  double max_accel_mps2 = 0.8;    // peak of every speed ramp on a curve and the merge
+  double max_speed_mps = 1.5;   // along the S-curve
+  double max_accel_mps2 = 0.8;  // peak of every speed ramp on a curve and the merge
   // Peak deceleration of the brake that starts every path: hard, so that a robot moving fast
   // (a replan, below) stops within little room; the actuators give about 3 m/s^2.
   double brake_mps2 = 2.5;
-  double max_yaw_rate_radps = 0.8;  // caps the S-curve's speed where it bends, and a turn
+  double max_yaw_rate_radps = 0.8;    // caps the S-curve's speed where it bends, and a turn
   double max_yaw_accel_radps2 = 1.0;  // a turn on the spot
-  double merge_time_s = 2.0;      // from rest onto the arriving slot
-  double clearance_m = 0.45;      // planned gap between outlines, above the safety distance
-  double at_slot_m = 0.3;         // a follower this close to its new slot keeps station live
-  double grid_s = 0.25;           // re-forming times tried
-  double horizon_s = 40.0;        // latest re-forming time tried, after the switch
-  double check_step_s = 0.1;      // clearance sampling
+  double merge_time_s = 2.0;          // from rest onto the arriving slot
+  double clearance_m = 0.45;          // planned gap between outlines, above the safety distance
+  double at_slot_m = 0.3;             // a follower this close to its new slot keeps station live
+  double grid_s = 0.25;               // re-forming times tried
+  double horizon_s = 40.0;            // latest re-forming time tried, after the switch
+  double check_step_s = 0.1;          // clearance sampling
   // A follower pushed this far off its path makes every agent replan (from the same world
   // sample), at most once per replan_interval_s; the old plan stays when no new one fits.
   double replan_error_m = 0.15;
@@ -76,7 +76,8 @@ class TransitionPath {
   // Its rates there, for the model's feedforward torques: central differences over h, wide
   // enough to smooth the kinks of the sampled curve (which 1 / h^2 would turn into chatter).
   struct Motion {
-    double speed_mps, yaw_rate_radps, accel_mps2, yaw_accel_radps2;
+    control::VirtualFollower target;  // at(t)
+    double yaw_rate_radps, accel_mps2, yaw_accel_radps2;
   };
   Motion motion_at(double t, double h = 0.1) const;
 
@@ -125,7 +126,7 @@ class TransitionPath {
 
 struct Transition {
   double t0_s = 0.0;
-  double end_s = 0.0;  // when the last follower is on its slot
+  double end_s = 0.0;                 // when the last follower is on its slot
   std::vector<TransitionPath> paths;  // the followers of the plan
   const TransitionPath* find(std::uint32_t id) const;
   // The follower farthest off its path at t (still on it, before its end) if that is more than
