@@ -16,6 +16,7 @@ add_library(echelon_dds
   common/src/dds.cpp
   common/src/convert.cpp
   common/src/plans.cpp
+  common/src/ready.cpp
   common/src/topics.cpp)
 target_link_libraries(echelon_dds PUBLIC echelon_common echelon_idl fastrtps fastcdr)
 target_compile_definitions(echelon_dds PRIVATE

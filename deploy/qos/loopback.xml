@@ -178,6 +178,24 @@
       </qos>
     </data_reader>
 
+    <!-- Start-up barrier: each service says once that its readers hear their writers; kept for
+         the simulator, which may match after the word was written. -->
+    <data_writer profile_name="echelon.ready">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times><heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="echelon.ready">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
     <!-- Operator requests and answers. -->
     <data_writer profile_name="echelon.request">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>

@@ -12,6 +12,7 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/log.hpp"
+#include "echelon/common/ready.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
 
@@ -27,7 +28,7 @@ int run_manager(const Options& o) {
   auto* plans = p.writer(topics.plan, "echelon.plan");
   auto* status = p.writer(topics.status, "echelon.request");
   p.reader(topics.request, "echelon.request", &requests);
-  p.reader(topics.world, "echelon.world.realtime", &states);
+  auto* world_reader = p.reader(topics.world, "echelon.world.realtime", &states);
 
   std::uint32_t epoch = 0;
   for (const auto& plan : sc.run.plans) {
@@ -36,6 +37,13 @@ int run_manager(const Options& o) {
     epoch = std::max(epoch, plan.epoch);
   }
   log::info("published {} plan(s); shapes: {}", sc.run.plans.size(), sc.shapes.size());
+  // The manager takes the sim time from the world: it must hear it before the clock starts.
+  if (!ready::wait_for_writers(world_reader, 1,
+                               std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000)))) {
+    log::error("manager: the simulator's world writer did not appear within {} s", o.startup_timeout_s);
+    return 1;
+  }
+  ready::announce(p, topics, "echelon.manager");
 
   const double period = sc.run.control_period_s;
   const double end_time = sc.run.duration_s;

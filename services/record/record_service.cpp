@@ -10,6 +10,7 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/log.hpp"
+#include "echelon/common/ready.hpp"
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
@@ -25,7 +26,8 @@ int run_record(const Options& o) {
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder");
   const auto topics = dds::make_topics(p);
-  p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
+  auto* world_reader =
+      p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
 
@@ -38,7 +40,8 @@ int run_record(const Options& o) {
   std::map<std::uint64_t, std::uint32_t> epoch_at;  // the plan in force, as the simulator says
   std::map<std::uint64_t, std::map<std::uint32_t, msg::WheelTorque>> torque_at;
   std::vector<formation::TrajectoryRow> rows;
-  std::uint64_t next = 0;  // the first tick not written yet
+  std::uint64_t next = 0;     // the first tick not written yet
+  std::uint64_t skipped = 0;  // ticks whose world sample never came
   std::vector<dds::Inbox<msg::WorldState>::Item> s_items;
   std::vector<dds::Inbox<msg::WheelTorque>::Item> t_items;
   std::vector<dds::Inbox<msg::FormationPlan>::Item> p_items;
@@ -49,6 +52,13 @@ int run_record(const Options& o) {
   // its row gets zeros and status 255.
   constexpr std::uint64_t kLostAfterTicks = 100;
   auto flush = [&](bool everything) {
+    // One writer's samples arrive in order: when a later tick is in and this one is not, this
+    // one was dropped on the way (best effort, real time). Without this step a lost tick 0
+    // left the whole recording empty (issue 19).
+    if (!state_at.empty() && state_at.begin()->first > next) {
+      skipped += state_at.begin()->first - next;
+      next = state_at.begin()->first;
+    }
     while (state_at.count(next)) {
       const auto& st = state_at[next];
       const auto& tq = torque_at[next];
@@ -86,12 +96,23 @@ int run_record(const Options& o) {
       torque_at.erase(next);
       epoch_at.erase(next);
       ++next;
+      if (!state_at.empty() && state_at.begin()->first > next) {
+        skipped += state_at.begin()->first - next;
+        next = state_at.begin()->first;
+      }
     }
   };
 
   const auto started = std::chrono::steady_clock::now();
+  const auto timeout = std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000));
+  // The simulator starts the clock only once the recorder says it hears the world writer.
+  const bool heard = ready::wait_for_writers(world_reader, 1, timeout);
+  if (heard) ready::announce(p, topics, "echelon.recorder");
+  else if (!dds::g_stop)
+    log::error("recorder: the simulator's world writer did not appear within {} s",
+               o.startup_timeout_s);
   bool sim_seen = false;
-  while (!dds::g_stop && next <= final_tick) {
+  while (heard && !dds::g_stop && next <= final_tick) {
     // The simulator's state writer went away: nothing more will come (in real time, states
     // may have been dropped on the way, so the last ticks can stay incomplete).
     if (states.matched() > 0) sim_seen = true;
@@ -132,8 +153,18 @@ int run_record(const Options& o) {
   results::write_trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(), rows);
   results::write_metrics((std::filesystem::path(o.out) / "metrics.json").string(), sc, rows,
                          lockstep ? "dds-lockstep" : "dds-realtime");
-  log::info("recorded {} rows ({} ticks) in {}", rows.size(), next, o.out);
-  return dds::g_stop ? 130 : 0;
+  if (rows.empty()) {
+    // A lost experiment must not pass for a short one.
+    log::error("recorder: recorded NOTHING: no world sample reached the recorder ({} world "
+               "writer(s) and {} torque writer(s) matched at the end); empty files in {}",
+               states.matched(), torques.matched(), o.out);
+    return dds::g_stop ? 130 : 1;
+  }
+  if (skipped > 0)
+    log::warn("recorder: {} of {} ticks had no world sample (dropped on the way)", skipped,
+              next);
+  log::info("recorded {} rows ({} ticks) in {}", rows.size(), next - skipped, o.out);
+  return dds::g_stop ? 130 : (heard ? 0 : 1);
 }
 
 }  // namespace echelon::service

@@ -18,6 +18,7 @@
 #include "echelon/common/error.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
+#include "echelon/common/ready.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
 #include "echelon/common/switch_log.hpp"
@@ -171,7 +172,8 @@ int run_robot(const Options& o) {
   dds::Participant p(o.domain, dds::profiles_file(o.qos),
                      "echelon.robot." + std::to_string(o.robot_id));
   const auto topics = dds::make_topics(p);
-  p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &loop);
+  auto* world_reader =
+      p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &loop);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   auto* writer = p.writer(topics.torque, "echelon.torque");
 
@@ -188,7 +190,13 @@ int run_robot(const Options& o) {
                o.robot_id, o.startup_timeout_s);
     return 1;
   }
+  if (!ready::wait_for_writers(world_reader, 1, timeout)) {
+    log::error("robot {}: the simulator's world writer did not appear within {} s", o.robot_id,
+               o.startup_timeout_s);
+    return 1;
+  }
   loop.arm(writer, std::move(plans));
+  ready::announce(p, topics, "echelon.robot." + std::to_string(o.robot_id));
   while (!dds::g_stop && !loop.finished()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     loop.retry();

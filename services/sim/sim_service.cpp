@@ -16,6 +16,7 @@
 #include "echelon/common/dds.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
+#include "echelon/common/ready.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
 
@@ -160,11 +161,13 @@ int run_sim(const Options& o) {
   const auto ticks = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s));
   TorqueBoard torques(robots, ticks);
   dds::Inbox<msg::FormationPlan> plan_inbox;
+  dds::Inbox<msg::ServiceReady> ready_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim");
   const auto topics = dds::make_topics(p);
   auto* writer = p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
+  p.reader(topics.ready, "echelon.ready", &ready_inbox);
 
   // Start when every robot, the recorder and the manager listen (states are volatile: a reader
   // that matches late misses tick 0), and every robot's torque writer is up.
@@ -189,6 +192,17 @@ int run_sim(const Options& o) {
   if (!plans::wait_for(plan_inbox, plans, sc.run.plans.size(), timeout)) {
     log::error("the formation plans did not arrive within {} s (is the manager up?)",
                o.startup_timeout_s);
+    return 1;
+  }
+  // ... and when each of them hears the world writer (ServiceReady): a best-effort reader that
+  // does not know the writer yet drops tick 0 and what follows (the real-time run's empty
+  // recording, issue 19).
+  std::set<std::string> ready_names;
+  if (!ready::wait_for(ready_inbox, static_cast<std::size_t>(readers), timeout, ready_names)) {
+    std::string who;
+    for (const auto& s : ready_names) who += (who.empty() ? "" : ", ") + s;
+    log::error("only {} of the {} expected services said they hear the simulator within {} s ({})",
+               ready_names.size(), readers, o.startup_timeout_s, who.empty() ? "none" : who);
     return 1;
   }
   log::info("{} robots up: {} run of {} s", n, lockstep ? "lockstep" : "real-time",

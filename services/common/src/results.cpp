@@ -1,6 +1,7 @@
 #include "echelon/common/results.hpp"
 
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -47,6 +48,12 @@ void write_metrics(const std::string& path, const Scenario& sc,
   const auto contact = formation::smallest_clearance(rows, sc.metrics.footprint);
   const auto clearance = formation::smallest_clearance(rows, sc.metrics.footprint,
                                                        sc.metrics.clearance_from_s);
+  // Rows come tick by tick: count the ticks that have any, against the run's.
+  std::uint64_t ticks = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (i == 0 || rows[i].tick != rows[i - 1].tick) ++ticks;
+  const auto expected =
+      static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s)) + 1;
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot write file");
   out.precision(9);
@@ -54,6 +61,8 @@ void write_metrics(const std::string& path, const Scenario& sc,
       << "  \"duration_s\": " << sc.run.duration_s << ",\n"
       << "  \"window_start_s\": " << sc.metrics.window_start_s << ",\n"
       << "  \"settling_threshold_m\": " << sc.metrics.settling_threshold_m << ",\n"
+      << "  \"recording\": {\"ticks_expected\": " << expected << ", \"ticks_recorded\": " << ticks
+      << ", \"complete\": " << (ticks == expected ? "true" : "false") << "},\n"
       << "  \"closest_approach\": {\"distance_m\": " << closest.distance_m
       << ", \"t_s\": " << closest.t_s << ", \"robots\": [" << closest.a << ", " << closest.b
       << "]},\n  \"contact\": {\"smallest_clearance_m\": " << contact.distance_m

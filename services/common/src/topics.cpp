@@ -9,7 +9,8 @@ Topics make_topics(Participant& p) {
           p.topic<msg::WheelTorquePubSubType>(kTorqueTopic),
           p.topic<msg::FormationPlanPubSubType>(kPlanTopic),
           p.topic<msg::FormationRequestPubSubType>(kRequestTopic),
-          p.topic<msg::FormationStatusPubSubType>(kStatusTopic)};
+          p.topic<msg::FormationStatusPubSubType>(kStatusTopic),
+          p.topic<msg::ServiceReadyPubSubType>(kReadyTopic)};
 }
 
 }  // namespace echelon::dds

@@ -36,6 +36,7 @@ inline constexpr const char* kTorqueTopic = "echelon/wheel_torque";
 inline constexpr const char* kPlanTopic = "echelon/formation_plan";
 inline constexpr const char* kRequestTopic = "echelon/formation_request";
 inline constexpr const char* kStatusTopic = "echelon/formation_status";
+inline constexpr const char* kReadyTopic = "echelon/service_ready";
 
 // The profiles file: --qos, else $ECHELON_QOS, else the project's deploy/qos/loopback.xml.
 std::string profiles_file(const std::string& flag);
@@ -145,6 +146,7 @@ struct Topics {
   fdds::Topic* plan;
   fdds::Topic* request;
   fdds::Topic* status;
+  fdds::Topic* ready;  // ServiceReady
 };
 Topics make_topics(Participant& p);
 
