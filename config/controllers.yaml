@@ -43,3 +43,4 @@ transition:                     # planned formation switches (formation.transiti
   check_step_s: 0.1
   replan_error_m: 0.15          # a follower pushed this far off its path: everyone replans
   replan_interval_s: 1.0        # at most this often
+  input_timeout_s: 2.0          # every robot's state at the switch must arrive within this

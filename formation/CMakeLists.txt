@@ -5,6 +5,8 @@ add_library(echelon_formation
   src/reference_filter.cpp
   src/footprint.cpp
   src/transition.cpp
+  src/network.cpp
+  src/fleet.cpp
   src/run.cpp)
 target_include_directories(echelon_formation PUBLIC include)
 target_link_libraries(echelon_formation PUBLIC echelon_controllers echelon_simulator)

@@ -17,6 +17,6 @@ followers:
   - {id: 3, controller: fuzzy}
 initial_poses: {random: {radius_m: 3.0, min_separation_m: 2.6}}
 metrics: {window_start_s: 20, settling_threshold_m: 0.1}
-link:
-  noise: {position_m: 0.05, heading_rad: 0.02, speed_mps: 0.05}
+network:
+  links: [{from: '*', to: '*', noise: {position_m: 0.05, heading_rad: 0.02, speed_mps: 0.05}}]
   filter: {position_gain: 0.2, heading_gain: 0.2, rate_gain: 0.1}

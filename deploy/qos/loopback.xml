@@ -7,6 +7,13 @@
   ECHELON_QOS (or - -qos) at another file with the same profile names.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- No intraprocess shortcut: a robot reads the pose topic it writes, and a sample delivered
+       to its own reader inside its own write() would take the reader's lock under the robot's
+       (a deadlock against a peer's sample arriving at that moment); it also keeps every sample
+       on the transport that a loss or delay experiment impairs. -->
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
@@ -159,6 +166,68 @@
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>3</sec></lease_duration>
         </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- Robot to robot poses, lockstep: every sample of every robot reaches every robot (the
+         sim-time link model, not the middleware, decides which one a robot reads at a tick, so
+         nothing may be lost on the way). One instance per robot. -->
+    <data_writer profile_name="echelon.pose.lockstep">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>2000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>10</sec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="echelon.pose.lockstep">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64000</max_samples>
+          <max_instances>128</max_instances>
+          <max_samples_per_instance>500</max_samples_per_instance>
+          <allocated_samples>512</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- Robot to robot poses, real time: the newest pose of each robot is what matters. -->
+    <data_writer profile_name="echelon.pose.realtime">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="echelon.pose.realtime">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
+#include <utility>
 
 namespace echelon::formation {
 
@@ -23,7 +25,7 @@ ControllerKind parse_controller_kind(const std::string& name) {
                               "' (fuzzy, kinematic-fuzzy or desai)");
 }
 
-RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)), rng_(spec_.seed) {
+RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)) {
   if (spec_.reference_filter) filter_.emplace(*spec_.reference_filter);
   if (spec_.path) tracker_ = std::make_unique<control::PathTracker>(spec_.tracker);
   switch (spec_.controller) {
@@ -42,19 +44,15 @@ RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)), rng_(spec_.seed
   }
 }
 
-control::RobotMeasurement RobotAgent::station_reference(const control::RobotMeasurement& actual,
-                                                         std::uint32_t reference_id,
-                                                         const Plan& plan,
-                                                         const StateLookup& states,
-                                                         std::size_t depth) const {
-  const Assignment* up = plan.find(reference_id);
-  // The leader, a robot outside the formation, or a chain longer than the fleet (a cycle).
-  if (!up || depth > plan.assignments.size()) return actual;
-  const control::RobotMeasurement* upstream_actual = states(up->reference_id);
-  if (!upstream_actual) return actual;
-  // Up the chain first: the predecessor's slot hangs on what the predecessor keeps station on.
-  const control::RobotMeasurement upstream =
-      station_reference(*upstream_actual, up->reference_id, plan, states, depth + 1);
+control::RobotMeasurement RobotAgent::station_reference(const PoseSample& reference,
+                                                         const Plan& plan) const {
+  const control::RobotMeasurement& actual = reference.state;
+  const Assignment* up = plan.find(reference.robot);
+  // The leader, a robot outside the formation, or one that has no reference yet.
+  if (!up || !reference.has_station) return actual;
+  // The predecessor's slot, from what the predecessor keeps station on (it has applied this
+  // rule up its own chain already).
+  const control::RobotMeasurement& upstream = reference.station;
   const auto slot = control::virtual_follower(upstream, up->offset,
                                               spec_.follower.planner.heading_blend_speed_mps);
   const double w = std::clamp((std::hypot(slot.x_m - actual.x_m, slot.y_m - actual.y_m) -
@@ -71,64 +69,143 @@ control::RobotMeasurement RobotAgent::station_reference(const control::RobotMeas
   return out;
 }
 
-void RobotAgent::update_transition(double t, double dt, const Plan& plan,
-                                   const StateLookup& states, Decision& d) {
-  const auto replan = [&] {
-    return plan_transition(plan, t, states, *spec_.transition,
-                           spec_.follower.planner.heading_blend_speed_mps, spec_.leader_path);
+std::vector<std::uint32_t> RobotAgent::listens_to(const Plan* plan) const {
+  std::vector<std::uint32_t> ids;
+  if (!plan) return ids;
+  if (spec_.transition) {
+    if (plan->leader_id != spec_.id) ids.push_back(plan->leader_id);
+    for (const auto& a : plan->assignments)
+      if (a.follower_id != spec_.id) ids.push_back(a.follower_id);
+  } else if (const Assignment* a = plan->find(spec_.id); a && plan->leader_id != spec_.id) {
+    ids.push_back(a->reference_id);
+  }
+  return ids;
+}
+
+control::RobotMeasurement RobotAgent::own_at(std::uint64_t tick,
+                                             const control::RobotMeasurement& now) const {
+  for (const auto& [k, m] : own_history_)
+    if (k >= tick) return m;
+  return now;
+}
+
+void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
+                                   const control::RobotMeasurement& own, const PeerView& peers,
+                                   const Plan& plan, Decision& d) {
+  // Its own states for a few seconds: a replan asks for every robot's state at a past tick.
+  own_history_.emplace_back(tick, own);
+  while (own_history_.size() > 500) own_history_.pop_front();
+  const auto offer = [&](std::uint64_t input_tick) {
+    input_tick_ = input_tick;
+    input_state_ = own_at(input_tick, own);
+    waiting_since_s_ = t;
   };
-  const auto own_slot_time = [&] {
-    const TransitionPath* own = transition_ ? transition_->find(spec_.id) : nullptr;
-    return own && own->kind() == TransitionPath::Kind::kPlanned ? own->end_s() : t;
-  };
+  const bool follower = plan.find(spec_.id) != nullptr;
   if (plan.epoch != last_epoch_) {
-    // Planned only at a switch this agent sees happen, from the states of its tick, which
-    // every agent has: the starting formation at the first tick too, but not a plan already in
-    // force when this agent started late (the others planned without it).
+    // Planned only at a switch this agent sees happen (not a plan already in force when it
+    // started late, or whose first tick it missed: the others planned without waiting for it).
+    // It offers its state all the same, so that nobody waits for it.
     const bool switch_seen = t - plan.switch_time_s < dt;
     last_epoch_ = plan.epoch;
     transition_.reset();
-    if (!spec_.transition || !fuzzy_ || !plan.find(spec_.id)) return;
-    if (!switch_seen) {
-      d.switched = Decision::Switch::kMissedSwitchTick;
-      return;
+    own_stray_.reset();
+    offer(static_cast<std::uint64_t>(std::llround(plan.switch_time_s / dt)));
+    planning_ = fuzzy_ && follower && switch_seen;
+    waiting_ = planning_;
+    first_of_epoch_ = true;
+    if (fuzzy_ && follower && !switch_seen) d.switched = Decision::Switch::kMissedSwitchTick;
+  }
+  // Who plans: the leader and every follower. Somebody asks for a later input (a replan):
+  // offer ours for that tick too.
+  const auto offered = [&](std::uint32_t id) -> const PoseSample* {
+    const PoseSample* s = peers.latest(id);
+    return s && s->epoch == plan.epoch ? s : nullptr;
+  };
+  std::vector<std::uint32_t> robots = {plan.leader_id};
+  for (const auto& a : plan.assignments) robots.push_back(a.follower_id);
+  for (std::uint32_t id : robots)
+    if (const PoseSample* s = id == spec_.id ? nullptr : offered(id); s && s->input_tick > input_tick_) {
+      offer(s->input_tick);
+      // A replan concerns those who hold a plan (or still wait for their first).
+      waiting_ = planning_ && (first_of_epoch_ || transition_.has_value());
+      own_stray_ = Transition::Stray{id, -1.0};  // heard of it from robot id
     }
-    transition_ = replan();
-    last_replan_s_ = t;
-    d.switched = transition_ && transition_->find(spec_.id) ? Decision::Switch::kPlanned
-                                                            : Decision::Switch::kUnplanned;
-    d.on_slot_s = own_slot_time();
+  if (waiting_) {
+    std::map<std::uint32_t, control::RobotMeasurement> input;
+    for (std::uint32_t id : robots) {
+      if (id == spec_.id) {
+        input[id] = input_state_;
+      } else if (const PoseSample* s = offered(id); s && s->input_tick == input_tick_) {
+        input[id] = s->input_state;
+      }
+    }
+    const bool complete = input.size() == robots.size();
+    const bool expired = t - waiting_since_s_ > spec_.transition->input_timeout_s;
+    if (complete || expired) {
+      waiting_ = false;
+      last_replan_s_ = t;
+      std::optional<Transition> planned;
+      if (complete) {
+        const StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
+          const auto it = input.find(id);
+          return it == input.end() ? nullptr : &it->second;
+        };
+        planned = plan_transition(plan, static_cast<double>(input_tick_) * dt, lookup,
+                                  *spec_.transition, spec_.follower.planner.heading_blend_speed_mps,
+                                  spec_.leader_path);
+      }
+      const bool first = std::exchange(first_of_epoch_, false);
+      if (first || planned) {
+        transition_ = std::move(planned);
+        const TransitionPath* path = transition_ ? transition_->find(spec_.id) : nullptr;
+        d.switched = !first      ? Decision::Switch::kReplanned
+                     : !complete ? Decision::Switch::kNoInput
+                     : path      ? Decision::Switch::kPlanned
+                                 : Decision::Switch::kUnplanned;
+        d.on_slot_s = path && path->kind() == TransitionPath::Kind::kPlanned ? path->end_s() : t;
+        d.input_tick = input_tick_;
+        d.plan_end_s = transition_ ? transition_->end_s : 0.0;
+        if (own_stray_) d.strayed_id = own_stray_->id, d.strayed_m = own_stray_->error_m;
+      }
+      own_stray_.reset();
+    }
     return;
   }
+  // A follower that has strayed from its own path asks everyone for their state now (the
+  // others learn of it from the input tick it offers).
   if (!transition_ || t - last_replan_s_ < spec_.transition->replan_interval_s) return;
-  // Every agent sees every follower in the same world sample, so they all decide alike.
-  const auto stray = transition_->strayed(t, states, spec_.transition->replan_error_m);
-  if (!stray) return;
+  const TransitionPath* path = transition_->find(spec_.id);
+  if (!path || path->kind() != TransitionPath::Kind::kPlanned || t >= path->end_s()) return;
+  const control::VirtualFollower target = path->at(t);
+  const double e = std::hypot(own.x_m - target.x_m, own.y_m - target.y_m);
+  if (e <= spec_.transition->replan_error_m) return;
+  offer(tick);
+  waiting_ = true;
+  own_stray_ = Transition::Stray{spec_.id, e};
   last_replan_s_ = t;
-  auto again = replan();
-  if (!again) return;  // the old plan stays; tried again after the interval
-  transition_ = std::move(again);
-  d.switched = Decision::Switch::kReplanned;
-  d.on_slot_s = own_slot_time();
-  d.strayed_id = stray->id;
-  d.strayed_m = stray->error_m;
 }
 
-Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement& own,
-                            const StateLookup& states, const Plan* plan) {
+Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
+                            const control::RobotMeasurement& own, const PeerView& peers,
+                            const Plan* plan) {
   Decision d;
-  // The link noise is drawn every tick whatever the role, so the random sequence depends on
-  // the tick alone (the yaw-rate draw only when that noise is on, which keeps the sequences of
-  // scenarios without it as they were).
-  const double n[5] = {gauss_(rng_), gauss_(rng_), gauss_(rng_), gauss_(rng_),
-                       spec_.noise.yaw_rate_radps > 0.0 ? gauss_(rng_) : 0.0};
-  const control::RobotMeasurement brake_state = own;
-  auto brake = [&](control::CommandStatus status) {
-    d.status = status;
-    d.torque = control::velocity_loop(spec_.loop, brake_state, {});
+  d.pose.robot = spec_.id;
+  d.pose.tick = tick;
+  d.pose.state = own;
+  const auto finish = [&]() -> Decision& {
+    d.pose.epoch = plan ? plan->epoch : 0;
+    d.pose.input_tick = input_tick_;
+    d.pose.input_state = input_state_;
     return d;
   };
+  const control::RobotMeasurement brake_state = own;
+  auto brake = [&](control::CommandStatus status) -> Decision& {
+    d.status = status;
+    d.torque = control::velocity_loop(spec_.loop, brake_state, {});
+    return finish();
+  };
   if (!plan) return brake(control::CommandStatus::kBrakingStaleInput);
+  if (spec_.transition) update_transition(tick, t, dt, own, peers, *plan, d);
   if (plan->leader_id == spec_.id) {
     d.role = Role::kLeader;
     if (!tracker_) return brake(control::CommandStatus::kBrakingInvalidInput);
@@ -137,25 +214,29 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
     d.torque = cmd.torque;
     d.status = cmd.status;
     d.error_m = std::hypot(cmd.e_x, cmd.e_y);
-    return d;
+    return finish();
   }
-  update_transition(t, dt, *plan, states, d);
   const Assignment* a = plan->find(spec_.id);
   if (!a) return brake(control::CommandStatus::kOk);  // not in the formation: hold still
   d.role = Role::kFollower;
   d.reference_id = a->reference_id;
-  const control::RobotMeasurement* reference = states(a->reference_id);
-  if (!reference) return brake(control::CommandStatus::kBrakingStaleInput);
-  control::RobotMeasurement received = station_reference(*reference, a->reference_id, *plan, states);
-  received.x_m += spec_.noise.position_m * n[0];
-  received.y_m += spec_.noise.position_m * n[1];
-  received.heading_rad += spec_.noise.heading_rad * n[2];
-  received.speed_mps += spec_.noise.speed_mps * n[3];
-  received.yaw_rate_radps += spec_.noise.yaw_rate_radps * n[4];
+  // Not heard of yet (the first ticks: every sample takes a tick or more to arrive): hold still,
+  // as at the start, rather than report stale data.
+  const PoseSample* reference = peers.latest(a->reference_id);
+  if (!reference) return brake(control::CommandStatus::kOk);
+  control::RobotMeasurement received = station_reference(*reference, *plan);
+  if (spec_.compensation) {
+    const double age_s = static_cast<double>(tick - std::min(tick, reference->tick)) * dt;
+    if (age_s > spec_.compensation->max_age_s)
+      return brake(control::CommandStatus::kBrakingStaleInput);
+    received = predict(received, age_s);
+  }
   if (filter_) {
     if (a->reference_id != last_reference_) filter_->reset();
     received = filter_->update(received, dt);
   }
+  d.pose.has_station = true;
+  d.pose.station = received;
   if (a->reference_id != last_reference_ || !(a->offset == last_offset_)) {
     // A new assignment: the filtered rates belong to the old one.
     if (fuzzy_) fuzzy_->reset();
@@ -163,6 +244,10 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
     last_reference_ = a->reference_id;
     last_offset_ = a->offset;
   }
+  // Waiting for the planning input of a switch or a replan: brake, as every planned path
+  // begins (from its state at the input tick), so that the robot is near the path's start when
+  // it gets it.
+  if (waiting_) return brake(control::CommandStatus::kOk);
   switch (spec_.controller) {
     case ControllerKind::kFuzzy: {
       const TransitionPath* path = transition_ ? transition_->find(spec_.id) : nullptr;
@@ -183,7 +268,7 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
       d.torque = cmd.torque;
       d.status = cmd.status;
       d.error_m = cmd.diagnostics.plan.K;
-      return d;
+      return finish();
     }
     case ControllerKind::kKinematicFuzzy:
     case ControllerKind::kDesai: {
@@ -197,10 +282,10 @@ Decision RobotAgent::decide(double t, double dt, const control::RobotMeasurement
                                      spec_.loop.half_track_m));
       d.status = plan_out.status;
       d.error_m = plan_out.plan.K;
-      return d;
+      return finish();
     }
   }
-  return d;
+  return finish();
 }
 
 }  // namespace echelon::formation

@@ -1,5 +1,7 @@
 #include "echelon/formation/run.hpp"
 
+#include "echelon/formation/fleet.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -37,53 +39,54 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
                                           const SwitchObserver& switched) {
   if (spec.robots.size() != spec.agents.size())
     throw std::invalid_argument("run: robots and agents differ in number");
-  const std::size_t n = spec.robots.size();
-  std::vector<sim::RobotModel> models;
-  std::vector<sim::RobotState> initial;
-  for (const auto& r : spec.robots) {
-    models.push_back(r.model);
-    initial.push_back(r.initial);
-  }
-  sim::World world(models, initial, sim::InputMode::kTorque, spec.torque_profile);
-  for (std::size_t i = 0; i < n; ++i)
-    for (const auto& d : spec.robots[i].disturbances) world.add_disturbance(i, d);
+  Fleet fleet(spec);
+  const std::size_t n = fleet.size();
+  std::vector<std::uint32_t> ids;
+  for (const auto& r : spec.robots) ids.push_back(r.id);
   std::vector<RobotAgent> agents;
-  for (const auto& a : spec.agents) agents.emplace_back(a);
+  std::vector<PeerView> views;
+  for (const auto& a : spec.agents) {
+    agents.emplace_back(a);
+    views.emplace_back(a.id, ids, spec.network, spec.control_period_s);
+  }
 
+  // The recorder's truth (desired poses from the true states), not what any robot sees.
   std::vector<control::RobotMeasurement> measured(n);
   std::map<std::uint32_t, std::size_t> index;
-  for (std::size_t i = 0; i < n; ++i) index[spec.robots[i].id] = i;
-  const StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
+  for (std::size_t i = 0; i < n; ++i) index[ids[i]] = i;
+  const StateLookup truth = [&](std::uint32_t id) -> const control::RobotMeasurement* {
     const auto it = index.find(id);
     return it == index.end() ? nullptr : &measured[it->second];
   };
 
   const double period = spec.control_period_s;
-  const double h = period / spec.physics_substeps;
-  const auto ticks = static_cast<std::uint64_t>(std::llround(spec.duration_s / period));
   std::vector<TrajectoryRow> rows;
-  rows.reserve((ticks + 1) * n);
-  for (std::uint64_t k = 0; k <= ticks; ++k) {
-    const double t = static_cast<double>(k) * period;
-    for (std::size_t i = 0; i < n; ++i) measured[i] = measure(models[i], world.state(i));
-    const Plan* plan = plan_at(spec.plans, t);
+  rows.reserve((fleet.final_tick() + 1) * n);
+  for (std::uint64_t k = 0; k <= fleet.final_tick(); ++k) {
+    const double t = fleet.time(k);
+    for (std::size_t i = 0; i < n; ++i) measured[i] = fleet.measurement(i);
+    const Plan* plan = fleet.plan_at(k);
     for (std::size_t i = 0; i < n; ++i) {
-      const Decision d = agents[i].decide(t, period, measured[i], lookup, plan);
+      views[i].advance(k);
+      const Decision d = agents[i].decide(k, t, period, measured[i], views[i], plan);
+      // Every sample goes to every view at once; the link model decides when each reads it.
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i) views[j].receive(d.pose);
       if (switched && plan && d.switched != Decision::Switch::kNone)
-        switched(spec.robots[i].id, *plan, t, d);
-      const sim::RobotState& s = world.state(i);
-      TrajectoryRow row{k, t, spec.robots[i].id, s.x0_m, s.y0_m, s.phi_rad,
+        switched(ids[i], *plan, t, d);
+      const sim::RobotState& s = fleet.world().state(i);
+      TrajectoryRow row{k, t, ids[i], s.x0_m, s.y0_m, s.phi_rad,
                         measured[i].speed_mps, measured[i].yaw_rate_radps, s.wl_radps,
                         s.wr_radps, 0, 0, 0, d.torque.left_nm, d.torque.right_nm,
                         static_cast<std::uint8_t>(d.status)};
-      if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), lookup, row.x_d_m,
+      if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), truth, row.x_d_m,
                            row.y_d_m))
         row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
       rows.push_back(row);
-      world.set_torque(i, {d.torque.left_nm, d.torque.right_nm});
+      fleet.set_torque(i, d.torque);
     }
-    if (k == ticks) break;
-    for (int j = 0; j < spec.physics_substeps; ++j) world.step(h);
+    if (k == fleet.final_tick()) break;
+    fleet.step();
     if (progress && k % 500 == 0) progress(t);
   }
   return rows;

@@ -45,6 +45,9 @@ void add_services(CLI::App& app) {
   robot->add_option("--torque-readers", o->torque_readers,
                     "readers of this robot's torques to wait for before the first tick")
       ->capture_default_str();
+  robot->add_option("--dead-after", o->dead_robot_timeout_s,
+                    "lockstep: s to wait for a peer's pose before it is taken as gone")
+      ->capture_default_str();
   robot->callback([o] {
     dds::install_stop_handlers();
     set_exit_status(service::run_robot(*o));

@@ -27,29 +27,43 @@ namespace echelon::service {
 
 namespace {
 
-// The agent's control loop, run in the middleware's listener thread: each world sample is
-// answered with a torque as soon as it arrives, without handing it to another thread (that
-// hand-over cost a wake-up per tick, the largest part of the loop's overhead). The simulator
-// names the plan in force in every world sample; a sample that comes before arm(), or whose
-// plan has not arrived yet, waits (only the newest is kept) until retry() finds its plan.
+using Clock = std::chrono::steady_clock;
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// The agent's control loop, run in the middleware's listener threads: each world sample is
+// answered with a pose and a torque as soon as it can be, without handing it to another thread
+// (that hand-over cost a wake-up per tick, the largest part of the loop's overhead). The
+// robot reads only its own state from the world (on-board sensing); the others come from the
+// robot-to-robot pose topic, through the link model. The simulator names the plan in force in
+// every world sample; a sample that comes before arm(), whose plan has not arrived yet, or (in
+// lockstep) for which the link model says a peer's pose has arrived that has not come over
+// DDS yet, waits (only the newest is kept) until a pose, the plan or retry() lets it go.
 class ControlLoop : public dds::fdds::DataReaderListener {
  public:
   ControlLoop(const Options& o, const Scenario& sc, const formation::AgentSpec& spec,
               dds::Inbox<msg::FormationPlan>& plan_inbox)
       : o_(o),
         agent_(spec),
+        view_(spec.id, ids_of(sc), sc.run.network, sc.run.control_period_s),
         plan_inbox_(plan_inbox),
+        lockstep_(sc.mode == TimingMode::kLockstep),
         period_(sc.run.control_period_s),
         final_tick_(static_cast<std::int64_t>(std::llround(sc.run.duration_s / period_))) {}
 
   void on_data_available(dds::fdds::DataReader* reader) override {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
     dds::fdds::SampleInfo info;
     while (reader->take_next_sample(&world_, &info) == dds::ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (!armed_ || !step(world_))
-        if (!pending_ || world_.tick() > pending_->tick()) pending_ = world_;
+      if (!pending_) pending_since_ = Clock::now();  // since when this robot waits
+      if (!pending_ || world_.tick() > pending_->tick()) pending_ = world_;
     }
+    try_pending();
   }
   void on_subscription_matched(dds::fdds::DataReader*,
                                const dds::fdds::SubscriptionMatchedStatus& status) override {
@@ -57,26 +71,71 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     if (status.current_count > 0) sim_seen_ = true;
   }
 
+  // The robot-to-robot poses (a second listener on the same loop).
+  class Poses : public dds::fdds::DataReaderListener {
+   public:
+    explicit Poses(ControlLoop& loop) : loop_(loop) {}
+    void on_data_available(dds::fdds::DataReader* reader) override {
+      msg::RobotPose m;
+      dds::fdds::SampleInfo info;
+      // Local: the listener may run on several receive threads at once.
+      std::vector<std::pair<dds::fdds::InstanceHandle_t, formation::PoseSample>> got;
+      while (reader->take_next_sample(&m, &info) == dds::ReturnCode::RETCODE_OK)
+        if (info.valid_data && m.robot_id() != loop_.o_.robot_id)
+          got.emplace_back(info.publication_handle, convert::from_msg(m));
+      // Its own samples come back to it inside its own write (intraprocess delivery, under
+      // the loop's lock): nothing to do for those.
+      if (got.empty()) return;
+      std::lock_guard<std::recursive_mutex> lock(loop_.mutex_);
+      for (const auto& [handle, pose] : got) {
+        loop_.publisher_of_[handle] = pose.robot;
+        loop_.view_.receive(pose);
+      }
+      if (!loop_.in_step_) loop_.try_pending();
+    }
+    void on_subscription_matched(dds::fdds::DataReader*,
+                                 const dds::fdds::SubscriptionMatchedStatus& status) override {
+      if (status.current_count_change >= 0) return;
+      std::lock_guard<std::recursive_mutex> lock(loop_.mutex_);
+      // A peer's process has gone: the link model's samples of it will not come.
+      const auto it = loop_.publisher_of_.find(status.last_publication_handle);
+      if (it != loop_.publisher_of_.end()) loop_.view_.set_gone(it->second, true);
+      if (!loop_.in_step_) loop_.try_pending();
+    }
+
+   private:
+    ControlLoop& loop_;
+  };
+
   // Starts answering (with the plans in and the torque readers listening).
-  void arm(dds::fdds::DataWriter* writer, std::vector<formation::Plan> plans) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    writer_ = writer;
+  void arm(dds::fdds::DataWriter* torque_writer, dds::fdds::DataWriter* pose_writer,
+           std::vector<formation::Plan> plans) {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    torque_writer_ = torque_writer;
+    pose_writer_ = pose_writer;
     plans_ = std::move(plans);
     armed_ = true;
-    if (pending_ && step(*pending_)) pending_.reset();
+    try_pending();
   }
 
-  // Stops answering: after it returns no torque is written (the writer may go away).
+  // Stops answering: after it returns nothing is written (the writers may go away).
   void disarm() {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
     armed_ = false;
   }
 
-  // Answers a sample that waited for its plan, if the plan has come (the main thread calls
-  // this now and then).
+  // Answers a sample that waited for its plan, if the plan has come; gives up on peers whose
+  // poses have not come within the dead-robot timeout (the main thread calls this now and then).
   void retry() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (armed_ && pending_ && step(*pending_)) pending_.reset();
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    if (pending_ && armed_ && Clock::now() - pending_since_ > dead_after()) {
+      for (const auto& [peer, tick] : view_.missing(pending_->tick(), needed(*pending_))) {
+        log::warn("robot {}: no pose of robot {} (tick {}) within {} s: taken as gone",
+                  o_.robot_id, peer, tick, o_.dead_robot_timeout_s);
+        view_.set_gone(peer, true);
+      }
+    }
+    try_pending();
   }
 
   // Done: the last tick answered, a fatal problem, or the simulator gone (in real time its
@@ -85,7 +144,22 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   bool failed() const { return failed_; }
 
  private:
-  // false: the sample must wait (its plan is not in yet).
+  static std::vector<std::uint32_t> ids_of(const Scenario& sc) {
+    std::vector<std::uint32_t> ids;
+    for (const auto& r : sc.run.robots) ids.push_back(r.id);
+    return ids;
+  }
+  std::chrono::milliseconds dead_after() const {
+    return std::chrono::milliseconds(static_cast<int>(o_.dead_robot_timeout_s * 1000));
+  }
+  std::vector<std::uint32_t> needed(const msg::WorldState& world) {
+    return agent_.listens_to(formation::plan_with_epoch(plans_, world.plan_epoch()));
+  }
+  void try_pending() {
+    if (armed_ && pending_ && step(*pending_)) pending_.reset();
+  }
+
+  // false: the sample must wait (its plan or a peer's pose is not in yet).
   bool step(const msg::WorldState& world) {
     if (static_cast<std::int64_t>(world.tick()) <= done_ || failed_) return true;
     plans::take(plan_inbox_, plans_);
@@ -98,22 +172,26 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       return false;
     }
     waiting_logged_ = false;
-    const double t = world.t();
-    measured_.clear();
-    for (const auto& m : world.robots()) measured_[m.robot_id()] = convert::to_measurement(m);
-    const auto own = measured_.find(o_.robot_id);
-    if (own == measured_.end()) {
+    // Lockstep: what the link model says has arrived by this tick must be here first.
+    if (lockstep_ && !view_.missing(world.tick(), agent_.listens_to(plan)).empty()) return false;
+    const msg::RobotState* own = nullptr;
+    for (const auto& m : world.robots())
+      if (m.robot_id() == o_.robot_id) own = &m;
+    if (!own) {
       log::error("robot {}: the simulator's world has no robot {} (another scenario?)",
                  o_.robot_id, o_.robot_id);
       failed_ = true;
       return true;
     }
-    const formation::StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
-      const auto it = measured_.find(id);
-      return it == measured_.end() ? nullptr : &it->second;
-    };
-    const formation::Decision d = agent_.decide(t, period_, own->second, lookup, plan);
+    const double t = world.t();
+    in_step_ = true;
+    view_.advance(world.tick());
+    const formation::Decision d =
+        agent_.decide(world.tick(), t, period_, convert::to_measurement(*own), view_, plan);
     if (plan) log::switch_outcome(o_.robot_id, *plan, t, d);
+    // The pose first: the others may wait for it at the next tick.
+    msg::RobotPose pose = convert::to_msg(d.pose, t, wall_ns());
+    pose_writer_->write(&pose);
     msg::WheelTorque out;
     out.robot_id(o_.robot_id);
     out.tick(world.tick());
@@ -124,26 +202,34 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     out.reference_id(d.reference_id);
     out.plan_epoch(plan ? plan->epoch : 0);
     out.error(d.error_m);
-    writer_->write(&out);
+    torque_writer_->write(&out);
     if (d.status != control::CommandStatus::kOk && braking_++ % 250 == 0)
       log::warn("robot {}: {} at t = {:.2f} s", o_.robot_id, control::to_string(d.status), t);
     done_ = static_cast<std::int64_t>(world.tick());
+    in_step_ = false;
     return true;
   }
 
   const Options& o_;
   formation::RobotAgent agent_;
+  formation::PeerView view_;
+  std::map<dds::fdds::InstanceHandle_t, std::uint32_t> publisher_of_;
   dds::Inbox<msg::FormationPlan>& plan_inbox_;
+  const bool lockstep_;
   const double period_;
   const std::int64_t final_tick_;
-  std::mutex mutex_;  // one sample at a time, and arm() against the listener
+  // One sample at a time, and arm() against the listeners. Recursive: a sample from a peer can
+  // come in the same call as its own, delivered inside its own write (in_step_).
+  std::recursive_mutex mutex_;
+  bool in_step_ = false;
   bool armed_ = false;
-  dds::fdds::DataWriter* writer_ = nullptr;
+  dds::fdds::DataWriter* torque_writer_ = nullptr;
+  dds::fdds::DataWriter* pose_writer_ = nullptr;
   std::vector<formation::Plan> plans_;
   bool waiting_logged_ = false;
   msg::WorldState world_;
   std::optional<msg::WorldState> pending_;
-  std::map<std::uint32_t, control::RobotMeasurement> measured_;
+  Clock::time_point pending_since_{};
   std::uint64_t braking_ = 0;
   std::atomic<std::int64_t> done_{-1};
   std::atomic<bool> failed_{false};
@@ -169,6 +255,7 @@ int run_robot(const Options& o) {
   // Listeners outlive the participant: they may run until it is deleted.
   dds::Inbox<msg::FormationPlan> plan_inbox;
   ControlLoop loop(o, sc, *spec, plan_inbox);
+  ControlLoop::Poses poses(loop);
   dds::Participant p(o.domain, dds::profiles_file(o.qos),
                      "echelon.robot." + std::to_string(o.robot_id));
   const auto topics = dds::make_topics(p);
@@ -176,6 +263,10 @@ int run_robot(const Options& o) {
       p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &loop);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   auto* writer = p.writer(topics.torque, "echelon.torque");
+  const char* pose_profile = lockstep ? "echelon.pose.lockstep" : "echelon.pose.realtime";
+  auto* pose_writer = p.writer(topics.pose, pose_profile);
+  auto* pose_reader = p.reader(topics.pose, pose_profile, &poses);
+  const int peers = static_cast<int>(sc.run.robots.size()) - 1;
 
   std::vector<formation::Plan> plans;
   const auto timeout = std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000));
@@ -195,7 +286,14 @@ int run_robot(const Options& o) {
                o.startup_timeout_s);
     return 1;
   }
-  loop.arm(writer, std::move(plans));
+  // Poses are volatile too: every peer must hear ours, and we theirs, before tick 0 (a robot
+  // that starts late is waited for by nobody: it goes on without the ones that are missing).
+  const bool late = !dds::Participant::wait_for_readers(pose_writer, peers, timeout) ||
+                    !ready::wait_for_writers(pose_reader, peers, timeout);
+  if (late && !dds::g_stop)
+    log::warn("robot {}: not every peer's pose reader and writer matched within {} s", o.robot_id,
+              o.startup_timeout_s);
+  loop.arm(writer, pose_writer, std::move(plans));
   ready::announce(p, topics, "echelon.robot." + std::to_string(o.robot_id));
   while (!dds::g_stop && !loop.finished()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -203,8 +301,9 @@ int run_robot(const Options& o) {
   }
   loop.disarm();
   if (loop.failed()) return 1;
-  // Let the last torques be acknowledged before the writer goes away.
+  // Let the last torques and poses be acknowledged before the writers go away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  pose_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   log::info("robot {}: peak resident memory {:.1f} MB", o.robot_id, usage.ru_maxrss / 1024.0);

@@ -19,6 +19,7 @@
 #include "echelon/common/ready.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
+#include "echelon/formation/fleet.hpp"
 
 namespace echelon::service {
 
@@ -146,19 +147,13 @@ int run_sim(const Options& o) {
   const Scenario sc = load_scenario(o.scenario);
   const auto& robots = sc.run.robots;
   const std::size_t n = robots.size();
-  std::vector<sim::RobotModel> models;
-  std::vector<sim::RobotState> initial;
-  for (std::size_t i = 0; i < n; ++i) {
-    models.push_back(robots[i].model);
-    initial.push_back(robots[i].initial);
-  }
-  sim::World world(models, initial, sim::InputMode::kTorque, sc.run.torque_profile);
-  for (std::size_t i = 0; i < n; ++i)
-    for (const auto& d : robots[i].disturbances) world.add_disturbance(i, d);
+  // The same tick object as the in-process runner: world, plan schedule, tick arithmetic.
+  formation::Fleet fleet(sc.run);
+  fleet.plans().clear();  // the schedule comes from the manager, with the runtime plans
 
   const bool lockstep = sc.mode == TimingMode::kLockstep;
   // Listeners outlive the participant: they may run until it is deleted.
-  const auto ticks = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s));
+  const std::uint64_t ticks = fleet.final_tick();
   TorqueBoard torques(robots, ticks);
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Inbox<msg::ServiceReady> ready_inbox;
@@ -188,8 +183,7 @@ int run_sim(const Options& o) {
     return 1;
   }
   // The simulator names the plan in force in every world sample: it needs the schedule first.
-  std::vector<formation::Plan> plans;
-  if (!plans::wait_for(plan_inbox, plans, sc.run.plans.size(), timeout)) {
+  if (!plans::wait_for(plan_inbox, fleet.plans(), sc.run.plans.size(), timeout)) {
     log::error("the formation plans did not arrive within {} s (is the manager up?)",
                o.startup_timeout_s);
     return 1;
@@ -208,8 +202,7 @@ int run_sim(const Options& o) {
   log::info("{} robots up: {} run of {} s", n, lockstep ? "lockstep" : "real-time",
             sc.run.duration_s);
 
-  const double period = sc.run.control_period_s;
-  const double h = period / sc.run.physics_substeps;
+  const double period = fleet.period_s();
   const auto lifespan_ticks = static_cast<std::uint64_t>(std::ceil(sc.torque_lifespan_s / period));
   const auto wall_start = Clock::now();
   auto last_report = wall_start;
@@ -219,17 +212,17 @@ int run_sim(const Options& o) {
   std::vector<double> loop_us;  // lockstep: publishing tick k -> holding every torque of tick k
   loop_us.reserve(ticks + 1);
   for (std::uint64_t k = 0; k <= ticks && !dds::g_stop; ++k) {
-    const double t = static_cast<double>(k) * period;
+    const double t = fleet.time(k);
     const auto published = Clock::now();
     torques.expect(k);
-    plans::take(plan_inbox, plans);
-    const formation::Plan* plan = formation::plan_at(plans, t);
+    plans::take(plan_inbox, fleet.plans());
+    const formation::Plan* plan = fleet.plan_at(k);
     world_msg.tick(k);
     world_msg.t(t);
     world_msg.plan_epoch(plan ? plan->epoch : 0);
     for (std::size_t i = 0; i < n; ++i)
-      world_msg.robots()[i] =
-          convert::to_msg(robots[i].id, k, t, models[i], world.state(i), world.counters(i));
+      world_msg.robots()[i] = convert::to_msg(robots[i].id, k, t, fleet.world().model(i),
+                                              fleet.world().state(i), fleet.world().counters(i));
     writer->write(&world_msg);
     if (lockstep) {
       const auto deadline =
@@ -248,8 +241,8 @@ int run_sim(const Options& o) {
           wall_start + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>((t + period) / sc.realtime_factor)));
     if (k == ticks) break;
-    for (std::size_t i = 0; i < n; ++i) world.set_torque(i, torques.command(i, lockstep, lifespan_ticks));
-    for (int j = 0; j < sc.run.physics_substeps; ++j) world.step(h);
+    for (std::size_t i = 0; i < n; ++i) fleet.set_torque(i, torques.command(i, lockstep, lifespan_ticks));
+    fleet.step();
     if (Clock::now() - last_report > std::chrono::seconds(2)) {
       last_report = Clock::now();
       const double wall = std::chrono::duration<double>(last_report - wall_start).count();

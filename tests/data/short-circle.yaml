@@ -15,5 +15,6 @@ followers:
   - {id: 2, controller: kinematic-fuzzy}
   - {id: 3, controller: desai}
 initial_poses: {random: {radius_m: 2.0, min_separation_m: 2.6}}
-link: {noise: {position_m: 0.02, heading_rad: 0.01}}
+network:
+  links: [{from: '*', to: '*', noise: {position_m: 0.02, heading_rad: 0.01}}]
 disturbances: [{robot: 1, start_s: 2, end_s: 3, force_n: [0, 30], torque_nm: 5}]

@@ -272,43 +272,120 @@ Fleet on_paths(const Transition& tr, double t) {
   return f;
 }
 
-TEST(Transition, AnAgentPlansAtTheSwitchTickAndSaysWhenItWillBeOnItsSlot) {
+// The agent under test and what the others tell it over a perfect network: their pose of
+// tick k - 1 reaches it at tick k, offering their state at `input_tick` for `plan`.
+struct Harness {
+  explicit Harness(std::uint32_t self) : agent(planning_agent(self)), view(self, {0, 1, 2, 3}, {}, 0.02), self(self) {}
+  void tell(const Fleet& fleet, std::uint64_t k, const Plan& plan, std::uint64_t input_tick,
+            const Fleet& input) {
+    for (const auto& [id, s] : fleet.states)
+      if (id != self) {
+        PoseSample p;
+        p.robot = id;
+        p.tick = k;
+        p.state = s;
+        p.epoch = plan.epoch;
+        p.input_tick = input_tick;
+        p.input_state = input.states.at(id);
+        view.receive(p);
+      }
+  }
+  Decision decide(std::uint64_t k, const Fleet& fleet, const Plan& plan) {
+    view.advance(k);
+    return agent.decide(k, 0.02 * static_cast<double>(k), 0.02, fleet.states.at(self), view, &plan);
+  }
+  RobotAgent agent;
+  PeerView view;
+  std::uint32_t self;
+};
+
+TEST(Transition, AnAgentPlansOnceEveryRobotHasOfferedItsStateAtTheSwitchTick) {
   const std::vector<Plan> plans = line_then_column();
   const Fleet fleet = on_slots(kStraight, line());
-  RobotAgent agent = planning_agent(3);
-  // A plan already in force when the agent starts (here at 19.98 s) is not planned: the
-  // others planned it from states this agent never saw. It says so.
-  auto d = agent.decide(19.98, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
-  EXPECT_EQ(d.switched, Decision::Switch::kMissedSwitchTick);
-  d = agent.decide(20.0, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
+  Harness h(3);
+  // A plan already in force when the agent starts (here at 19.98 s, tick 999) is not planned:
+  // the others planned it from states this agent never offered. It says so.
+  EXPECT_EQ(h.decide(999, fleet, plans[0]).switched, Decision::Switch::kMissedSwitchTick);
+  h.tell(fleet, 999, plans[0], 0, fleet);
+  // The switch tick (20 s): it offers its own state then, and brakes until it has the others'.
+  Decision d = h.decide(1000, fleet, plans[1]);
+  EXPECT_EQ(d.switched, Decision::Switch::kNone);
+  EXPECT_EQ(d.pose.epoch, 2u);
+  EXPECT_EQ(d.pose.input_tick, 1000u);
+  EXPECT_EQ(d.pose.input_state.x_m, fleet.states.at(3).x_m);
+  // One tick later their offers of the switch tick have come: it plans from them.
+  h.tell(fleet, 1000, plans[1], 1000, fleet);
+  d = h.decide(1001, fleet, plans[1]);
   EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
   const auto expected = plan_transition(plans[1], 20.0, fleet.lookup(), kParams, kBlend);
   EXPECT_EQ(d.on_slot_s, expected->find(3)->end_s());
-  d = agent.decide(20.02, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
-  EXPECT_EQ(d.switched, Decision::Switch::kNone);  // said once
+  EXPECT_EQ(d.plan_end_s, expected->end_s);
+  EXPECT_EQ(d.input_tick, 1000u);
+  h.tell(fleet, 1001, plans[1], 1000, fleet);
+  EXPECT_EQ(h.decide(1002, fleet, plans[1]).switched, Decision::Switch::kNone);  // said once
 }
 
-TEST(Transition, AnAgentPlansTheStartingFormationAtTheFirstTick) {
-  // At t = 0 every agent has the same first world sample: the approach from the starts is a
-  // transition like any other. Follower 3 starts 2 m short of its slot, at rest.
+TEST(Transition, AnAgentPlansFromTheOffersNotFromWhatItReadsLater) {
+  // The others move on after the switch; the plan still comes from their states at the switch
+  // tick, which they keep offering: the same input for every agent, whenever it hears it.
+  const std::vector<Plan> plans = line_then_column();
+  const Fleet at_switch = on_slots(kStraight, line());
+  Fleet later = at_switch;
+  for (auto& [id, s] : later.states) s.x_m += 0.3;
+  Harness h(3);
+  h.decide(999, at_switch, plans[0]);
+  h.decide(1000, at_switch, plans[1]);
+  h.tell(later, 1004, plans[1], 1000, at_switch);  // the first samples to arrive: tick 1004
+  const Decision d = h.decide(1005, later, plans[1]);
+  EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
+  const auto expected = plan_transition(plans[1], 20.0, at_switch.lookup(), kParams, kBlend);
+  EXPECT_EQ(d.plan_end_s, expected->end_s);
+}
+
+TEST(Transition, AnAgentPlansTheStartingFormationFromTheFirstTick) {
+  // At t = 0 every robot offers its start: the approach from the starts is a transition like
+  // any other. Follower 3 starts 2 m short of its slot, at rest.
   std::vector<Plan> plans = {line()};
   Fleet fleet = on_slots({0.0, 0.0, 0.0, 0.0, 0.0}, line());
   fleet.states[3].x_m -= 2.0;
-  RobotAgent agent = planning_agent(3);
-  const auto d = agent.decide(0.0, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
+  Harness h(3);
+  EXPECT_EQ(h.decide(0, fleet, plans[0]).switched, Decision::Switch::kNone);
+  h.tell(fleet, 0, plans[0], 0, fleet);
+  const Decision d = h.decide(1, fleet, plans[0]);
   EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
   EXPECT_GT(d.on_slot_s, 0.0);
 }
 
-TEST(Transition, AnAgentThatMissedTheSwitchTickSwitchesAtOnceAndSaysSo) {
+TEST(Transition, AnAgentThatMissedTheSwitchTickSwitchesAtOnceAndStillOffersItsState) {
   // Its states at a later tick are not the ones the others planned from: its own plan would
-  // not be the one they checked theirs against.
+  // not be the one they checked theirs against. The others wait for its offer, so it makes one.
   const std::vector<Plan> plans = line_then_column();
   const Fleet fleet = on_slots(kStraight, line());
-  RobotAgent agent = planning_agent(3);
-  agent.decide(19.98, 0.02, fleet.states.at(3), fleet.lookup(), &plans[0]);
-  const auto d = agent.decide(20.04, 0.02, fleet.states.at(3), fleet.lookup(), &plans[1]);
+  Harness h(3);
+  h.decide(999, fleet, plans[0]);
+  const Decision d = h.decide(1002, fleet, plans[1]);
   EXPECT_EQ(d.switched, Decision::Switch::kMissedSwitchTick);
+  EXPECT_EQ(d.pose.input_tick, 1000u);
+}
+
+TEST(Transition, AnAgentThatNeverHearsEveryOfferSwitchesAtOnceAfterTheLimit) {
+  const std::vector<Plan> plans = line_then_column();
+  const Fleet fleet = on_slots(kStraight, line());
+  Harness h(3);
+  h.decide(999, fleet, plans[0]);
+  h.decide(1000, fleet, plans[1]);
+  // Their poses come, but no offer for the new plan (they say they are on the old one):
+  // kParams.input_timeout_s (2 s, 100 ticks) later it gives up.
+  std::uint64_t k = 1001;
+  Decision d;
+  for (; k < 1200; ++k) {
+    h.tell(fleet, k - 1, plans[0], 0, fleet);
+    d = h.decide(k, fleet, plans[1]);
+    if (d.switched != Decision::Switch::kNone) break;
+    EXPECT_EQ(d.status, control::CommandStatus::kOk);  // braking, as a planned path begins
+  }
+  EXPECT_EQ(d.switched, Decision::Switch::kNoInput);
+  EXPECT_EQ(k, 1000u + 101u);
 }
 
 TEST(Transition, AFollowerPushedOffItsPathIsNamedWithHowFar) {
@@ -330,28 +407,59 @@ TEST(Transition, AFollowerPushedOffItsPathIsNamedWithHowFar) {
   EXPECT_FALSE(tr->strayed(tr->end_s + 1.0, moved.lookup(), 0.15).has_value());
 }
 
-TEST(Transition, AnAgentReplansWhenAFollowerStraysAndSaysWhoAndHowFar) {
+TEST(Transition, AStrayedFollowerAsksForAReplanAndEveryoneReplansFromThatTick) {
   const std::vector<Plan> plans = line_then_column();
   const Fleet fleet = on_slots(kStraight, line());
-  RobotAgent agent = planning_agent(1);
-  agent.decide(19.98, 0.02, fleet.states.at(1), fleet.lookup(), &plans[0]);
-  agent.decide(20.0, 0.02, fleet.states.at(1), fleet.lookup(), &plans[1]);
+  Harness h1(1), h3(3);
+  for (Harness* h : {&h1, &h3}) {
+    h->decide(999, fleet, plans[0]);
+    h->decide(1000, fleet, plans[1]);
+    h->tell(fleet, 1000, plans[1], 1000, fleet);
+    ASSERT_EQ(h->decide(1001, fleet, plans[1]).switched, Decision::Switch::kPlanned);
+  }
   const auto tr = plan_transition(plans[1], 20.0, fleet.lookup(), kParams, kBlend);
-  // At 22 s robot 3 is 0.4 m behind where its path has it (everyone else on theirs).
+  // At 22 s (tick 1100) robot 3 is 0.4 m behind where its path has it (everyone else on theirs).
   Fleet later = on_paths(*tr, 22.0);
   later.states[3].x_m -= 0.4 * std::cos(later.states[3].heading_rad);
   later.states[3].y_m -= 0.4 * std::sin(later.states[3].heading_rad);
-  const auto d = agent.decide(22.0, 0.02, later.states.at(1), later.lookup(), &plans[1]);
-  EXPECT_EQ(d.switched, Decision::Switch::kReplanned);
-  EXPECT_EQ(d.strayed_id, 3u);
-  EXPECT_NEAR(d.strayed_m, 0.4, 1e-9);
-  // The new plan is the one every agent computes from this sample.
-  const auto again = plan_transition(plans[1], 22.0, later.lookup(), kParams, kBlend);
+  for (Harness* h : {&h1, &h3}) h->tell(later, 1099, plans[1], 1000, fleet);
+  // Robot 3 sees it on itself and offers its state of tick 1100; robot 1 does not know yet.
+  const Decision asked = h3.decide(1100, later, plans[1]);
+  EXPECT_EQ(asked.pose.input_tick, 1100u);
+  EXPECT_EQ(h1.decide(1100, later, plans[1]).pose.input_tick, 1000u);
+  // Robot 1 hears robot 3's request and offers its state of that tick (kept, not the newest).
+  Fleet input = later;  // what everyone offers for tick 1100
+  PoseSample from3;
+  from3.robot = 3;
+  from3.tick = 1100;
+  from3.state = later.states.at(3);
+  from3.epoch = 2;
+  from3.input_tick = 1100;
+  from3.input_state = later.states.at(3);
+  h1.view.receive(from3);
+  h1.tell(later, 1100, plans[1], 1000, fleet);  // the others' (robot 3's is in already)
+  Fleet moved = later;
+  moved.states[1].x_m += 0.01;
+  const Decision heard = h1.decide(1101, moved, plans[1]);
+  EXPECT_EQ(heard.pose.input_tick, 1100u);
+  EXPECT_EQ(heard.pose.input_state.x_m, later.states.at(1).x_m);
+  // Once everyone's offers for tick 1100 are in, both replan: the same plan, from that tick.
+  h1.tell(moved, 1101, plans[1], 1100, input);
+  h3.tell(moved, 1101, plans[1], 1100, input);
+  const Decision d1 = h1.decide(1102, moved, plans[1]);
+  const Decision d3 = h3.decide(1102, moved, plans[1]);
+  EXPECT_EQ(d1.switched, Decision::Switch::kReplanned);
+  EXPECT_EQ(d3.switched, Decision::Switch::kReplanned);
+  EXPECT_EQ(d3.strayed_id, 3u);  // the one that asked says so, and how far
+  EXPECT_NEAR(d3.strayed_m, 0.4, 1e-9);
+  const auto again = plan_transition(plans[1], 22.0, input.lookup(), kParams, kBlend);
   ASSERT_TRUE(again.has_value());
-  EXPECT_EQ(d.on_slot_s, again->find(1)->end_s());
+  EXPECT_EQ(d1.plan_end_s, again->end_s);
+  EXPECT_EQ(d3.plan_end_s, again->end_s);
+  EXPECT_EQ(d1.input_tick, 1100u);
   // Not again within replan_interval_s, however far robot 3 still is.
-  EXPECT_EQ(agent.decide(22.5, 0.02, later.states.at(1), later.lookup(), &plans[1]).switched,
-            Decision::Switch::kNone);
+  h3.tell(moved, 1102, plans[1], 1100, input);
+  EXPECT_EQ(h3.decide(1103, later, plans[1]).switched, Decision::Switch::kNone);
 }
 
 }  // namespace

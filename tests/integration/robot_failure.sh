@@ -13,8 +13,10 @@ ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns
   common=(--scenario "$SCENARIO" --domain "$DOMAIN")
   "$ECHELON" --log-level warn record "${common[@]}" --out "$OUT/dds" & rec=$!
   "$ECHELON" --log-level warn manager "${common[@]}" & man=$!
-  for id in 0 1 2; do "$ECHELON" --log-level warn robot "${common[@]}" --id $id & done
-  "$ECHELON" --log-level warn robot "${common[@]}" --id 3 & victim=$!
+  # A planned formation: every agent hears every robot (for replans), and waits for its pose
+  # as long as the simulator waits for its torque.
+  for id in 0 1 2; do "$ECHELON" --log-level warn robot "${common[@]}" --id $id --dead-after 1 & done
+  "$ECHELON" --log-level warn robot "${common[@]}" --id 3 --dead-after 1 & victim=$!
   "$ECHELON" --log-level info sim "${common[@]}" --dead-after 1 2> "$OUT/sim.log" & sim=$!
   sleep 4
   kill -9 $victim

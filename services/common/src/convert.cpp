@@ -50,4 +50,47 @@ formation::Plan from_msg(const msg::FormationPlan& m) {
   return p;
 }
 
+namespace {
+msg::Pose2D to_pose(const control::RobotMeasurement& m) {
+  msg::Pose2D p;
+  p.x(m.x_m);
+  p.y(m.y_m);
+  p.phi(m.heading_rad);
+  p.speed(m.speed_mps);
+  p.yaw_rate(m.yaw_rate_radps);
+  return p;
+}
+control::RobotMeasurement from_pose(const msg::Pose2D& p) {
+  return {p.x(), p.y(), p.phi(), p.speed(), p.yaw_rate()};
+}
+}  // namespace
+
+msg::RobotPose to_msg(const formation::PoseSample& pose, double t, std::int64_t sent_ns) {
+  msg::RobotPose m;
+  m.robot_id(pose.robot);
+  m.tick(pose.tick);
+  m.t(t);
+  m.sent_ns(sent_ns);
+  m.state(to_pose(pose.state));
+  m.has_station(pose.has_station);
+  m.station(to_pose(pose.station));
+  m.plan_epoch(pose.epoch);
+  m.input_tick(pose.input_tick);
+  m.input_state(to_pose(pose.input_state));
+  return m;
+}
+
+formation::PoseSample from_msg(const msg::RobotPose& m) {
+  formation::PoseSample s;
+  s.robot = m.robot_id();
+  s.tick = m.tick();
+  s.state = from_pose(m.state());
+  s.has_station = m.has_station();
+  s.station = from_pose(m.station());
+  s.epoch = m.plan_epoch();
+  s.input_tick = m.input_tick();
+  s.input_state = from_pose(m.input_state());
+  return s;
+}
+
 }  // namespace echelon::convert

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -326,7 +327,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   Scenario sc;
   sc.file = path;
   r.only(root, "", {"name", "description", "duration_s", "seed", "timing", "robot_model",
-                    "controllers", "formation", "leader", "followers", "initial_poses", "link",
+                    "controllers", "formation", "leader", "followers", "initial_poses", "link", "network",
                     "disturbances", "metrics"});
   sc.name = r.text(root, "", "name");
   sc.description = r.text(root, "", "description", std::string());
@@ -414,7 +415,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     cr.only(tn, tp,
             {"max_speed_mps", "max_accel_mps2", "brake_mps2", "max_yaw_rate_radps", "merge_time_s",
              "clearance_m", "at_slot_m", "grid_s", "horizon_s", "check_step_s", "replan_error_m",
-             "replan_interval_s"});
+             "replan_interval_s", "input_timeout_s"});
     for (auto [key, value] :
          {std::pair{"max_speed_mps", &transition.max_speed_mps},
           std::pair{"max_accel_mps2", &transition.max_accel_mps2},
@@ -425,7 +426,8 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
           std::pair{"horizon_s", &transition.horizon_s},
           std::pair{"check_step_s", &transition.check_step_s},
           std::pair{"replan_error_m", &transition.replan_error_m},
-          std::pair{"replan_interval_s", &transition.replan_interval_s}})
+          std::pair{"replan_interval_s", &transition.replan_interval_s},
+          std::pair{"input_timeout_s", &transition.input_timeout_s}})
       *value = cr.positive(tn, tp, key, *value);
     transition.clearance_m = cr.non_negative(tn, tp, "clearance_m", transition.clearance_m);
   }
@@ -587,28 +589,106 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     }
   }
 
-  // Link model.
-  formation::LinkNoise noise;
-  const YAML::Node link = r.child(root, "", "link", false);
-  r.only(link, "link", {"noise", "filter"});
-  if (link.IsDefined() && link["noise"].IsDefined()) {
-    const YAML::Node nn = link["noise"];
-    r.only(nn, "link.noise", {"position_m", "heading_rad", "speed_mps", "yaw_rate_radps"});
-    noise.position_m = r.non_negative(nn, "link.noise", "position_m", 0.0);
-    noise.heading_rad = r.non_negative(nn, "link.noise", "heading_rad", 0.0);
-    noise.speed_mps = r.non_negative(nn, "link.noise", "speed_mps", 0.0);
-    noise.yaw_rate_radps = r.non_negative(nn, "link.noise", "yaw_rate_radps", 0.0);
-  }
+  // The network between the robots (docs/scenarios.md, "network").
+  if (root["link"].IsDefined())
+    r.problem(root["link"], "link",
+              "moved: noise is per link (network.links[].noise), the filter is network.filter");
   std::optional<formation::ReferenceFilterParams> filter;
-  if (link.IsDefined() && link["filter"].IsDefined()) {
-    const YAML::Node fn = link["filter"];
-    r.only(fn, "link.filter", {"position_gain", "heading_gain", "rate_gain"});
-    filter.emplace();
-    for (auto [key, value] : {std::pair{"position_gain", &filter->position_gain},
-                              std::pair{"heading_gain", &filter->heading_gain},
-                              std::pair{"rate_gain", &filter->rate_gain}}) {
-      *value = r.positive(fn, "link.filter", key, *value);
-      if (*value > 1.0) r.problem(fn[key], std::string("link.filter.") + key, "must be at most 1");
+  std::optional<formation::CompensationParams> compensation;
+  sc.run.network.seed = sc.seed;
+  const YAML::Node net = r.child(root, "", "network", false);
+  r.only(net, "network", {"model", "links", "filter", "compensation"});
+  if (net.IsDefined()) {
+    const std::string model = r.text(net, "network", "model", "sim");
+    if (model == "transport")
+      r.problem(net["model"], "network.model",
+                "'transport' (impairing the RTPS datagrams) is not built yet: use 'sim'");
+    else if (model != "sim")
+      r.problem(net["model"], "network.model", "must be sim or transport");
+    const YAML::Node links = r.child(net, "network", "links", false);
+    if (links.IsDefined() && !links.IsSequence())
+      r.problem(links, "network.links", "must be a list of links");
+    for (std::size_t i = 0; links.IsSequence() && i < links.size(); ++i) {
+      const std::string pre = "network.links[" + std::to_string(i) + "]";
+      const YAML::Node l = links[i];
+      r.only(l, pre, {"from", "to", "topic", "delay_ms", "jitter_ms", "loss", "burst",
+                      "duplicate", "noise"});
+      formation::LinkRule rule;
+      for (auto [key, end] : {std::pair{"from", &rule.from}, std::pair{"to", &rule.to}}) {
+        const std::string who = r.text(l, pre, key, "*");
+        if (who == "*") continue;
+        if (who == "manager") {
+          r.problem(l[key], pre + "." + key,
+                    "the manager's links carry plans, which the sim model does not impair "
+                    "(only robot-to-robot poses)");
+          continue;
+        }
+        char* rest = nullptr;
+        const unsigned long id = std::strtoul(who.c_str(), &rest, 10);
+        if (who.empty() || *rest || !ids.count(static_cast<std::uint32_t>(id)))
+          r.problem(l[key], pre + "." + key, "'" + who + "' is not a robot of this scenario (nor '*')");
+        else
+          *end = static_cast<std::uint32_t>(id);
+      }
+      const std::string topic = r.text(l, pre, "topic", "pose");
+      if (topic == "plan" || topic == "torque")
+        r.problem(l["topic"], pre + ".topic",
+                  "the sim model impairs robot-to-robot poses only ('" + topic +
+                      "' travels reliably between the services)");
+      else if (topic != "pose" && topic != "*")
+        r.problem(l["topic"], pre + ".topic", "must be pose, plan, torque or *");
+      formation::LinkImpairment& im = rule.impairment;
+      im.delay_ms = r.non_negative(l, pre, "delay_ms", 0.0);
+      im.jitter_ms = r.non_negative(l, pre, "jitter_ms", 0.0);
+      const auto probability = [&](const YAML::Node& node, const std::string& prefix,
+                                   const std::string& key, double fallback) {
+        const double p = r.non_negative(node, prefix, key, fallback);
+        if (p > 1.0) r.problem(node[key], prefix + "." + key, "is a probability: at most 1");
+        return p;
+      };
+      im.loss = probability(l, pre, "loss", 0.0);
+      im.duplicate = probability(l, pre, "duplicate", 0.0);
+      if (l["burst"].IsDefined()) {
+        const YAML::Node bn = l["burst"];
+        const std::string bp = pre + ".burst";
+        r.only(bn, bp, {"p_good_to_bad", "p_bad_to_good", "loss_good", "loss_bad"});
+        formation::BurstLoss burst;
+        burst.p_good_to_bad = probability(bn, bp, "p_good_to_bad", burst.p_good_to_bad);
+        burst.p_bad_to_good = probability(bn, bp, "p_bad_to_good", burst.p_bad_to_good);
+        burst.loss_good = probability(bn, bp, "loss_good", burst.loss_good);
+        burst.loss_bad = probability(bn, bp, "loss_bad", burst.loss_bad);
+        if (l["loss"].IsDefined())
+          r.problem(l["loss"], pre + ".loss", "give loss or burst, not both");
+        im.burst = burst;
+      }
+      if (l["noise"].IsDefined()) {
+        const YAML::Node nn = l["noise"];
+        const std::string np = pre + ".noise";
+        r.only(nn, np, {"position_m", "heading_rad", "speed_mps", "yaw_rate_radps"});
+        im.noise.position_m = r.non_negative(nn, np, "position_m", 0.0);
+        im.noise.heading_rad = r.non_negative(nn, np, "heading_rad", 0.0);
+        im.noise.speed_mps = r.non_negative(nn, np, "speed_mps", 0.0);
+        im.noise.yaw_rate_radps = r.non_negative(nn, np, "yaw_rate_radps", 0.0);
+      }
+      sc.run.network.links.push_back(rule);
+    }
+    if (net["filter"].IsDefined()) {
+      const YAML::Node fn = net["filter"];
+      r.only(fn, "network.filter", {"position_gain", "heading_gain", "rate_gain"});
+      filter.emplace();
+      for (auto [key, value] : {std::pair{"position_gain", &filter->position_gain},
+                                std::pair{"heading_gain", &filter->heading_gain},
+                                std::pair{"rate_gain", &filter->rate_gain}}) {
+        *value = r.positive(fn, "network.filter", key, *value);
+        if (*value > 1.0)
+          r.problem(fn[key], std::string("network.filter.") + key, "must be at most 1");
+      }
+    }
+    if (net["compensation"].IsDefined()) {
+      const YAML::Node cn = net["compensation"];
+      r.only(cn, "network.compensation", {"max_age_s"});
+      compensation.emplace();
+      compensation->max_age_s = r.positive(cn, "network.compensation", "max_age_s");
     }
   }
 
@@ -717,13 +797,12 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     a.chain = chain;
     a.follower_rules = follower_rules;
     a.kinematic_rules = kinematic_rules;
-    a.noise = noise;
     a.reference_filter = filter;
+    a.compensation = compensation;
     if (transition_kind == "planned") {
       a.transition = transition;
       a.leader_path = sc.run.path;
     }
-    a.seed = sc.seed * 1000003ULL + id;
     for (const FollowerEntry& e : entries)
       if (e.id == id) a.controller = e.kind;
     sc.run.agents.push_back(std::move(a));

@@ -17,16 +17,28 @@ void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
           robot, plan.shape, plan.epoch, t, d.on_slot_s);
       return;
     case S::kReplanned:
-      info(
-          "robot {}: replanned the transition into '{}' at t = {:.2f} s (robot {} was {:.2f} m off "
-          "its path): on its slot at t = {:.2f} s",
-          robot, plan.shape, t, d.strayed_id, d.strayed_m, d.on_slot_s);
+      if (d.strayed_m < 0.0)
+        info(
+            "robot {}: replanned the transition into '{}' at t = {:.2f} s (asked, as robot {} "
+            "told it): on its slot at t = {:.2f} s",
+            robot, plan.shape, t, d.strayed_id, d.on_slot_s);
+      else
+        info(
+            "robot {}: replanned the transition into '{}' at t = {:.2f} s (it was {:.2f} m off "
+            "its path): on its slot at t = {:.2f} s",
+            robot, plan.shape, t, d.strayed_m, d.on_slot_s);
       return;
     case S::kUnplanned:
       warn(
           "robot {}: no transition into '{}' keeps the clearance within the horizon; switching "
           "at once, as the paper's followers do",
           robot, plan.shape);
+      return;
+    case S::kNoInput:
+      warn(
+          "robot {}: not every robot's state at the switch into '{}' (epoch {}) arrived within "
+          "the limit; switching at once, as the paper's followers do",
+          robot, plan.shape, plan.epoch);
       return;
     case S::kMissedSwitchTick:
       warn(

@@ -10,7 +10,8 @@ Topics make_topics(Participant& p) {
           p.topic<msg::FormationPlanPubSubType>(kPlanTopic),
           p.topic<msg::FormationRequestPubSubType>(kRequestTopic),
           p.topic<msg::FormationStatusPubSubType>(kStatusTopic),
-          p.topic<msg::ServiceReadyPubSubType>(kReadyTopic)};
+          p.topic<msg::ServiceReadyPubSubType>(kReadyTopic),
+          p.topic<msg::RobotPosePubSubType>(kPoseTopic)};
 }
 
 }  // namespace echelon::dds

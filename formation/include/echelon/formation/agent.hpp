@@ -3,15 +3,16 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
-#include <random>
 #include <string>
 
 #include "echelon/controllers/baselines.hpp"
 #include "echelon/controllers/follower.hpp"
 #include "echelon/controllers/tracking.hpp"
+#include "echelon/formation/network.hpp"
 #include "echelon/formation/plan.hpp"
 #include "echelon/formation/reference_filter.hpp"
 #include "echelon/formation/transition.hpp"
@@ -22,12 +23,11 @@ enum class ControllerKind { kFuzzy, kKinematicFuzzy, kDesai };
 const char* to_string(ControllerKind kind);
 ControllerKind parse_controller_kind(const std::string& name);  // throws std::invalid_argument
 
-// Gaussian noise on the reference robot's state as a follower receives it (one draw per tick).
-struct LinkNoise {
-  double position_m = 0.0;
-  double heading_rad = 0.0;
-  double speed_mps = 0.0;
-  double yaw_rate_radps = 0.0;
+// Delay compensation (beyond the paper): a follower predicts its reference forward by the age
+// of the sample it has (constant speed and yaw rate), so a delayed or lost sample is bridged by
+// the prediction; data older than max_age_s brakes the robot instead.
+struct CompensationParams {
+  double max_age_s = 0.5;
 };
 
 // Chains (a follower keeping station on another follower): a follower does not chase a
@@ -52,14 +52,13 @@ struct AgentSpec {
   ChainParams chain{};
   std::shared_ptr<const control::FollowerRules> follower_rules;
   std::shared_ptr<const control::KinematicRules> kinematic_rules;
-  LinkNoise noise;
   std::optional<ReferenceFilterParams> reference_filter;  // none: use the data as received
+  std::optional<CompensationParams> compensation;         // none: use the data as received
   // Planned transitions at formation switches (fuzzy followers); none: switch at once.
   std::optional<TransitionParams> transition;
   // The leader's reference path, which the scenario gives every agent: transitions predict the
   // leader along it (else with its speed and yaw rate at the switch).
   std::shared_ptr<const control::ReferencePath> leader_path;
-  std::uint64_t seed = 0;
 };
 
 enum class Role : std::uint8_t { kLeader, kFollower, kUnassigned };
@@ -70,38 +69,59 @@ struct Decision {
   Role role = Role::kUnassigned;
   std::uint32_t reference_id = 0;
   double error_m = 0.0;  // to the desired pose, as this robot sees it
-  // On the tick a plan takes effect for a follower that plans its transitions: whether it got
-  // a planned path (on its slot from on_slot_s) or switches at once: no path kept the
-  // clearance, or the agent missed the switch tick (a dropped real-time sample), whose states
-  // every agent must plan from.
-  // kReplanned: a follower (strayed_id, strayed_m off its path) made every agent replan.
-  enum class Switch : std::uint8_t { kNone, kPlanned, kUnplanned, kMissedSwitchTick, kReplanned };
+  // When a follower that plans its transitions has planned one (the tick its planning input
+  // is complete, one tick after the switch on a perfect network): whether it got a planned
+  // path (on its slot from on_slot_s) or switches at once: no path kept the clearance, the
+  // input did not come within the limit, or the agent missed the switch tick (a dropped
+  // real-time sample, or a late start).
+  // kReplanned: a follower strayed from its path and every agent replanned from the input it
+  // asked for: this one strayed (strayed_id, strayed_m off its path), or it heard of the
+  // request from robot strayed_id (strayed_m < 0).
+  // kNoInput: not every robot's state at the switch came within input_timeout_s.
+  enum class Switch : std::uint8_t {
+    kNone, kPlanned, kUnplanned, kMissedSwitchTick, kReplanned, kNoInput
+  };
   Switch switched = Switch::kNone;
   double on_slot_s = 0.0;
   std::uint32_t strayed_id = 0;
   double strayed_m = 0.0;
+  // Which plan it is: the planning input's tick and when the whole formation is on its slots
+  // (every agent that planned from the same input reports the same two).
+  std::uint64_t input_tick = 0;
+  double plan_end_s = 0.0;
+  // What this robot tells the others this tick (the robot-to-robot pose topic).
+  PoseSample pose;
 };
 
 class RobotAgent {
  public:
   explicit RobotAgent(AgentSpec spec);
   std::uint32_t id() const { return spec_.id; }
+  // The robots whose samples decide() reads under `plan`: a lockstep receiver waits for those.
+  // Its reference; with planned transitions every robot of the plan (a replan may be asked by
+  // any of them).
+  std::vector<std::uint32_t> listens_to(const Plan* plan) const;
 
-  // One control tick at sim time t (dt: the control period).
-  Decision decide(double t, double dt, const control::RobotMeasurement& own,
-                  const StateLookup& states, const Plan* plan);
+  // One control tick (number `tick`, sim time t, control period dt): its own state from
+  // on-board sensing, the others as this robot has received them.
+  Decision decide(std::uint64_t tick, double t, double dt, const control::RobotMeasurement& own,
+                  const PeerView& peers, const Plan* plan);
 
  private:
-  // What a follower keeps station on: its reference robot's state, or in a chain, see
-  // ChainParams.
-  control::RobotMeasurement station_reference(const control::RobotMeasurement& actual,
-                                              std::uint32_t reference_id, const Plan& plan,
-                                              const StateLookup& states,
-                                              std::size_t depth = 0) const;
-  // At a new plan: plans the transition into it (when this agent plans them); while one lasts:
-  // replans when a follower strays. Reports either in d.switched.
-  void update_transition(double t, double dt, const Plan& plan, const StateLookup& states,
-                         Decision& d);
+  // What a follower keeps station on: its reference robot's state as received, or in a chain,
+  // see ChainParams (from what the reference says it keeps station on).
+  control::RobotMeasurement station_reference(const PoseSample& reference, const Plan& plan) const;
+  // Planned transitions, agreed without a coordinator: at a new plan every robot offers its
+  // own state at the switch tick in its pose samples, and every planning agent plans the whole
+  // formation once it holds every robot's offer for that tick (the same input everywhere, so
+  // the same plan). A follower that strays from its path asks for a replan by offering its
+  // state at a later tick; everyone who hears of it offers theirs for that tick. Reports in
+  // d.switched.
+  void update_transition(std::uint64_t tick, double t, double dt,
+                         const control::RobotMeasurement& own, const PeerView& peers,
+                         const Plan& plan, Decision& d);
+  // Its own state at `tick`, or the first it has after it (a dropped real-time sample).
+  control::RobotMeasurement own_at(std::uint64_t tick, const control::RobotMeasurement& now) const;
 
   AgentSpec spec_;
   std::unique_ptr<control::PathTracker> tracker_;
@@ -109,12 +129,18 @@ class RobotAgent {
   std::unique_ptr<control::KinematicFuzzyFollower> kinematic_;
   std::unique_ptr<control::DesaiFollower> desai_;
   std::optional<ReferenceFilter> filter_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> gauss_{0.0, 1.0};
   // The transition into the plan of last_epoch_, while it lasts.
   std::optional<Transition> transition_;
   std::uint32_t last_epoch_ = UINT32_MAX;
   double last_replan_s_ = 0.0;
+  // The planning input this robot offers (its state at input_tick_), and whether this agent
+  // waits for the others' offers for that tick (since waiting_since_s_).
+  std::uint64_t input_tick_ = 0;
+  control::RobotMeasurement input_state_{};
+  bool waiting_ = false, planning_ = false, first_of_epoch_ = false;
+  double waiting_since_s_ = 0.0;
+  std::optional<Transition::Stray> own_stray_;  // why it waits for a replan's input
+  std::deque<std::pair<std::uint64_t, control::RobotMeasurement>> own_history_;
   // The assignment the controller state belongs to; a change resets it.
   std::uint32_t last_reference_ = UINT32_MAX;
   control::FormationOffset last_offset_{};

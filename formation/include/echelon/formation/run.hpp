@@ -9,6 +9,7 @@
 
 #include "echelon/formation/agent.hpp"
 #include "echelon/formation/footprint.hpp"
+#include "echelon/formation/network.hpp"
 #include "echelon/simulator/world.hpp"
 
 namespace echelon::formation {
@@ -30,6 +31,7 @@ struct RunSpec {
   double control_period_s = 0.02;
   int physics_substeps = 20;  // integration step = control_period / substeps
   sim::TorqueProfile torque_profile = sim::TorqueProfile::kHeld;
+  NetworkSpec network;  // robot-to-robot links (perfect when empty)
 };
 
 // One row per robot per control tick: the state at tick k and the torque commanded at tick k

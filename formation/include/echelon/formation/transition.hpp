@@ -43,6 +43,10 @@ struct TransitionParams {
   // sample), at most once per replan_interval_s; the old plan stays when no new one fits.
   double replan_error_m = 0.15;
   double replan_interval_s = 1.0;
+  // Every robot's offer of its state at the switch (or replan) tick travels in its pose
+  // samples; an agent that has not heard every robot's within this limit switches at once (at
+  // a switch) or keeps its plan (a replan).
+  double input_timeout_s = 2.0;
   Footprint footprint;
 };
 

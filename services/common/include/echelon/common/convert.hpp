@@ -13,4 +13,8 @@ control::RobotMeasurement to_measurement(const msg::RobotState& m);
 msg::FormationPlan to_msg(const formation::Plan& plan);
 formation::Plan from_msg(const msg::FormationPlan& m);
 
+// `t`: the sample's sim time; sent_ns: the wall clock when it is written.
+msg::RobotPose to_msg(const formation::PoseSample& pose, double t, std::int64_t sent_ns);
+formation::PoseSample from_msg(const msg::RobotPose& m);
+
 }  // namespace echelon::convert

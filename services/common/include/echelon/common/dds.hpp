@@ -37,6 +37,7 @@ inline constexpr const char* kPlanTopic = "echelon/formation_plan";
 inline constexpr const char* kRequestTopic = "echelon/formation_request";
 inline constexpr const char* kStatusTopic = "echelon/formation_status";
 inline constexpr const char* kReadyTopic = "echelon/service_ready";
+inline constexpr const char* kPoseTopic = "echelon/robot_pose";
 
 // The profiles file: --qos, else $ECHELON_QOS, else the project's deploy/qos/loopback.xml.
 std::string profiles_file(const std::string& flag);
@@ -147,6 +148,7 @@ struct Topics {
   fdds::Topic* request;
   fdds::Topic* status;
   fdds::Topic* ready;  // ServiceReady
+  fdds::Topic* pose;   // RobotPose, robot to robot
 };
 Topics make_topics(Participant& p);
 

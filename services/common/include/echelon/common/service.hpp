@@ -15,7 +15,7 @@ struct Options {
   std::string out;                     // record: results folder
   int extra_state_readers = 2;         // sim: state readers besides the robots (recorder, manager)
   double startup_timeout_s = 30.0;     // discovery
-  double dead_robot_timeout_s = 5.0;   // sim, lockstep: a robot silent this long is dead
+  double dead_robot_timeout_s = 5.0;   // lockstep: a robot (sim) or a peer's pose (robot) silent this long is dead
 };
 
 int run_sim(const Options& o);

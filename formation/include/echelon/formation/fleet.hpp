@@ -1,0 +1,50 @@
+// The simulator's side of a lockstep tick, one object for the in-process runner and the DDS
+// simulator service (so the two cannot drift apart): the world of robots, the plan schedule,
+// and the tick arithmetic. Tick k is at t = k * period; the torques commanded at tick k are
+// applied over [t_k, t_k+1] by step().
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "echelon/formation/run.hpp"
+
+namespace echelon::formation {
+
+class Fleet {
+ public:
+  explicit Fleet(const RunSpec& spec);
+
+  std::size_t size() const { return world_.size(); }
+  std::uint32_t id(std::size_t i) const { return ids_[i]; }
+  std::uint64_t final_tick() const { return final_tick_; }
+  double period_s() const { return period_s_; }
+  double time(std::uint64_t k) const { return static_cast<double>(k) * period_s_; }
+
+  // The schedule (the DDS simulator adds the plans the manager publishes at run time).
+  std::vector<Plan>& plans() { return plans_; }
+  const Plan* plan_at(std::uint64_t k) const { return formation::plan_at(plans_, time(k)); }
+
+  const sim::World& world() const { return world_; }
+  // What robot i senses of itself now.
+  control::RobotMeasurement measurement(std::size_t i) const {
+    return measure(world_.model(i), world_.state(i));
+  }
+  void set_torque(std::size_t i, const control::WheelTorqueCommand& torque) {
+    world_.set_torque(i, {torque.left_nm, torque.right_nm});
+  }
+  void set_torque(std::size_t i, const sim::WheelTorque& torque) { world_.set_torque(i, torque); }
+  // Integrates one control period (physics_substeps RK4 steps).
+  void step();
+
+ private:
+  static sim::World make_world(const RunSpec& spec);
+  sim::World world_;
+  std::vector<std::uint32_t> ids_;
+  std::vector<Plan> plans_;
+  double period_s_;
+  int substeps_;
+  std::uint64_t final_tick_;
+};
+
+}  // namespace echelon::formation

@@ -1,0 +1,158 @@
+// The formation network: what robots tell each other (their poses), and the sim-time link model
+// that decides, per link and per sample, whether and when a sample arrives and how noisy it is
+// read. Pure and seeded: the in-process runner and the DDS robot agents apply the same model
+// where samples are received, so a lockstep run over DDS equals the in-process run with any
+// impairment.
+//
+// Time is in ticks. A robot publishes its pose after deciding tick m; the sample can be used at
+// tick m + 1 + floor(delay / period) at the earliest (a perfect link: the pose of tick k - 1 at
+// tick k; docs/architecture.md says why not tick k).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "echelon/controllers/types.hpp"
+
+namespace echelon::formation {
+
+// What a robot publishes to the others once per tick (the robot-to-robot pose topic).
+struct PoseSample {
+  std::uint32_t robot = 0;
+  std::uint64_t tick = 0;            // the tick whose state it carries
+  control::RobotMeasurement state;   // its own, from on-board sensing
+  // What a follower of this robot needs (chains): what this robot keeps station on, as it
+  // sees it (a follower's received reference; none for the leader or an idle robot).
+  bool has_station = false;
+  control::RobotMeasurement station;
+  // Agreement on planned transitions: the plan this robot acts on, and the planning input it
+  // offers for it: its own state at input_tick (the switch tick, or a later replan's).
+  std::uint32_t epoch = 0;
+  std::uint64_t input_tick = 0;
+  control::RobotMeasurement input_state;
+};
+
+// Gaussian noise on a received sample's state (one draw per sample and link).
+struct LinkNoise {
+  double position_m = 0.0;
+  double heading_rad = 0.0;
+  double speed_mps = 0.0;
+  double yaw_rate_radps = 0.0;
+  bool any() const { return position_m > 0 || heading_rad > 0 || speed_mps > 0 || yaw_rate_radps > 0; }
+};
+
+// Gilbert-Elliott burst loss: a two-state chain advanced once per sample.
+struct BurstLoss {
+  double p_good_to_bad = 0.0;
+  double p_bad_to_good = 1.0;
+  double loss_good = 0.0;
+  double loss_bad = 1.0;
+};
+
+// One directed link's impairment (what a `network.links` entry resolves to).
+struct LinkImpairment {
+  double delay_ms = 0.0;
+  double jitter_ms = 0.0;  // standard deviation of a Gaussian added to the delay (cut at 0)
+  double loss = 0.0;       // Bernoulli, per sample (ignored when burst is given)
+  std::optional<BurstLoss> burst;
+  double duplicate = 0.0;  // probability of a second copy with its own delay
+  LinkNoise noise;
+  bool perfect() const {
+    return delay_ms == 0 && jitter_ms == 0 && loss == 0 && !burst && duplicate == 0 && !noise.any();
+  }
+};
+
+// A `network.links` entry: from and to are robot ids, nullopt for '*'.
+struct LinkRule {
+  std::optional<std::uint32_t> from, to;
+  LinkImpairment impairment;
+};
+
+// The network of a run: rules applied in order (a later rule that matches a link replaces an
+// earlier one), and the seed of every link's random stream.
+struct NetworkSpec {
+  std::vector<LinkRule> links;
+  std::uint64_t seed = 0;
+  LinkImpairment between(std::uint32_t from, std::uint32_t to) const;
+};
+
+// What the link model says of one sample on one link.
+struct Delivery {
+  bool lost = false;
+  std::uint64_t usable_tick = 0;  // the first tick at which the receiver has it
+  double noise[5] = {0, 0, 0, 0, 0};  // standard normal draws: x, y, heading, speed, yaw rate
+};
+
+// One directed link's model: decides samples in tick order, the same draws for every sample
+// whatever its outcome, so that the outcome of sample m depends on the seed and m alone.
+class LinkModel {
+ public:
+  LinkModel(std::uint32_t from, std::uint32_t to, const LinkImpairment& impairment,
+            std::uint64_t seed, double period_s);
+  // The next sample's fate (samples are decided for ticks 0, 1, 2, ... in order).
+  Delivery next(std::uint64_t tick);
+  const LinkImpairment& impairment() const { return impairment_; }
+
+ private:
+  LinkImpairment impairment_;
+  double period_s_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  bool bad_ = false;  // Gilbert-Elliott state
+};
+
+// One robot's view of the others: the samples that have come over the network, and the link
+// model that decides which of them this robot has at each tick.
+class PeerView {
+ public:
+  PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots, const NetworkSpec& net,
+           double period_s);
+
+  // A sample from the network (any order; a copy of one already held is ignored).
+  void receive(const PoseSample& sample);
+  // The samples of `peers` that the link model delivers by tick k and that have not come over
+  // the network yet (peer, tick): a lockstep receiver waits for them. Peers marked gone are not
+  // waited for.
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> missing(
+      std::uint64_t k, const std::vector<std::uint32_t>& peers);
+  // Moves to tick k: for each peer, the newest sample the model delivers by k that has come.
+  void advance(std::uint64_t k);
+  // The newest sample of a peer as this robot reads it (the link's noise applied), nullptr
+  // when none has come.
+  const PoseSample* latest(std::uint32_t peer) const;
+  // A peer whose process has gone (its writer unmatched): not waited for until it is back.
+  void set_gone(std::uint32_t peer, bool gone);
+
+  struct Counters {
+    std::uint64_t decided = 0, lost = 0, used = 0;
+  };
+  const Counters& counters(std::uint32_t peer) const;
+
+ private:
+  struct Peer {
+    LinkModel link;
+    std::uint64_t decided_up_to = 0;  // samples of ticks below this are decided
+    std::deque<std::pair<std::uint64_t, Delivery>> pending;  // not lost, not yet usable or newer
+    std::map<std::uint64_t, PoseSample> received;             // come over the network, unused
+    std::optional<PoseSample> latest;                          // as read (noise applied)
+    bool gone = false;
+    Counters counters;
+  };
+  // Decides every sample of ticks before k; returns the newest one usable at k, if any.
+  std::optional<std::pair<std::uint64_t, Delivery>> target(Peer& p, std::uint64_t k);
+
+  std::uint32_t self_;
+  std::map<std::uint32_t, Peer> peers_;
+};
+
+// A pose predicted forward by `age_s` at constant speed and yaw rate (a unicycle arc): how a
+// follower compensates the age of what it received.
+control::RobotMeasurement predict(const control::RobotMeasurement& m, double age_s);
+
+}  // namespace echelon::formation

@@ -1,0 +1,168 @@
+#include "echelon/formation/network.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace echelon::formation {
+
+namespace {
+
+// splitmix64: spreads (seed, from, to) into independent generator seeds.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+LinkImpairment NetworkSpec::between(std::uint32_t from, std::uint32_t to) const {
+  LinkImpairment out;
+  for (const LinkRule& r : links)
+    if ((!r.from || *r.from == from) && (!r.to || *r.to == to)) out = r.impairment;
+  return out;
+}
+
+LinkModel::LinkModel(std::uint32_t from, std::uint32_t to, const LinkImpairment& impairment,
+                     std::uint64_t seed, double period_s)
+    : impairment_(impairment),
+      period_s_(period_s),
+      rng_(mix(mix(seed) ^ (static_cast<std::uint64_t>(from) << 32 | to))) {
+  if (!(period_s > 0.0)) throw std::invalid_argument("link model: the period must be > 0");
+}
+
+Delivery LinkModel::next(std::uint64_t tick) {
+  // Always the same eleven draws, whatever is configured, so that the fate of a sample does
+  // not depend on which impairments are on.
+  const double u_state = uniform_(rng_), u_loss = uniform_(rng_), g_delay = gauss_(rng_);
+  const double u_dup = uniform_(rng_), u_loss2 = uniform_(rng_), g_delay2 = gauss_(rng_);
+  Delivery d;
+  for (double& n : d.noise) n = gauss_(rng_);
+  const LinkImpairment& im = impairment_;
+  double loss = im.loss;
+  if (im.burst) {
+    bad_ = bad_ ? u_state >= im.burst->p_bad_to_good : u_state < im.burst->p_good_to_bad;
+    loss = bad_ ? im.burst->loss_bad : im.burst->loss_good;
+  }
+  // A sample sent after tick m is read at the first tick after it arrives: m + 1 at best.
+  const auto usable = [&](double g) {
+    const double delay_s = std::max(0.0, im.delay_ms + im.jitter_ms * g) * 1e-3;
+    return tick + 1 + static_cast<std::uint64_t>(std::floor(delay_s / period_s_ + 1e-9));
+  };
+  const bool first_lost = u_loss < loss;
+  const bool copy = u_dup < im.duplicate;
+  const bool copy_lost = !copy || u_loss2 < loss;
+  d.lost = first_lost && copy_lost;
+  if (!first_lost) d.usable_tick = usable(g_delay);
+  if (!copy_lost) {
+    const std::uint64_t second = usable(g_delay2);
+    d.usable_tick = first_lost ? second : std::min(d.usable_tick, second);
+  }
+  return d;
+}
+
+PeerView::PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots,
+                   const NetworkSpec& net, double period_s)
+    : self_(self) {
+  for (std::uint32_t id : robots)
+    if (id != self)
+      peers_.emplace(id, Peer{LinkModel(id, self, net.between(id, self), net.seed, period_s)});
+}
+
+void PeerView::receive(const PoseSample& s) {
+  const auto it = peers_.find(s.robot);
+  if (it == peers_.end()) return;  // itself, or a stranger
+  Peer& p = it->second;
+  p.gone = false;
+  if (p.latest && s.tick <= p.latest->tick) return;  // older than what it reads already
+  p.received.emplace(s.tick, s);
+}
+
+std::optional<std::pair<std::uint64_t, Delivery>> PeerView::target(Peer& p, std::uint64_t k) {
+  for (; p.decided_up_to < k; ++p.decided_up_to) {
+    Delivery d = p.link.next(p.decided_up_to);
+    ++p.counters.decided;
+    if (d.lost) ++p.counters.lost;
+    else p.pending.emplace_back(p.decided_up_to, d);
+  }
+  for (auto it = p.pending.rbegin(); it != p.pending.rend(); ++it)
+    if (it->second.usable_tick <= k) return *it;
+  return std::nullopt;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint64_t>> PeerView::missing(
+    std::uint64_t k, const std::vector<std::uint32_t>& peers) {
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> out;
+  for (std::uint32_t id : peers) {
+    const auto found = peers_.find(id);
+    if (found == peers_.end()) continue;
+    Peer& p = found->second;
+    const auto t = target(p, k);
+    if (!t || p.gone || (p.latest && p.latest->tick >= t->first)) continue;
+    if (!p.received.count(t->first)) out.emplace_back(id, t->first);
+  }
+  return out;
+}
+
+void PeerView::advance(std::uint64_t k) {
+  for (auto& [id, p] : peers_) {
+    target(p, k);
+    // The newest sample that is usable by k and has come (over DDS in real time it may not
+    // have: then an older one, or the one read before).
+    for (auto it = p.pending.rbegin(); it != p.pending.rend(); ++it) {
+      if (it->second.usable_tick > k) continue;
+      if (p.latest && it->first <= p.latest->tick) break;
+      const auto got = p.received.find(it->first);
+      if (got == p.received.end()) continue;
+      PoseSample s = got->second;
+      const LinkNoise& n = p.link.impairment().noise;
+      const double* g = it->second.noise;
+      s.state.x_m += n.position_m * g[0];
+      s.state.y_m += n.position_m * g[1];
+      s.state.heading_rad += n.heading_rad * g[2];
+      s.state.speed_mps += n.speed_mps * g[3];
+      s.state.yaw_rate_radps += n.yaw_rate_radps * g[4];
+      p.latest = s;
+      ++p.counters.used;
+      break;
+    }
+    if (!p.latest) continue;
+    // What is not newer than the sample read can never be read.
+    const std::uint64_t read = p.latest->tick;
+    while (!p.pending.empty() && p.pending.front().first <= read) p.pending.pop_front();
+    p.received.erase(p.received.begin(), p.received.upper_bound(read));
+  }
+}
+
+const PoseSample* PeerView::latest(std::uint32_t peer) const {
+  const auto it = peers_.find(peer);
+  return it == peers_.end() || !it->second.latest ? nullptr : &*it->second.latest;
+}
+
+void PeerView::set_gone(std::uint32_t peer, bool gone) {
+  if (const auto it = peers_.find(peer); it != peers_.end()) it->second.gone = gone;
+}
+
+const PeerView::Counters& PeerView::counters(std::uint32_t peer) const {
+  static const Counters none;
+  const auto it = peers_.find(peer);
+  return it == peers_.end() ? none : it->second.counters;
+}
+
+control::RobotMeasurement predict(const control::RobotMeasurement& m, double age_s) {
+  control::RobotMeasurement out = m;
+  const double dphi = m.yaw_rate_radps * age_s;
+  if (std::abs(dphi) < 1e-9) {
+    out.x_m += m.speed_mps * age_s * std::cos(m.heading_rad);
+    out.y_m += m.speed_mps * age_s * std::sin(m.heading_rad);
+  } else {
+    const double r = m.speed_mps / m.yaw_rate_radps;
+    out.x_m += r * (std::sin(m.heading_rad + dphi) - std::sin(m.heading_rad));
+    out.y_m -= r * (std::cos(m.heading_rad + dphi) - std::cos(m.heading_rad));
+  }
+  out.heading_rad += dphi;
+  return out;
+}
+
+}  // namespace echelon::formation
