@@ -21,9 +21,14 @@ target_link_libraries(test_controllers PRIVATE echelon_controllers echelon_simul
 target_compile_definitions(test_controllers PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_filter.cpp
-              formation/test_transition.cpp)
+              formation/test_transition.cpp formation/test_network.cpp)
 target_link_libraries(test_formation PRIVATE echelon_formation)
 target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# Scenarios as the services load them, run in process.
+echelon_gtest(test_common common/test_agreement.cpp)
+target_link_libraries(test_common PRIVATE echelon_common)
+target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME structure.pure_cores
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_pure_cores.sh ${PROJECT_SOURCE_DIR})
@@ -60,6 +65,21 @@ add_test(NAME integration.malformed_scenario_lists_every_problem
                  "bad-scenario.yaml:13: followers[1].controller: unknown controller 'telepathy'"
                  "bad-scenario.yaml:15: colour: unknown key"
                  -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-scenario.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/never --in-process)
+
+add_test(NAME integration.malformed_network_lists_every_problem
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
+                 "bad-network.yaml:12: network.model: must be sim or transport"
+                 "bad-network.yaml:14: network.links[0].to: '7' is not a robot of this scenario (nor '*')"
+                 "bad-network.yaml:15: network.links[1].loss: is a probability: at most 1"
+                 "bad-network.yaml:16: network.links[2].delay_ms: must be >= 0"
+                 "bad-network.yaml:16: network.links[2].jitter_ms: must be a finite number"
+                 "bad-network.yaml:17: network.links[3].from: the manager's links carry plans"
+                 "bad-network.yaml:17: network.links[3].topic: the sim model impairs robot-to-robot poses only"
+                 "bad-network.yaml:18: network.links[4].burst.p_bad_to_good: is a probability: at most 1"
+                 "bad-network.yaml:18: network.links[4].loss: give loss or burst, not both"
+                 "bad-network.yaml:18: network.links[4].latency: unknown key"
+                 -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-network.yaml
                  --out ${CMAKE_CURRENT_BINARY_DIR}/never --in-process)
 
 echelon_dds_test(integration.runtime_formation_switch_converges runtime_switch.sh 42)
