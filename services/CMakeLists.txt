@@ -22,6 +22,7 @@ target_link_libraries(echelon_dds PUBLIC echelon_common echelon_idl fastrtps fas
 target_compile_definitions(echelon_dds PRIVATE
   ECHELON_DEFAULT_QOS="${PROJECT_SOURCE_DIR}/deploy/qos/loopback.xml")
 
+find_package(Threads REQUIRED)
 add_executable(echelon
   cli/main.cpp
   cli/simulate.cpp
@@ -30,9 +31,12 @@ add_executable(echelon
   cli/services.cpp
   cli/operator.cpp
   run/launcher.cpp
+  sweep/sweep.cpp
   sim/sim_service.cpp
   robot/robot_service.cpp
   manager/manager_service.cpp
   record/record_service.cpp)
 target_link_libraries(echelon PRIVATE echelon_dds echelon_common echelon_validation echelon_controllers
-                                      CLI11::CLI11)
+                                      CLI11::CLI11 Threads::Threads)
+# echelon sweep draws its heatmaps with the project's tools/plot_sweep.py.
+target_compile_definitions(echelon PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

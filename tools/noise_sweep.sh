@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Formation error against the noise on the leader data a follower receives, as received and
-# through the followers' filter (link.filter): scenarios/noisy-leader.yaml with its noise scaled
+# through the followers' filter (network.filter): scenarios/noisy-leader.yaml with its noise scaled
 # by 0, 0.25, 0.5, 1, 2 (1 = 5 cm, 0.02 rad, 0.05 m/s per tick), SEEDS seeds each, in process.
 # Writes OUT/noise-sweep.csv (scale, filtered, seed, worst follower's RMS from 20 s, effort).
 #   tools/noise_sweep.sh OUT_DIR [SEEDS]      (default 10)
@@ -17,9 +17,10 @@ for scale in 0 0.25 0.5 1 2; do
   for filtered in 0 1; do
     noise=$(awk -v s="$scale" 'BEGIN {printf "{position_m: %g, heading_rad: %g, speed_mps: %g}", 0.05 * s, 0.02 * s, 0.05 * s}')
     {
-      sed -e '/^link:/d' -e "s#\.\./config#$root/config#g" "$root/scenarios/noisy-leader.yaml"
-      echo "link:"
-      echo "  noise: $noise"
+      sed -e '/^network:/d' -e '/^  links:/d' -e '/^  filter:/d' -e "s#\.\./config#$root/config#g" \
+        "$root/scenarios/noisy-leader.yaml"
+      echo "network:"
+      echo "  links: [{from: '*', to: '*', noise: $noise}]"
       [ "$filtered" = 1 ] && echo "  filter: {position_gain: 0.2, heading_gain: 0.2, rate_gain: 0.1}"
     } > "$work/s.yaml"
     printf 'noise x%s %s:' "$scale" "$([ "$filtered" = 1 ] && echo filtered || echo 'as received')"

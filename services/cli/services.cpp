@@ -1,9 +1,13 @@
-// The service subcommands (sim, robot, manager, record) and the main job (run).
+// The service subcommands (sim, robot, manager, record), the main job (run) and the
+// latency/loss experiments (sweep).
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <memory>
+#include <string>
 
 #include "../run/launcher.hpp"
+#include "../sweep/sweep.hpp"
 #include "commands.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/service.hpp"
@@ -82,6 +86,28 @@ void add_services(CLI::App& app) {
   run->callback([r, &app] {
     r->log_level = app.get_option("--log-level")->as<std::string>();
     set_exit_status(run::run(*r));
+  });
+
+  auto s = std::make_shared<sweep::Options>();
+  auto texts = std::make_shared<std::array<std::string, 3>>();
+  auto* sw = app.add_subcommand(
+      "sweep", "A scenario over a grid of delays and losses on every robot-to-robot link, over "
+               "seeds, with and without delay compensation: sweep.csv and heatmaps in --out");
+  sw->add_option("scenario", s->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  sw->add_option("--out", s->out, "results folder")->required();
+  sw->add_option("--delay-ms", (*texts)[0], "one-way delays, ms (default 0,10,20,50,100,200)");
+  sw->add_option("--loss", (*texts)[1], "loss probabilities (default 0,0.05,0.1,0.2,0.3,0.5)");
+  sw->add_option("--seeds", (*texts)[2], "seeds: 1-20 (default) or 1,4,9");
+  sw->add_option("--model", s->model, "sim (sim-time link model, in process) or transport")
+      ->capture_default_str();
+  sw->add_option("--compensation", s->compensation, "on, off or both")->capture_default_str();
+  sw->add_option("--jobs", s->jobs, "parallel runs (default: one per core)");
+  sw->add_flag("!--no-plots", s->plots, "write sweep.csv only");
+  sw->callback([s, texts] {
+    if (!(*texts)[0].empty()) s->delays_ms = sweep::parse_list((*texts)[0], "--delay-ms");
+    if (!(*texts)[1].empty()) s->losses = sweep::parse_list((*texts)[1], "--loss");
+    if (!(*texts)[2].empty()) s->seeds = sweep::parse_seeds((*texts)[2]);
+    set_exit_status(sweep::run(*s));
   });
 }
 

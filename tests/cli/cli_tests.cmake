@@ -38,3 +38,15 @@ add_test(NAME cli.fis_check_lists_problems
          COMMAND ${ECHELON} fis check ${DATA}/broken.fll)
 set_tests_properties(cli.fis_check_lists_problems PROPERTIES
   PASS_REGULAR_EXPRESSION "broken.fll:11: input 'x' has no term 'mid'")
+
+add_test(NAME cli.sweep_writes_a_row_per_cell_and_the_heatmaps
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh ${ECHELON} ${PROJECT_SOURCE_DIR}
+                 ${OUT}/sweep)
+add_test(NAME cli.sweep_refuses_a_loss_above_one
+         COMMAND ${ECHELON} sweep ${DATA}/short-circle.yaml --out ${OUT}/never --loss 0,1.5)
+set_tests_properties(cli.sweep_refuses_a_loss_above_one PROPERTIES
+  PASS_REGULAR_EXPRESSION "--loss: 1.5 is a probability: at most 1")
+add_test(NAME cli.sweep_refuses_bad_seeds
+         COMMAND ${ECHELON} sweep ${DATA}/short-circle.yaml --out ${OUT}/never --seeds 5-2)
+set_tests_properties(cli.sweep_refuses_bad_seeds PROPERTIES
+  PASS_REGULAR_EXPRESSION "--seeds: bad range '5-2'")

@@ -12,6 +12,15 @@
 namespace echelon::results {
 
 namespace {
+
+// A number as JSON has it: JSON has no inf or NaN (a window the run never reached, no pair of
+// robots to measure), those are null. %.9g as the stream wrote before.
+std::string J(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
 const std::vector<std::string> kHeader = {"tick", "t",       "robot", "x",     "y",   "phi",
                                           "speed", "yaw_rate", "wl",    "wr",    "x_d", "y_d",
                                           "error", "tau_l",   "tau_r", "status"};
@@ -56,33 +65,32 @@ void write_metrics(const std::string& path, const Scenario& sc,
       static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s)) + 1;
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot write file");
-  out.precision(9);
   out << "{\n  \"scenario\": \"" << sc.name << "\",\n  \"mode\": \"" << mode << "\",\n"
-      << "  \"duration_s\": " << sc.run.duration_s << ",\n"
-      << "  \"window_start_s\": " << sc.metrics.window_start_s << ",\n"
-      << "  \"settling_threshold_m\": " << sc.metrics.settling_threshold_m << ",\n"
+      << "  \"duration_s\": " << J(sc.run.duration_s) << ",\n"
+      << "  \"window_start_s\": " << J(sc.metrics.window_start_s) << ",\n"
+      << "  \"settling_threshold_m\": " << J(sc.metrics.settling_threshold_m) << ",\n"
       << "  \"recording\": {\"ticks_expected\": " << expected << ", \"ticks_recorded\": " << ticks
       << ", \"complete\": " << (ticks == expected ? "true" : "false") << "},\n"
-      << "  \"closest_approach\": {\"distance_m\": " << closest.distance_m
-      << ", \"t_s\": " << closest.t_s << ", \"robots\": [" << closest.a << ", " << closest.b
-      << "]},\n  \"contact\": {\"smallest_clearance_m\": " << contact.distance_m
-      << ", \"t_s\": " << contact.t_s << ", \"robots\": [" << contact.a << ", " << contact.b
-      << "]},\n  \"clearance\": {\"from_s\": " << sc.metrics.clearance_from_s
-      << ", \"smallest_m\": " << clearance.distance_m
-      << ", \"t_s\": " << clearance.t_s << ", \"robots\": [" << clearance.a << ", " << clearance.b
-      << "], \"safety_m\": " << sc.metrics.safety_clearance_m << ", \"safe\": "
+      << "  \"closest_approach\": {\"distance_m\": " << J(closest.distance_m)
+      << ", \"t_s\": " << J(closest.t_s) << ", \"robots\": [" << closest.a << ", " << closest.b
+      << "]},\n  \"contact\": {\"smallest_clearance_m\": " << J(contact.distance_m)
+      << ", \"t_s\": " << J(contact.t_s) << ", \"robots\": [" << contact.a << ", " << contact.b
+      << "]},\n  \"clearance\": {\"from_s\": " << J(sc.metrics.clearance_from_s)
+      << ", \"smallest_m\": " << J(clearance.distance_m)
+      << ", \"t_s\": " << J(clearance.t_s) << ", \"robots\": [" << clearance.a << ", " << clearance.b
+      << "], \"safety_m\": " << J(sc.metrics.safety_clearance_m) << ", \"safe\": "
       << (clearance.distance_m >= sc.metrics.safety_clearance_m ? "true" : "false")
       << "},\n  \"robots\": [\n";
   for (std::size_t i = 0; i < metrics.size(); ++i) {
     const auto& m = metrics[i];
     out << "    {\"robot\": " << m.robot << ", \"role\": \"" << (m.leader ? "leader" : "follower")
-        << "\", \"rms_error_m\": " << m.rms_error_m
-        << ", \"rms_error_after_window_m\": " << m.rms_error_after_m
-        << ", \"max_error_after_window_m\": " << m.max_error_after_m
-        << ", \"final_error_m\": " << m.final_error_m
-        << ", \"settling_time_s\": " << m.settling_time_s
-        << ", \"control_effort_n2m2s\": " << m.control_effort
-        << ", \"energy_j\": " << m.energy_j << ", \"max_torque_nm\": " << m.max_torque_nm
+        << "\", \"rms_error_m\": " << J(m.rms_error_m)
+        << ", \"rms_error_after_window_m\": " << J(m.rms_error_after_m)
+        << ", \"max_error_after_window_m\": " << J(m.max_error_after_m)
+        << ", \"final_error_m\": " << J(m.final_error_m)
+        << ", \"settling_time_s\": " << J(m.settling_time_s)
+        << ", \"control_effort_n2m2s\": " << J(m.control_effort)
+        << ", \"energy_j\": " << J(m.energy_j) << ", \"max_torque_nm\": " << J(m.max_torque_nm)
         << ", \"braking_ticks\": " << m.braking_ticks << "}"
         << (i + 1 < metrics.size() ? "," : "") << "\n";
   }
