@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import statistics
 import sys
 
@@ -205,6 +206,42 @@ def noise_sweep_figure(out):
     plt.close(fig)
 
 
+def network_sweep_section(out, network):
+    """The latency/loss sweeps (tools/network_sweeps.sh): a table of a few cells and the
+    heatmaps, copied next to index.md as network-<scenario>-<what>.png."""
+    lines = ["", "## Latency and loss on every robot-to-robot link (tools/network_sweeps.sh, echelon sweep)", "",
+             "Formation RMS after the window (mean / worst seed, followers' RMS combined), worst settling, "
+             "smallest clearance from the window's start, contact seeds (any time, the approach "
+             "included); without and with delay compensation.", "",
+             "| scenario | delay (ms) | loss | compensation | RMS (m) | worst settle (s) | clearance (m) | contact seeds |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    shown = [(0, 0), (50, 0.1), (100, 0.2), (200, 0.3), (200, 0.5)]
+    pictures = []
+    for name in sorted(os.listdir(network)):
+        summary = os.path.join(network, name, "sweep-summary.csv")
+        if not os.path.exists(summary):
+            continue
+        with open(summary) as f:
+            rows = list(csv.DictReader(f))
+        for d, p in shown:
+            for comp in ("0", "1"):
+                r = next((r for r in rows if float(r["delay_ms"]) == d and float(r["loss"]) == p
+                          and r["compensation"] == comp), None)
+                if r:
+                    lines.append("| %s | %g | %g | %s | %.4f / %.4f | %.1f | %.2f | %d |" % (
+                        name, d, p, "on" if comp == "1" else "off", float(r["mean_rms_m"]),
+                        float(r["worst_rms_m"]), float(r["worst_settling_s"]),
+                        float(r["smallest_clearance_m"]),
+                        round(float(r["contact_share"]) * int(r["seeds"]))))
+        for what in ("rms", "settling", "contact"):
+            src = os.path.join(network, name, "sweep-%s.png" % what)
+            if os.path.exists(src):
+                dst = "network-%s-%s.png" % (name, what)
+                shutil.copyfile(src, os.path.join(out, dst))
+                pictures += ["", "![%s %s](%s)" % (name, what, dst)]
+    return lines + pictures
+
+
 def seed_statistics(seeds_dir):
     """Per seed the worst follower (largest error, latest settling, ...) and the fleet's sums."""
     per_seed = []
@@ -281,6 +318,9 @@ def main():
     if os.path.exists(os.path.join(a.out, "noise-sweep.csv")):
         noise_sweep_figure(a.out)
         figures += ["", "## Noise level sweep (tools/noise_sweep.sh)", "", "![noise sweep](noise-sweep.png)"]
+    network = os.path.join(a.out, "network")
+    if os.path.isdir(network):
+        figures += network_sweep_section(a.out, network)
     study = os.path.join(a.out, "switch-study.md")
     if os.path.exists(study):
         with open(study) as f:

@@ -2,7 +2,8 @@
 # The paper's experiments (scenarios/experiments.json): each scenario once at its own seed
 # (over the DDS system with --dds, in process otherwise; the two are identical in lockstep) for
 # the figures, then over seeds 1..N in process for the statistics; the model against MuJoCo;
-# the noise sweep (tools/noise_sweep.sh); the five-follower switch study (tools/switch_study.sh);
+# the noise sweep (tools/noise_sweep.sh); the latency/loss sweeps (tools/network_sweeps.sh); the
+# five-follower switch study (tools/switch_study.sh);
 # then tools/report.py draws everything and writes OUT/index.md.
 #   tools/run_experiments.sh OUT_DIR [--dds] [--seeds N]     (default N = 20)
 set -euo pipefail
@@ -49,6 +50,8 @@ for name in "${names[@]}"; do
 done
 echo "[noise sweep]"
 ECHELON=$echelon "$root/tools/noise_sweep.sh" "$out" 10
+echo "[network sweeps]"
+ECHELON=$echelon "$root/tools/network_sweeps.sh" "$out" "$seeds"
 echo "[switch study]"
 ECHELON=$echelon "$root/tools/switch_study.sh" "$out" "$seeds"
 /usr/bin/python3 "$root/tools/report.py" "$out" --experiments "$root/scenarios/experiments.json"

@@ -231,6 +231,24 @@
       </qos>
     </data_reader>
 
+    <!-- What each robot measures of the links into it, once a second: the newest per link. -->
+    <data_writer profile_name="echelon.link">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="echelon.link">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
     <!-- Formation plans: one instance per epoch, kept for late joiners. -->
     <data_writer profile_name="echelon.plan">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>

@@ -82,11 +82,15 @@ int status(const OperatorOptions& o) {
   dds::Inbox<msg::WorldState> states;
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plans;
+  dds::Inbox<msg::LinkStatus> link_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.status");
   const auto topics = dds::make_topics(p);
   p.reader(topics.world, "echelon.world.realtime", &states);
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plans);
+  p.reader(topics.links, "echelon.link", &link_inbox);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, msg::LinkStatus> links;
+  std::vector<dds::Inbox<msg::LinkStatus>::Item> li;
   struct Row {
     msg::RobotState state;
     msg::WheelTorque torque;
@@ -114,7 +118,9 @@ int status(const OperatorOptions& o) {
         r.torque = t.data, r.has_torque = true, r.commanded = Clock::now();
       }
       for (auto& q : pi) shape_of_epoch[q.data.epoch()] = q.data.shape().to_string();
-      si.clear(), ti.clear(), pi.clear();
+      link_inbox.drain(li, std::chrono::microseconds(0));
+      for (auto& l : li) links[{l.data.from_id(), l.data.to_id()}] = l.data;
+      si.clear(), ti.clear(), pi.clear(), li.clear();
     }
   };
   do {
@@ -144,6 +150,16 @@ int status(const OperatorOptions& o) {
                   static_cast<unsigned long long>(r.state.tick()), r.state.t(),
                   alive ? "yes" : "NO",
                   r.has_torque && r.torque.status() ? " (braking)" : "");
+    }
+    if (!links.empty()) {
+      // Each robot's word on the links into it (robot to robot poses).
+      std::printf("\n%-8s %-9s %28s %34s\n", "link", "model", "configured delay/jitter/loss",
+                  "measured median/p99 latency, loss");
+      for (const auto& [key, l] : links)
+        std::printf("%3u->%-3u %-9s %9.1f ms %6.1f ms %6.3f %12.2f ms %8.2f ms %6.3f\n",
+                    l.from_id(), l.to_id(), l.model().c_str(), l.configured_delay_ms(),
+                    l.configured_jitter_ms(), l.configured_loss(), l.median_latency_ms(),
+                    l.p99_latency_ms(), l.loss());
     }
     std::fflush(stdout);
   } while (o.watch && !dds::g_stop);

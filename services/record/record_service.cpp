@@ -24,12 +24,21 @@ int run_record(const Options& o) {
   dds::Inbox<msg::WorldState> states;
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plan_inbox;
+  dds::Inbox<msg::LinkStatus> link_inbox;
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder");
   const auto topics = dds::make_topics(p);
   auto* world_reader =
       p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
+  p.reader(topics.links, "echelon.link", &link_inbox);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, results::LinkReport> links;  // newest per link
+  std::vector<dds::Inbox<msg::LinkStatus>::Item> l_items;
+  const auto take_links = [&] {
+    link_inbox.drain(l_items, std::chrono::microseconds(0));
+    for (const auto& it : l_items) links[{it.data.from_id(), it.data.to_id()}] = convert::from_msg(it.data);
+    l_items.clear();
+  };
 
   const auto& robots = sc.run.robots;
   const std::size_t n = robots.size();
@@ -134,6 +143,7 @@ int run_record(const Options& o) {
     plan_inbox.drain(p_items, std::chrono::microseconds(0));
     for (auto& it : p_items) plans.push_back(convert::from_msg(it.data));
     p_items.clear();
+    take_links();
     // The schedule's plans must be in before the first row uses them.
     if (plans.size() < sc.run.plans.size()) {
       if (std::chrono::steady_clock::now() - started > std::chrono::seconds(60)) {
@@ -151,8 +161,16 @@ int run_record(const Options& o) {
   if (dds::g_stop || next <= final_tick) flush(true);
   std::filesystem::create_directories(o.out);
   results::write_trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(), rows);
+  // The robots' last word on their links comes as they finish, just after the last tick.
+  const auto linger = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+  while (!dds::g_stop && std::chrono::steady_clock::now() < linger) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    take_links();
+  }
+  std::vector<results::LinkReport> link_list;
+  for (const auto& [key, l] : links) link_list.push_back(l);
   results::write_metrics((std::filesystem::path(o.out) / "metrics.json").string(), sc, rows,
-                         lockstep ? "dds-lockstep" : "dds-realtime");
+                         lockstep ? "dds-lockstep" : "dds-realtime", link_list);
   if (rows.empty()) {
     // A lost experiment must not pass for a short one.
     log::error("recorder: recorded NOTHING: no world sample reached the recorder ({} world "

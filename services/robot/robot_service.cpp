@@ -16,6 +16,7 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
+#include "echelon/common/link_stats.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
 #include "echelon/common/ready.hpp"
@@ -80,16 +81,22 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       dds::fdds::SampleInfo info;
       // Local: the listener may run on several receive threads at once.
       std::vector<std::pair<dds::fdds::InstanceHandle_t, formation::PoseSample>> got;
+      std::vector<std::pair<std::uint64_t, double>> stamps;  // seq, latency (ms)
+      const std::int64_t now = wall_ns();
       while (reader->take_next_sample(&m, &info) == dds::ReturnCode::RETCODE_OK)
-        if (info.valid_data && m.robot_id() != loop_.o_.robot_id)
+        if (info.valid_data && m.robot_id() != loop_.o_.robot_id) {
           got.emplace_back(info.publication_handle, convert::from_msg(m));
+          stamps.emplace_back(m.seq(), static_cast<double>(now - m.sent_ns()) * 1e-6);
+        }
       // Its own samples come back to it inside its own write (intraprocess delivery, under
       // the loop's lock): nothing to do for those.
       if (got.empty()) return;
       std::lock_guard<std::recursive_mutex> lock(loop_.mutex_);
-      for (const auto& [handle, pose] : got) {
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        const auto& [handle, pose] = got[i];
         loop_.publisher_of_[handle] = pose.robot;
         loop_.view_.receive(pose);
+        loop_.stats_[pose.robot].add(stamps[i].first, stamps[i].second);
       }
       if (!loop_.in_step_) loop_.try_pending();
     }
@@ -136,6 +143,33 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       }
     }
     try_pending();
+  }
+
+  // What this robot measures of each link into it (echelon/link_status; and the log at the end).
+  std::vector<msg::LinkStatus> link_status(const Scenario& sc) {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    std::vector<msg::LinkStatus> out;
+    for (const auto& r : sc.run.robots) {
+      if (r.id == o_.robot_id) continue;
+      const formation::LinkImpairment im = sc.run.network.between(r.id, o_.robot_id);
+      const links::LinkStats& st = stats_[r.id];
+      const auto& c = view_.counters(r.id);
+      msg::LinkStatus m;
+      m.from_id(r.id);
+      m.to_id(o_.robot_id);
+      m.model(sc.network_model);
+      m.configured_delay_ms(im.delay_ms);
+      m.configured_jitter_ms(im.jitter_ms);
+      m.configured_loss(im.burst ? std::nan("") : im.loss);
+      m.received(st.received());
+      m.expected(st.expected());
+      m.loss(st.loss());
+      m.median_latency_ms(st.latency_ms(0.5));
+      m.p99_latency_ms(st.latency_ms(0.99));
+      m.read_loss(c.decided ? static_cast<double>(c.lost) / c.decided : 0.0);
+      out.push_back(m);
+    }
+    return out;
   }
 
   // Done: the last tick answered, a fatal problem, or the simulator gone (in real time its
@@ -191,6 +225,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     if (plan) log::switch_outcome(o_.robot_id, *plan, t, d);
     // The pose first: the others may wait for it at the next tick.
     msg::RobotPose pose = convert::to_msg(d.pose, t, wall_ns());
+    pose.seq(seq_++);
     pose_writer_->write(&pose);
     msg::WheelTorque out;
     out.robot_id(o_.robot_id);
@@ -214,6 +249,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   formation::RobotAgent agent_;
   formation::PeerView view_;
   std::map<dds::fdds::InstanceHandle_t, std::uint32_t> publisher_of_;
+  std::map<std::uint32_t, links::LinkStats> stats_;  // per peer: the link into this robot
+  std::uint64_t seq_ = 0;
   dds::Inbox<msg::FormationPlan>& plan_inbox_;
   const bool lockstep_;
   const double period_;
@@ -293,13 +330,29 @@ int run_robot(const Options& o) {
   if (late && !dds::g_stop)
     log::warn("robot {}: not every peer's pose reader and writer matched within {} s", o.robot_id,
               o.startup_timeout_s);
+  auto* link_writer = p.writer(topics.links, "echelon.link");
   loop.arm(writer, pose_writer, std::move(plans));
   ready::announce(p, topics, "echelon.robot." + std::to_string(o.robot_id));
+  auto publish_links = [&] {
+    for (auto& m : loop.link_status(sc)) link_writer->write(&m);
+  };
+  auto last_links = std::chrono::steady_clock::now();
   while (!dds::g_stop && !loop.finished()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     loop.retry();
+    if (std::chrono::steady_clock::now() - last_links > std::chrono::seconds(1)) {
+      last_links = std::chrono::steady_clock::now();
+      publish_links();
+    }
   }
   loop.disarm();
+  publish_links();
+  for (const auto& m : loop.link_status(sc))
+    if (m.received() > 0)
+      log::info("robot {}: link {} -> {}: {} of {} samples ({:.1f} % lost), latency median {:.2f} ms, "
+                "p99 {:.2f} ms",
+                o.robot_id, m.from_id(), m.to_id(), m.received(), m.expected(), 100.0 * m.loss(),
+                m.median_latency_ms(), m.p99_latency_ms());
   if (loop.failed()) return 1;
   // Let the last torques and poses be acknowledged before the writers go away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));

@@ -1,5 +1,6 @@
 # The circle column in real time (5x the wall clock): ticks follow the clock, a torque that
-# comes late is applied late or not at all (lifespan 0.1 s of sim time).
+# comes late is applied late or not at all (lifespan 0.1 s of sim time), and a pose that comes
+# late is read late: the followers compensate the age of what they read.
 name: realtime-circle
 description: leader on an 8 m circle, three fuzzy followers in a column, real time at 5x
 duration_s: 30
@@ -16,4 +17,5 @@ followers:
   - {id: 2, controller: fuzzy}
   - {id: 3, controller: fuzzy}
 initial_poses: {random: {radius_m: 2.0, min_separation_m: 2.6}}
+network: {compensation: {max_age_s: 0.5}}
 metrics: {window_start_s: 20, settling_threshold_m: 0.1}

@@ -93,4 +93,21 @@ formation::PoseSample from_msg(const msg::RobotPose& m) {
   return s;
 }
 
+results::LinkReport from_msg(const msg::LinkStatus& m) {
+  results::LinkReport r;
+  r.from = m.from_id();
+  r.to = m.to_id();
+  r.model = m.model().to_string();
+  r.configured_delay_ms = m.configured_delay_ms();
+  r.configured_jitter_ms = m.configured_jitter_ms();
+  r.configured_loss = m.configured_loss();
+  r.received = m.received();
+  r.expected = m.expected();
+  r.loss = m.loss();
+  r.median_latency_ms = m.median_latency_ms();
+  r.p99_latency_ms = m.p99_latency_ms();
+  r.read_loss = m.read_loss();
+  return r;
+}
+
 }  // namespace echelon::convert

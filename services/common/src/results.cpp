@@ -51,7 +51,8 @@ void write_trajectory(const std::string& path, const std::vector<formation::Traj
 }
 
 void write_metrics(const std::string& path, const Scenario& sc,
-                   const std::vector<formation::TrajectoryRow>& rows, const std::string& mode) {
+                   const std::vector<formation::TrajectoryRow>& rows, const std::string& mode,
+                   const std::vector<LinkReport>& links) {
   const auto metrics = formation::compute_metrics(rows, sc.run.leader_id, sc.metrics);
   const auto closest = formation::closest_approach(rows);
   const auto contact = formation::smallest_clearance(rows, sc.metrics.footprint);
@@ -94,7 +95,24 @@ void write_metrics(const std::string& path, const Scenario& sc,
         << ", \"braking_ticks\": " << m.braking_ticks << "}"
         << (i + 1 < metrics.size() ? "," : "") << "\n";
   }
-  out << "  ]\n}\n";
+  out << "  ]";
+  if (!links.empty()) {
+    // What each robot measured of the links into it (DDS runs only).
+    out << ",\n  \"links\": [\n";
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      const LinkReport& l = links[i];
+      out << "    {\"from\": " << l.from << ", \"to\": " << l.to << ", \"model\": \"" << l.model
+          << "\", \"configured_delay_ms\": " << J(l.configured_delay_ms)
+          << ", \"configured_jitter_ms\": " << J(l.configured_jitter_ms)
+          << ", \"configured_loss\": " << J(l.configured_loss) << ", \"received\": " << l.received
+          << ", \"expected\": " << l.expected << ", \"loss\": " << J(l.loss)
+          << ", \"median_latency_ms\": " << J(l.median_latency_ms)
+          << ", \"p99_latency_ms\": " << J(l.p99_latency_ms) << ", \"read_loss\": " << J(l.read_loss)
+          << "}" << (i + 1 < links.size() ? "," : "") << "\n";
+    }
+    out << "  ]";
+  }
+  out << "\n}\n";
 }
 
 }  // namespace echelon::results

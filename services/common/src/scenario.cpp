@@ -599,16 +599,13 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   const YAML::Node net = r.child(root, "", "network", false);
   r.only(net, "network", {"model", "links", "filter", "compensation"});
   if (net.IsDefined()) {
-    const std::string model = r.text(net, "network", "model", "sim");
-    if (model == "transport")
-      r.problem(net["model"], "network.model",
-                "'transport' (impairing the RTPS datagrams) is not built yet: use 'sim'");
-    else if (model != "sim")
+    sc.network_model = r.text(net, "network", "model", "sim");
+    if (sc.network_model != "sim" && sc.network_model != "transport")
       r.problem(net["model"], "network.model", "must be sim or transport");
     const YAML::Node links = r.child(net, "network", "links", false);
     if (links.IsDefined() && !links.IsSequence())
       r.problem(links, "network.links", "must be a list of links");
-    for (std::size_t i = 0; links.IsSequence() && i < links.size(); ++i) {
+    for (std::size_t i = 0; links.IsDefined() && links.IsSequence() && i < links.size(); ++i) {
       const std::string pre = "network.links[" + std::to_string(i) + "]";
       const YAML::Node l = links[i];
       r.only(l, pre, {"from", "to", "topic", "delay_ms", "jitter_ms", "loss", "burst",

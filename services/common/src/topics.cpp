@@ -11,7 +11,8 @@ Topics make_topics(Participant& p) {
           p.topic<msg::FormationRequestPubSubType>(kRequestTopic),
           p.topic<msg::FormationStatusPubSubType>(kStatusTopic),
           p.topic<msg::ServiceReadyPubSubType>(kReadyTopic),
-          p.topic<msg::RobotPosePubSubType>(kPoseTopic)};
+          p.topic<msg::RobotPosePubSubType>(kPoseTopic),
+          p.topic<msg::LinkStatusPubSubType>(kLinkTopic)};
 }
 
 }  // namespace echelon::dds

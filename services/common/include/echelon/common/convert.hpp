@@ -2,6 +2,7 @@
 #pragma once
 
 #include "echelon.h"
+#include "echelon/common/results.hpp"
 #include "echelon/formation/run.hpp"
 
 namespace echelon::convert {
@@ -16,5 +17,7 @@ formation::Plan from_msg(const msg::FormationPlan& m);
 // `t`: the sample's sim time; sent_ns: the wall clock when it is written.
 msg::RobotPose to_msg(const formation::PoseSample& pose, double t, std::int64_t sent_ns);
 formation::PoseSample from_msg(const msg::RobotPose& m);
+
+results::LinkReport from_msg(const msg::LinkStatus& m);
 
 }  // namespace echelon::convert

@@ -38,6 +38,7 @@ inline constexpr const char* kRequestTopic = "echelon/formation_request";
 inline constexpr const char* kStatusTopic = "echelon/formation_status";
 inline constexpr const char* kReadyTopic = "echelon/service_ready";
 inline constexpr const char* kPoseTopic = "echelon/robot_pose";
+inline constexpr const char* kLinkTopic = "echelon/link_status";
 
 // The profiles file: --qos, else $ECHELON_QOS, else the project's deploy/qos/loopback.xml.
 std::string profiles_file(const std::string& flag);
@@ -149,6 +150,7 @@ struct Topics {
   fdds::Topic* status;
   fdds::Topic* ready;  // ServiceReady
   fdds::Topic* pose;   // RobotPose, robot to robot
+  fdds::Topic* links;  // LinkStatus
 };
 Topics make_topics(Participant& p);
 

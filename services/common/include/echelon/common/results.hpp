@@ -2,6 +2,7 @@
 // in-process runner, so both write byte-identical files for identical runs).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,17 @@ namespace echelon::results {
 // Columns: tick,t,robot,x,y,phi,speed,yaw_rate,wl,wr,x_d,y_d,error,tau_l,tau_r,status
 void write_trajectory(const std::string& path, const std::vector<formation::TrajectoryRow>& rows);
 
+// A link into a robot as that robot measured it (echelon/link_status), for metrics.json.
+struct LinkReport {
+  std::uint32_t from = 0, to = 0;
+  std::string model;
+  double configured_delay_ms = 0, configured_jitter_ms = 0, configured_loss = 0;
+  std::uint64_t received = 0, expected = 0;
+  double loss = 0, median_latency_ms = 0, p99_latency_ms = 0, read_loss = 0;
+};
+
 void write_metrics(const std::string& path, const Scenario& scenario,
-                   const std::vector<formation::TrajectoryRow>& rows, const std::string& mode);
+                   const std::vector<formation::TrajectoryRow>& rows, const std::string& mode,
+                   const std::vector<LinkReport>& links = {});
 
 }  // namespace echelon::results

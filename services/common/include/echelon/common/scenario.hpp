@@ -23,6 +23,9 @@ struct Scenario {
   TimingMode mode = TimingMode::kLockstep;
   double realtime_factor = 1.0;   // sim seconds per wall second (lockstep: a ceiling, 0 = none)
   double torque_lifespan_s = 0.1; // realtime mode: older torques are not applied
+  // network.model: "sim" (the sim-time link model, run.network) or "transport" (the same
+  // impairments applied to the RTPS datagrams in real time).
+  std::string network_model = "sim";
   formation::RunSpec run;
   std::vector<std::uint32_t> follower_ids;
   std::map<std::string, formation::Shape> shapes;  // every shape in shapes_dir
