@@ -17,6 +17,7 @@ add_library(echelon_dds
   common/src/convert.cpp
   common/src/plans.cpp
   common/src/ready.cpp
+  common/src/impaired_transport.cpp
   common/src/topics.cpp)
 target_link_libraries(echelon_dds PUBLIC echelon_common echelon_idl fastrtps fastcdr)
 target_compile_definitions(echelon_dds PRIVATE

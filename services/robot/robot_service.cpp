@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
+#include "echelon/common/impaired_transport.hpp"
 #include "echelon/common/link_stats.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
@@ -50,7 +52,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
               dds::Inbox<msg::FormationPlan>& plan_inbox)
       : o_(o),
         agent_(spec),
-        view_(spec.id, ids_of(sc), sc.run.network, sc.run.control_period_s),
+        view_(spec.id, ids_of(sc), read_model(sc), sc.run.control_period_s),
         plan_inbox_(plan_inbox),
         lockstep_(sc.mode == TimingMode::kLockstep),
         period_(sc.run.control_period_s),
@@ -82,11 +84,15 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       // Local: the listener may run on several receive threads at once.
       std::vector<std::pair<dds::fdds::InstanceHandle_t, formation::PoseSample>> got;
       std::vector<std::pair<std::uint64_t, double>> stamps;  // seq, latency (ms)
+      std::vector<dds::GuidPrefix> prefixes;                 // the writers' participants
       const std::int64_t now = wall_ns();
       while (reader->take_next_sample(&m, &info) == dds::ReturnCode::RETCODE_OK)
         if (info.valid_data && m.robot_id() != loop_.o_.robot_id) {
           got.emplace_back(info.publication_handle, convert::from_msg(m));
           stamps.emplace_back(m.seq(), static_cast<double>(now - m.sent_ns()) * 1e-6);
+          dds::GuidPrefix prefix;
+          std::memcpy(prefix.data(), info.sample_identity.writer_guid().guidPrefix.value, prefix.size());
+          prefixes.push_back(prefix);
         }
       // Its own samples come back to it inside its own write (intraprocess delivery, under
       // the loop's lock): nothing to do for those.
@@ -94,7 +100,12 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       std::lock_guard<std::recursive_mutex> lock(loop_.mutex_);
       for (std::size_t i = 0; i < got.size(); ++i) {
         const auto& [handle, pose] = got[i];
-        loop_.publisher_of_[handle] = pose.robot;
+        if (loop_.publisher_of_.emplace(handle, pose.robot).second && loop_.wire_) {
+          // A new peer: its participant's datagrams are impaired from now on.
+          dds::GuidPrefix prefix;
+          std::memcpy(prefix.data(), prefixes[i].data(), prefix.size());
+          loop_.wire_->learn(prefix, pose.robot);
+        }
         loop_.view_.receive(pose);
         loop_.stats_[pose.robot].add(stamps[i].first, stamps[i].second);
       }
@@ -145,6 +156,9 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     try_pending();
   }
 
+  // The transport's impairment (network.model: transport): the loop tells it who its peers are.
+  void set_wire(std::shared_ptr<dds::WireImpairment> wire) { wire_ = std::move(wire); }
+
   // What this robot measures of each link into it (echelon/link_status; and the log at the end).
   std::vector<msg::LinkStatus> link_status(const Scenario& sc) {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
@@ -178,6 +192,14 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   bool failed() const { return failed_; }
 
  private:
+  // What the link model applies where this robot reads: everything with the sim model; with
+  // the transport model the wire has delayed and dropped already, and only the noise is left.
+  static formation::NetworkSpec read_model(const Scenario& sc) {
+    formation::NetworkSpec net = sc.run.network;
+    if (sc.network_model == "transport")
+      for (auto& l : net.links) l.impairment = formation::LinkImpairment{.noise = l.impairment.noise};
+    return net;
+  }
   static std::vector<std::uint32_t> ids_of(const Scenario& sc) {
     std::vector<std::uint32_t> ids;
     for (const auto& r : sc.run.robots) ids.push_back(r.id);
@@ -250,6 +272,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   formation::PeerView view_;
   std::map<dds::fdds::InstanceHandle_t, std::uint32_t> publisher_of_;
   std::map<std::uint32_t, links::LinkStats> stats_;  // per peer: the link into this robot
+  std::shared_ptr<dds::WireImpairment> wire_;        // network.model: transport
   std::uint64_t seq_ = 0;
   dds::Inbox<msg::FormationPlan>& plan_inbox_;
   const bool lockstep_;
@@ -293,8 +316,13 @@ int run_robot(const Options& o) {
   dds::Inbox<msg::FormationPlan> plan_inbox;
   ControlLoop loop(o, sc, *spec, plan_inbox);
   ControlLoop::Poses poses(loop);
+  std::shared_ptr<dds::WireImpairment> wire;
+  if (sc.network_model == "transport") {
+    wire = std::make_shared<dds::WireImpairment>(o.robot_id, sc.run.network);
+    loop.set_wire(wire);
+  }
   dds::Participant p(o.domain, dds::profiles_file(o.qos),
-                     "echelon.robot." + std::to_string(o.robot_id));
+                     "echelon.robot." + std::to_string(o.robot_id), wire);
   const auto topics = dds::make_topics(p);
   auto* world_reader =
       p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &loop);

@@ -85,6 +85,9 @@ int run(const Options& o) {
   // Resolve once (random poses drawn with the seed), write it, and run from what was written:
   // every process, and an in-process rerun, reads the same file.
   const Scenario original = load_scenario(o.scenario, o.seed);
+  if (o.in_process && original.network_model == "transport")
+    throw InputError(o.scenario + ": network.model: transport impairs the DDS datagrams: run it "
+                                  "over DDS (without --in-process), or use model: sim");
   fs::create_directories(o.out);
   const std::string resolved = (fs::path(o.out) / "scenario.yaml").string();
   {

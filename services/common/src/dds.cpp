@@ -1,5 +1,7 @@
 #include "echelon/common/dds.hpp"
 
+#include "echelon/common/impaired_transport.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <csignal>
@@ -29,7 +31,8 @@ std::string profiles_file(const std::string& flag) {
 
 std::uint32_t pick_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) % 200; }
 
-Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name) {
+Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name,
+                         std::shared_ptr<WireImpairment> wire) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK)
     throw std::runtime_error("dds: cannot load the QoS profiles file " + file);
@@ -38,6 +41,7 @@ Participant::Participant(std::uint32_t domain, const std::string& file, const st
       ReturnCode::RETCODE_OK)
     throw std::runtime_error("dds: " + file + " has no participant profile 'echelon.participant'");
   qos.name(name);
+  if (wire) impair_transports(qos, std::move(wire));
   participant_ = factory->create_participant(domain, qos);
   if (!participant_) throw std::runtime_error("dds: cannot create the participant " + name);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

@@ -602,6 +602,10 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     sc.network_model = r.text(net, "network", "model", "sim");
     if (sc.network_model != "sim" && sc.network_model != "transport")
       r.problem(net["model"], "network.model", "must be sim or transport");
+    if (sc.network_model == "transport" && sc.mode == TimingMode::kLockstep)
+      r.problem(net["model"], "network.model",
+                "transport impairs the datagrams in wall-clock time, which a lockstep run does not "
+                "follow: use it with timing.mode: realtime (or model: sim)");
     const YAML::Node links = r.child(net, "network", "links", false);
     if (links.IsDefined() && !links.IsSequence())
       r.problem(links, "network.links", "must be a list of links");

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -47,11 +48,16 @@ std::string profiles_file(const std::string& flag);
 extern std::atomic<bool> g_stop;
 void install_stop_handlers();
 
+class WireImpairment;  // impaired_transport.hpp
+
 class Participant {
  public:
   // Throws std::runtime_error when the profiles file does not load or lacks the profile:
   // the library default (multicast on every interface) is never a fallback.
-  Participant(std::uint32_t domain, const std::string& profiles_file, const std::string& name);
+  // `wire`: impair the RTPS datagrams this participant receives from other robots
+  // (network.model: transport; UDP only then).
+  Participant(std::uint32_t domain, const std::string& profiles_file, const std::string& name,
+              std::shared_ptr<WireImpairment> wire = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
