@@ -89,6 +89,7 @@ echelon_dds_test(integration.realtime_mode_holds_the_formation realtime.sh 45)
 
 echelon_dds_test(integration.killed_robot_does_not_stop_the_run robot_failure.sh 44)
 echelon_dds_test(integration.transport_impairs_as_configured transport.sh 46)
+echelon_dds_test(integration.net_set_changes_a_running_network net_set.sh 47)
 
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
         line-to-column-push)

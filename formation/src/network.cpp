@@ -144,6 +144,18 @@ void PeerView::set_gone(std::uint32_t peer, bool gone) {
   if (const auto it = peers_.find(peer); it != peers_.end()) it->second.gone = gone;
 }
 
+bool PeerView::set_link(std::uint32_t peer, const LinkImpairment& impairment) {
+  const auto it = peers_.find(peer);
+  if (it == peers_.end()) return false;
+  it->second.link.set_impairment(impairment);
+  return true;
+}
+
+const LinkImpairment* PeerView::link(std::uint32_t peer) const {
+  const auto it = peers_.find(peer);
+  return it == peers_.end() ? nullptr : &it->second.link.impairment();
+}
+
 const PeerView::Counters& PeerView::counters(std::uint32_t peer) const {
   static const Counters none;
   const auto it = peers_.find(peer);

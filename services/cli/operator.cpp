@@ -1,12 +1,14 @@
 // The operator's commands: echelon formation set SHAPE [--at T], echelon formation list,
-// echelon status. They join the run's DDS domain as short-lived participants.
+// echelon status, echelon net set. They join the run's DDS domain as short-lived participants.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
@@ -29,7 +31,74 @@ struct OperatorOptions {
   double at_s = -1.0;
   double timeout_s = 10.0;
   bool watch = false;
+  // net set
+  long from = -1, to = -1;
+  double delay_ms = 0.0, jitter_ms = 0.0, loss = 0.0, duplicate = 0.0;
 };
+
+// echelon net set: sends the new impairment to the receiving robots and prints each one's
+// answer; exit status 1 when one refused, or the robot named did not answer.
+int net_set(const OperatorOptions& o) {
+  for (auto [name, v] : {std::pair{"--delay-ms", o.delay_ms}, std::pair{"--jitter-ms", o.jitter_ms},
+                         std::pair{"--loss", o.loss}, std::pair{"--duplicate", o.duplicate}})
+    if (!std::isfinite(v) || v < 0.0)
+      throw InputError(std::string(name) + ": must be a finite number >= 0");
+  if (o.loss > 1.0) throw InputError("--loss: is a probability: at most 1");
+  if (o.duplicate > 1.0) throw InputError("--duplicate: is a probability: at most 1");
+  dds::Inbox<msg::NetStatus> answers;
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator");
+  const auto topics = dds::make_topics(p);
+  auto* writer = p.writer(topics.net_request, "echelon.request");
+  p.reader(topics.net_status, "echelon.request", &answers);
+  const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
+  if (!dds::Participant::wait_for_readers(writer, 1, timeout)) {
+    std::fprintf(stderr, "echelon: no robot on domain %u\n", o.domain);
+    return 1;
+  }
+  const std::string client = "operator-" + std::to_string(::getpid());
+  msg::NetRequest r;
+  r.request_id(1);
+  r.client(client);
+  r.from_id(o.from);
+  r.to_id(o.to);
+  r.delay_ms(o.delay_ms);
+  r.jitter_ms(o.jitter_ms);
+  r.loss(o.loss);
+  r.duplicate(o.duplicate);
+  // Resend until answered (a reader may match a moment after this writer matched it); every
+  // robot that receives it answers; the answers of the next second are collected.
+  std::map<std::uint32_t, msg::NetStatus> got;
+  std::vector<dds::Inbox<msg::NetStatus>::Item> items;
+  const auto end = Clock::now() + timeout;
+  auto resend = Clock::now();
+  std::optional<Clock::time_point> settle;
+  while (Clock::now() < end && !dds::g_stop && (!settle || Clock::now() < *settle)) {
+    if (Clock::now() >= resend) {
+      writer->write(&r);
+      resend = Clock::now() + std::chrono::milliseconds(300);
+    }
+    answers.drain(items, std::chrono::milliseconds(50));
+    for (const auto& it : items)
+      if (it.data.client().to_string() == client && !got.count(it.data.robot_id())) {
+        got[it.data.robot_id()] = it.data;
+        if (!settle) settle = Clock::now() + std::chrono::seconds(1);
+        if (o.to >= 0) settle = Clock::now();
+      }
+    items.clear();
+  }
+  bool ok = !got.empty();
+  for (const auto& [id, s] : got) {
+    std::printf("robot %u: %s: %s\n", id, s.accepted() ? "accepted" : "refused", s.reason().to_string().c_str());
+    ok = ok && s.accepted();
+  }
+  if (o.to >= 0 && !got.count(static_cast<std::uint32_t>(o.to))) {
+    std::fprintf(stderr, "echelon: robot %ld did not answer within %.0f s (not in this run?)\n", o.to,
+                 o.timeout_s);
+    return 1;
+  }
+  if (got.empty()) std::fprintf(stderr, "echelon: no robot answered within %.0f s\n", o.timeout_s);
+  return ok ? 0 : 1;
+}
 
 // Sends one request to the manager and prints its answer; exit status 1 when refused.
 int request(const OperatorOptions& o, const std::string& command) {
@@ -186,6 +255,20 @@ void add_operator(CLI::App& app) {
   auto* list = formation->add_subcommand("list", "List the shapes the manager knows");
   domain_options(list, *o);
   list->callback([o] { set_exit_status(request(*o, "list")); });
+
+  auto* net = app.add_subcommand("net", "Change the network of a running real-time system");
+  net->require_subcommand(1);
+  auto* ns = net->add_subcommand(
+      "set", "New delay, jitter, loss and duplication on the robot-to-robot links (every link, or "
+             "--from / --to); each receiving robot answers");
+  ns->add_option("--from", o->from, "robot id whose links out are changed (default: every robot)");
+  ns->add_option("--to", o->to, "robot id whose links in are changed (default: every robot)");
+  ns->add_option("--delay-ms", o->delay_ms, "one-way delay, ms")->required();
+  ns->add_option("--jitter-ms", o->jitter_ms, "standard deviation of the delay, ms")->capture_default_str();
+  ns->add_option("--loss", o->loss, "loss probability")->required();
+  ns->add_option("--duplicate", o->duplicate, "duplication probability")->capture_default_str();
+  domain_options(ns, *o);
+  ns->callback([o] { set_exit_status(net_set(*o)); });
 
   auto* st = app.add_subcommand("status", "Show every robot: role, reference, formation, error, "
                                           "last tick, alive");

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -159,13 +160,49 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   // The transport's impairment (network.model: transport): the loop tells it who its peers are.
   void set_wire(std::shared_ptr<dds::WireImpairment> wire) { wire_ = std::move(wire); }
 
+  // echelon net set: new delay, jitter, loss and duplication for the links from `from` (every
+  // peer when negative) into this robot; bursts give way to the Bernoulli loss, noise stays.
+  // Returns what was done, or why not (ok false).
+  std::string set_links(const Scenario& sc, const msg::NetRequest& r, bool& ok) {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    ok = false;
+    if (lockstep_)
+      return "a lockstep run's network is the scenario's (it must repeat exactly): real-time runs only";
+    for (double v : {r.delay_ms(), r.jitter_ms(), r.loss(), r.duplicate()})
+      if (!std::isfinite(v) || v < 0.0) return "delay, jitter, loss and duplication must be finite and >= 0";
+    if (r.loss() > 1.0 || r.duplicate() > 1.0) return "loss and duplication are probabilities: at most 1";
+    std::vector<std::uint32_t> peers;
+    for (const auto& rb : sc.run.robots)
+      if (rb.id != o_.robot_id && (r.from_id() < 0 || rb.id == static_cast<std::uint32_t>(r.from_id())))
+        peers.push_back(rb.id);
+    if (peers.empty())
+      return r.from_id() == static_cast<long>(o_.robot_id) ? "a robot has no link from itself"
+                                                           : "no robot " + std::to_string(r.from_id()) + " in this run";
+    for (std::uint32_t peer : peers) {
+      formation::LinkImpairment im = configured(sc, peer);
+      im.delay_ms = r.delay_ms();
+      im.jitter_ms = r.jitter_ms();
+      im.loss = r.loss();
+      im.duplicate = r.duplicate();
+      im.burst.reset();
+      if (wire_) wire_->set(peer, im);
+      else view_.set_link(peer, im);
+    }
+    ok = true;
+    char what[160];
+    std::snprintf(what, sizeof what, "%zu link(s) into robot %u now %.1f ms +- %.1f ms, loss %.3f, duplicate %.3f (%s model)",
+                  peers.size(), o_.robot_id, r.delay_ms(), r.jitter_ms(), r.loss(), r.duplicate(),
+                  sc.network_model.c_str());
+    return what;
+  }
+
   // What this robot measures of each link into it (echelon/link_status; and the log at the end).
   std::vector<msg::LinkStatus> link_status(const Scenario& sc) {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
     std::vector<msg::LinkStatus> out;
     for (const auto& r : sc.run.robots) {
       if (r.id == o_.robot_id) continue;
-      const formation::LinkImpairment im = sc.run.network.between(r.id, o_.robot_id);
+      const formation::LinkImpairment im = configured(sc, r.id);
       const links::LinkStats& st = stats_[r.id];
       const auto& c = view_.counters(r.id);
       msg::LinkStatus m;
@@ -192,6 +229,12 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   bool failed() const { return failed_; }
 
  private:
+  // The impairment in force on the link from `peer` (the scenario's, or what net set made it).
+  formation::LinkImpairment configured(const Scenario& sc, std::uint32_t peer) const {
+    if (wire_) return wire_->between(peer);
+    const formation::LinkImpairment* l = view_.link(peer);
+    return l ? *l : sc.run.network.between(peer, o_.robot_id);
+  }
   // What the link model applies where this robot reads: everything with the sim model; with
   // the transport model the wire has delayed and dropped already, and only the noise is left.
   static formation::NetworkSpec read_model(const Scenario& sc) {
@@ -359,6 +402,28 @@ int run_robot(const Options& o) {
     log::warn("robot {}: not every peer's pose reader and writer matched within {} s", o.robot_id,
               o.startup_timeout_s);
   auto* link_writer = p.writer(topics.links, "echelon.link");
+  dds::Inbox<msg::NetRequest> net_requests;
+  auto* net_answers = p.writer(topics.net_status, "echelon.request");
+  p.reader(topics.net_request, "echelon.request", &net_requests);
+  std::vector<dds::Inbox<msg::NetRequest>::Item> net_items;
+  auto serve_net = [&] {
+    net_requests.drain(net_items, std::chrono::microseconds(0));
+    for (const auto& it : net_items) {
+      const msg::NetRequest& r = it.data;
+      if (r.to_id() >= 0 && r.to_id() != static_cast<long>(o.robot_id)) continue;
+      bool ok = false;
+      msg::NetStatus s;
+      s.request_id(r.request_id());
+      s.client(r.client());
+      s.robot_id(o.robot_id);
+      s.reason(loop.set_links(sc, r, ok).substr(0, 250));
+      s.accepted(ok);
+      net_answers->write(&s);
+      if (ok) log::info("robot {}: net set from {}: {}", o.robot_id, r.client().to_string(), s.reason().to_string());
+      else log::warn("robot {}: net set from {} refused: {}", o.robot_id, r.client().to_string(), s.reason().to_string());
+    }
+    net_items.clear();
+  };
   loop.arm(writer, pose_writer, std::move(plans));
   ready::announce(p, topics, "echelon.robot." + std::to_string(o.robot_id));
   auto publish_links = [&] {
@@ -368,6 +433,7 @@ int run_robot(const Options& o) {
   while (!dds::g_stop && !loop.finished()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     loop.retry();
+    serve_net();
     if (std::chrono::steady_clock::now() - last_links > std::chrono::seconds(1)) {
       last_links = std::chrono::steady_clock::now();
       publish_links();

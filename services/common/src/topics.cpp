@@ -12,7 +12,9 @@ Topics make_topics(Participant& p) {
           p.topic<msg::FormationStatusPubSubType>(kStatusTopic),
           p.topic<msg::ServiceReadyPubSubType>(kReadyTopic),
           p.topic<msg::RobotPosePubSubType>(kPoseTopic),
-          p.topic<msg::LinkStatusPubSubType>(kLinkTopic)};
+          p.topic<msg::LinkStatusPubSubType>(kLinkTopic),
+          p.topic<msg::NetRequestPubSubType>(kNetRequestTopic),
+          p.topic<msg::NetStatusPubSubType>(kNetStatusTopic)};
 }
 
 }  // namespace echelon::dds

@@ -97,6 +97,8 @@ class LinkModel {
   // The next sample's fate (samples are decided for ticks 0, 1, 2, ... in order).
   Delivery next(std::uint64_t tick);
   const LinkImpairment& impairment() const { return impairment_; }
+  // From the next sample on (echelon net set in a real-time run).
+  void set_impairment(const LinkImpairment& impairment) { impairment_ = impairment; }
 
  private:
   LinkImpairment impairment_;
@@ -128,6 +130,9 @@ class PeerView {
   const PoseSample* latest(std::uint32_t peer) const;
   // A peer whose process has gone (its writer unmatched): not waited for until it is back.
   void set_gone(std::uint32_t peer, bool gone);
+  // The link from a peer (a real-time run changed at run time; false: no such peer).
+  bool set_link(std::uint32_t peer, const LinkImpairment& impairment);
+  const LinkImpairment* link(std::uint32_t peer) const;
 
   struct Counters {
     std::uint64_t decided = 0, lost = 0, used = 0;

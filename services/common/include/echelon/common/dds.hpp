@@ -40,6 +40,8 @@ inline constexpr const char* kStatusTopic = "echelon/formation_status";
 inline constexpr const char* kReadyTopic = "echelon/service_ready";
 inline constexpr const char* kPoseTopic = "echelon/robot_pose";
 inline constexpr const char* kLinkTopic = "echelon/link_status";
+inline constexpr const char* kNetRequestTopic = "echelon/net_request";
+inline constexpr const char* kNetStatusTopic = "echelon/net_status";
 
 // The profiles file: --qos, else $ECHELON_QOS, else the project's deploy/qos/loopback.xml.
 std::string profiles_file(const std::string& flag);
@@ -157,6 +159,8 @@ struct Topics {
   fdds::Topic* ready;  // ServiceReady
   fdds::Topic* pose;   // RobotPose, robot to robot
   fdds::Topic* links;  // LinkStatus
+  fdds::Topic* net_request;  // NetRequest (echelon net set)
+  fdds::Topic* net_status;   // NetStatus
 };
 Topics make_topics(Participant& p);
 
