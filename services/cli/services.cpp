@@ -50,7 +50,8 @@ void add_services(CLI::App& app) {
                     "readers of this robot's torques to wait for before the first tick")
       ->capture_default_str();
   robot->add_option("--dead-after", o->dead_robot_timeout_s,
-                    "lockstep: s to wait for a peer's pose before it is taken as gone")
+                    "lockstep: a peer's pose is waited for half this long before it is taken as gone "
+                    "(the simulator's --dead-after)")
       ->capture_default_str();
   robot->callback([o] {
     dds::install_stop_handlers();

@@ -150,7 +150,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     if (pending_ && armed_ && Clock::now() - pending_since_ > dead_after()) {
       for (const auto& [peer, tick] : view_.missing(pending_->tick(), needed(*pending_))) {
         log::warn("robot {}: no pose of robot {} (tick {}) within {} s: taken as gone",
-                  o_.robot_id, peer, tick, o_.dead_robot_timeout_s);
+                  o_.robot_id, peer, tick, o_.dead_robot_timeout_s / 2);
         view_.set_gone(peer, true);
       }
     }
@@ -248,8 +248,10 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     for (const auto& r : sc.run.robots) ids.push_back(r.id);
     return ids;
   }
+  // A peer's pose is waited for half the dead-robot timeout: this robot must answer the
+  // simulator before the simulator, waiting as long, takes it for dead too.
   std::chrono::milliseconds dead_after() const {
-    return std::chrono::milliseconds(static_cast<int>(o_.dead_robot_timeout_s * 1000));
+    return std::chrono::milliseconds(static_cast<int>(o_.dead_robot_timeout_s * 500));
   }
   std::vector<std::uint32_t> needed(const msg::WorldState& world) {
     return agent_.listens_to(formation::plan_with_epoch(plans_, world.plan_epoch()));

@@ -3,7 +3,7 @@
 # drops 20 % of them; the followers compensate the age of what they read.
 name: transport-circle
 description: leader on an 8 m circle, three fuzzy followers in a column, real time, 50 ms / 20 % on the wire
-duration_s: 10
+duration_s: 16
 seed: 5
 timing: {mode: realtime, realtime_factor: 1, control_period_s: 0.02, physics_substeps: 20, torque_lifespan_s: 0.1}
 robot_model: ../../config/robots/table1.yaml

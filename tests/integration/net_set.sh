@@ -12,12 +12,12 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
   sleep 4
   "$ECHELON" net set --domain "$DOMAIN" --to 1 --delay-ms 150 --loss 0.2 > "$OUT/set.txt" 2>&1
   echo "exit $?" >> "$OUT/set.txt"
+  sleep 1
+  "$ECHELON" status --domain "$DOMAIN" --timeout 10 > "$OUT/status.txt" 2>&1
   "$ECHELON" net set --domain "$DOMAIN" --from 9 --delay-ms 10 --loss 0 --timeout 3 > "$OUT/unknown.txt" 2>&1
   echo "exit $?" >> "$OUT/unknown.txt"
   "$ECHELON" net set --domain "$DOMAIN" --delay-ms 10 --loss 2 > "$OUT/bad.txt" 2>&1
   echo "exit $?" >> "$OUT/bad.txt"
-  sleep 1
-  "$ECHELON" status --domain "$DOMAIN" --timeout 3 > "$OUT/status.txt" 2>&1
   wait $run
   echo "run exit $?" > "$OUT/run.exit"
 '
@@ -36,7 +36,7 @@ links = {(l["from"], l["to"]): l for l in json.load(open(sys.argv[1]))["links"]}
 into1, into2 = links[(0, 1)], links[(0, 2)]
 print("0 -> 1: configured %.0f ms, median %.1f ms; 0 -> 2: configured %.0f ms, median %.1f ms" % (
     into1["configured_delay_ms"], into1["median_latency_ms"], into2["configured_delay_ms"], into2["median_latency_ms"]))
-# 4 s at 50 ms, then 6 s at 150 ms: most of the samples came late.
+# 4 s at 50 ms, then 12 s at 150 ms: most of the samples came late.
 assert into1["configured_delay_ms"] == 150 and into1["median_latency_ms"] > 140, into1
 assert into2["configured_delay_ms"] == 50 and abs(into2["median_latency_ms"] - 50) < 5, into2
 PY

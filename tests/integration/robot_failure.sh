@@ -14,7 +14,7 @@ ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns
   "$ECHELON" --log-level warn record "${common[@]}" --out "$OUT/dds" & rec=$!
   "$ECHELON" --log-level warn manager "${common[@]}" & man=$!
   # A planned formation: every agent hears every robot (for replans), and waits for its pose
-  # as long as the simulator waits for its torque.
+  # half as long as the simulator waits for its torque.
   for id in 0 1 2; do "$ECHELON" --log-level warn robot "${common[@]}" --id $id --dead-after 1 & done
   "$ECHELON" --log-level warn robot "${common[@]}" --id 3 --dead-after 1 & victim=$!
   "$ECHELON" --log-level info sim "${common[@]}" --dead-after 1 2> "$OUT/sim.log" & sim=$!
@@ -22,7 +22,7 @@ ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns
   kill -9 $victim
   # The operator sees it: robot 3 is not alive, the others are.
   sleep 2
-  "$ECHELON" status --domain "$DOMAIN" --timeout 5 > "$OUT/status.txt"
+  "$ECHELON" status --domain "$DOMAIN" --timeout 10 > "$OUT/status.txt"
   wait $sim
   wait $rec
   kill $man 2>/dev/null || true

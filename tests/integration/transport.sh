@@ -4,7 +4,7 @@
 # over UDP). What the robots measure from the samples' stamps and sequence numbers must match
 # what was configured: on every robot-to-robot link, median one-way latency within 5 ms of
 # 50 ms (loopback and the listener add well under a millisecond here; the timer thread wakes
-# late by a little), loss within 0.07 of 0.2 (about 500 samples a link: 3.5 standard
+# late by a little), loss within 0.07 of 0.2 (about 800 samples a link: 4.4 standard
 # deviations). The run must also end cleanly: every process exits 0 (teardown with datagrams
 # still held).
 set -uo pipefail
