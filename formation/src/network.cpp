@@ -7,6 +7,10 @@ namespace echelon::formation {
 
 namespace {
 
+// How far back a view keeps samples that were not read (500 ticks: 10 s at 50 Hz, far beyond
+// any delay worth running).
+constexpr std::uint64_t kWindowTicks = 500;
+
 // splitmix64: spreads (seed, from, to) into independent generator seeds.
 std::uint64_t mix(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
@@ -127,6 +131,10 @@ void PeerView::advance(std::uint64_t k) {
       ++p.counters.used;
       break;
     }
+    // A peer that has gone quiet (or a link that loses everything) must not grow these: a
+    // sample older than the window can only be read when nothing newer ever arrives.
+    while (p.pending.size() > kWindowTicks) p.pending.pop_front();
+    if (k > kWindowTicks) p.received.erase(p.received.begin(), p.received.lower_bound(k - kWindowTicks));
     if (!p.latest) continue;
     // What is not newer than the sample read can never be read.
     const std::uint64_t read = p.latest->tick;

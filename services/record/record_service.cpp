@@ -60,14 +60,19 @@ int run_record(const Options& o) {
   // states are 100 ticks further on is a missing torque taken as lost (a robot that died):
   // its row gets zeros and status 255.
   constexpr std::uint64_t kLostAfterTicks = 100;
+  // Moves past ticks whose world sample is lost (with what came for them from the robots).
+  auto skip_lost = [&] {
+    if (state_at.empty() || state_at.begin()->first <= next) return;
+    skipped += state_at.begin()->first - next;
+    next = state_at.begin()->first;
+    torque_at.erase(torque_at.begin(), torque_at.lower_bound(next));
+    epoch_at.erase(epoch_at.begin(), epoch_at.lower_bound(next));
+  };
   auto flush = [&](bool everything) {
     // One writer's samples arrive in order: when a later tick is in and this one is not, this
     // one was dropped on the way (best effort, real time). Without this step a lost tick 0
     // left the whole recording empty (issue 19).
-    if (!state_at.empty() && state_at.begin()->first > next) {
-      skipped += state_at.begin()->first - next;
-      next = state_at.begin()->first;
-    }
+    skip_lost();
     while (state_at.count(next)) {
       const auto& st = state_at[next];
       const auto& tq = torque_at[next];
@@ -105,10 +110,7 @@ int run_record(const Options& o) {
       torque_at.erase(next);
       epoch_at.erase(next);
       ++next;
-      if (!state_at.empty() && state_at.begin()->first > next) {
-        skipped += state_at.begin()->first - next;
-        next = state_at.begin()->first;
-      }
+      skip_lost();
     }
   };
 

@@ -95,8 +95,9 @@ class ControlLoop : public dds::fdds::DataReaderListener {
           std::memcpy(prefix.data(), info.sample_identity.writer_guid().guidPrefix.value, prefix.size());
           prefixes.push_back(prefix);
         }
-      // Its own samples come back to it inside its own write (intraprocess delivery, under
-      // the loop's lock): nothing to do for those.
+      // Its own samples come back to it (it reads the topic it writes): nothing to do for
+      // those. (Were intraprocess delivery on, they would come inside its own write, under the
+      // loop's lock: hence the recursive lock and in_step_.)
       if (got.empty()) return;
       std::lock_guard<std::recursive_mutex> lock(loop_.mutex_);
       for (std::size_t i = 0; i < got.size(); ++i) {
@@ -361,6 +362,7 @@ int run_robot(const Options& o) {
   dds::Inbox<msg::FormationPlan> plan_inbox;
   ControlLoop loop(o, sc, *spec, plan_inbox);
   ControlLoop::Poses poses(loop);
+  dds::Inbox<msg::NetRequest> net_requests;
   std::shared_ptr<dds::WireImpairment> wire;
   if (sc.network_model == "transport") {
     wire = std::make_shared<dds::WireImpairment>(o.robot_id, sc.run.network);
@@ -404,7 +406,6 @@ int run_robot(const Options& o) {
     log::warn("robot {}: not every peer's pose reader and writer matched within {} s", o.robot_id,
               o.startup_timeout_s);
   auto* link_writer = p.writer(topics.links, "echelon.link");
-  dds::Inbox<msg::NetRequest> net_requests;
   auto* net_answers = p.writer(topics.net_status, "echelon.request");
   p.reader(topics.net_request, "echelon.request", &net_requests);
   std::vector<dds::Inbox<msg::NetRequest>::Item> net_items;

@@ -103,13 +103,19 @@ class ImpairedTransport : public rtps::ChainingTransport {
   void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size,
                const Locator_t& local, const Locator_t& remote) override {
     // An RTPS message: "RTPS", version (2), vendor (2), the sender's GUID prefix (12).
+    // Deliveries into the library are one at a time (deliver_), whether they come now on this
+    // receive thread or later on the timer thread: a receiver's message state is not made for
+    // two at once.
     if (size < 20 || std::memcmp(buffer, "RTPS", 4) != 0) {
+      std::lock_guard<std::mutex> deliver(deliver_);
       next->OnDataReceived(buffer, size, local, remote);
       return;
     }
     const WireImpairment::Fate f = wire_->decide(buffer + 8);
     if (!f.impaired || (!f.drop && f.delay_ms == 0.0 && !f.copy_delay_ms)) {
-      if (!f.drop) next->OnDataReceived(buffer, size, local, remote);
+      if (f.drop) return;
+      std::lock_guard<std::mutex> deliver(deliver_);
+      next->OnDataReceived(buffer, size, local, remote);
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
