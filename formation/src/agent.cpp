@@ -109,66 +109,88 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
     last_epoch_ = plan.epoch;
     transition_.reset();
     own_stray_.reset();
-    offer(static_cast<std::uint64_t>(std::llround(plan.switch_time_s / dt)));
+    switch_tick_ = static_cast<std::uint64_t>(std::llround(plan.switch_time_s / dt));
+    offer(switch_tick_);
+    switch_state_ = input_state_;
+    switch_since_s_ = t;
     planning_ = fuzzy_ && follower && switch_seen;
-    waiting_ = planning_;
-    first_of_epoch_ = true;
+    first_pending_ = planning_;
+    replan_pending_ = false;
     if (fuzzy_ && follower && !switch_seen) d.switched = Decision::Switch::kMissedSwitchTick;
   }
-  // Who plans: the leader and every follower. Somebody asks for a later input (a replan):
-  // offer ours for that tick too.
   const auto offered = [&](std::uint32_t id) -> const PoseSample* {
     const PoseSample* s = peers.latest(id);
     return s && s->epoch == plan.epoch ? s : nullptr;
   };
   std::vector<std::uint32_t> robots = {plan.leader_id};
   for (const auto& a : plan.assignments) robots.push_back(a.follower_id);
+  // Somebody asks for a later input (a replan): offer ours for that tick too. Every robot
+  // does, the leader and those that do not plan included, so that nobody waits for them.
   for (std::uint32_t id : robots)
     if (const PoseSample* s = id == spec_.id ? nullptr : offered(id); s && s->input_tick > input_tick_) {
       offer(s->input_tick);
-      // A replan concerns those who hold a plan (or still wait for their first).
-      waiting_ = planning_ && (first_of_epoch_ || transition_.has_value());
+      replan_pending_ = planning_;
       own_stray_ = Transition::Stray{id, -1.0};  // heard of it from robot id
     }
-  if (waiting_) {
+  // Every robot's offer of `which` (the switch's state, or the current input's) for `at`.
+  const auto gather = [&](bool switch_input, std::uint64_t at) {
     std::map<std::uint32_t, control::RobotMeasurement> input;
     for (std::uint32_t id : robots) {
-      if (id == spec_.id) {
-        input[id] = input_state_;
-      } else if (const PoseSample* s = offered(id); s && s->input_tick == input_tick_) {
-        input[id] = s->input_state;
-      }
+      if (id == spec_.id) input[id] = switch_input ? switch_state_ : input_state_;
+      else if (const PoseSample* s = offered(id); s && (switch_input || s->input_tick == at))
+        input[id] = switch_input ? s->switch_state : s->input_state;
     }
+    return input;
+  };
+  const auto plan_from = [&](const std::map<std::uint32_t, control::RobotMeasurement>& input,
+                             std::uint64_t at) {
+    const StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
+      const auto it = input.find(id);
+      return it == input.end() ? nullptr : &it->second;
+    };
+    return plan_transition(plan, static_cast<double>(at) * dt, lookup, *spec_.transition,
+                           spec_.follower.planner.heading_blend_speed_mps, spec_.leader_path);
+  };
+  const auto report = [&](Decision::Switch kind, std::uint64_t at) {
+    const TransitionPath* path = transition_ ? transition_->find(spec_.id) : nullptr;
+    d.switched = kind;
+    d.on_slot_s = path && path->kind() == TransitionPath::Kind::kPlanned ? path->end_s() : t;
+    d.input_tick = at;
+    d.plan_end_s = transition_ ? transition_->end_s : 0.0;
+  };
+  if (first_pending_) {
+    // The switch itself, from every robot's state at the switch tick (which every pose of the
+    // epoch carries, whatever replan has been asked for since).
+    const auto input = gather(true, switch_tick_);
     const bool complete = input.size() == robots.size();
-    const bool expired = t - waiting_since_s_ > spec_.transition->input_timeout_s;
-    if (complete || expired) {
-      waiting_ = false;
-      last_replan_s_ = t;
-      std::optional<Transition> planned;
-      if (complete) {
-        const StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
-          const auto it = input.find(id);
-          return it == input.end() ? nullptr : &it->second;
-        };
-        planned = plan_transition(plan, static_cast<double>(input_tick_) * dt, lookup,
-                                  *spec_.transition, spec_.follower.planner.heading_blend_speed_mps,
-                                  spec_.leader_path);
-      }
-      const bool first = std::exchange(first_of_epoch_, false);
-      if (first || planned) {
-        transition_ = std::move(planned);
-        const TransitionPath* path = transition_ ? transition_->find(spec_.id) : nullptr;
-        d.switched = !first      ? Decision::Switch::kReplanned
-                     : !complete ? Decision::Switch::kNoInput
-                     : path      ? Decision::Switch::kPlanned
-                                 : Decision::Switch::kUnplanned;
-        d.on_slot_s = path && path->kind() == TransitionPath::Kind::kPlanned ? path->end_s() : t;
-        d.input_tick = input_tick_;
-        d.plan_end_s = transition_ ? transition_->end_s : 0.0;
-        if (own_stray_) d.strayed_id = own_stray_->id, d.strayed_m = own_stray_->error_m;
-      }
-      own_stray_.reset();
+    if (!complete && t - switch_since_s_ <= spec_.transition->input_timeout_s) return;
+    first_pending_ = false;
+    last_replan_s_ = t;
+    if (complete) transition_ = plan_from(input, switch_tick_);
+    report(!complete ? Decision::Switch::kNoInput
+           : transition_ && transition_->find(spec_.id) ? Decision::Switch::kPlanned
+                                                        : Decision::Switch::kUnplanned,
+           switch_tick_);
+    // Without a plan there is nothing to replan; a replan asked for meanwhile is next.
+    if (!transition_) replan_pending_ = false;
+    return;
+  }
+  if (replan_pending_) {
+    if (!transition_) {
+      replan_pending_ = false;
+      return;
     }
+    const auto input = gather(false, input_tick_);
+    const bool complete = input.size() == robots.size();
+    if (!complete && t - waiting_since_s_ <= spec_.transition->input_timeout_s) return;
+    replan_pending_ = false;
+    last_replan_s_ = t;
+    if (auto again = complete ? plan_from(input, input_tick_) : std::nullopt) {
+      transition_ = std::move(again);  // else the old plan stays, in every agent alike
+      report(Decision::Switch::kReplanned, input_tick_);
+      if (own_stray_) d.strayed_id = own_stray_->id, d.strayed_m = own_stray_->error_m;
+    }
+    own_stray_.reset();
     return;
   }
   // A follower that has strayed from its own path asks everyone for their state now (the
@@ -180,7 +202,7 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
   const double e = std::hypot(own.x_m - target.x_m, own.y_m - target.y_m);
   if (e <= spec_.transition->replan_error_m) return;
   offer(tick);
-  waiting_ = true;
+  replan_pending_ = true;
   own_stray_ = Transition::Stray{spec_.id, e};
   last_replan_s_ = t;
 }
@@ -196,6 +218,7 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
     d.pose.epoch = plan ? plan->epoch : 0;
     d.pose.input_tick = input_tick_;
     d.pose.input_state = input_state_;
+    d.pose.switch_state = switch_state_;
     return d;
   };
   const control::RobotMeasurement brake_state = own;
@@ -247,7 +270,7 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   // Waiting for the planning input of a switch or a replan: brake, as every planned path
   // begins (from its state at the input tick), so that the robot is near the path's start when
   // it gets it.
-  if (waiting_) return brake(control::CommandStatus::kOk);
+  if (first_pending_ || replan_pending_) return brake(control::CommandStatus::kOk);
   switch (spec_.controller) {
     case ControllerKind::kFuzzy: {
       const TransitionPath* path = transition_ ? transition_->find(spec_.id) : nullptr;

@@ -198,7 +198,8 @@ int status(const OperatorOptions& o) {
     const auto give_up = Clock::now() + std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
     while (!world_seen && Clock::now() < give_up && !dds::g_stop)
       collect(std::chrono::milliseconds(100));
-    collect(std::chrono::milliseconds(1000));
+    // A second and a half of samples: the robots' link reports come once a second each.
+    collect(std::chrono::milliseconds(1500));
     if (rows.empty()) {
       std::printf("no robots on domain %u\n", o.domain);
       if (!o.watch) return 1;

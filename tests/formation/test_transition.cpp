@@ -287,6 +287,11 @@ struct Harness {
         p.epoch = plan.epoch;
         p.input_tick = input_tick;
         p.input_state = input.states.at(id);
+        // Their state at the switch: the input, while no replan has been asked for.
+        const auto switch_tick = static_cast<std::uint64_t>(std::llround(plan.switch_time_s / 0.02));
+        if (input_tick == switch_tick) at_switch[plan.epoch] = input;
+        const auto known = at_switch.find(plan.epoch);
+        p.switch_state = (known != at_switch.end() ? known->second : input).states.at(id);
         view.receive(p);
       }
   }
@@ -297,6 +302,7 @@ struct Harness {
   RobotAgent agent;
   PeerView view;
   std::uint32_t self;
+  std::map<std::uint32_t, Fleet> at_switch;  // per epoch: what the others offer of the switch
 };
 
 TEST(Transition, AnAgentPlansOnceEveryRobotHasOfferedItsStateAtTheSwitchTick) {
@@ -340,6 +346,35 @@ TEST(Transition, AnAgentPlansFromTheOffersNotFromWhatItReadsLater) {
   EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
   const auto expected = plan_transition(plans[1], 20.0, at_switch.lookup(), kParams, kBlend);
   EXPECT_EQ(d.plan_end_s, expected->end_s);
+}
+
+TEST(Transition, AnAgentStillWaitingForTheSwitchPlansItBeforeAReplanAskedMeanwhile) {
+  // Robot 1's first samples of the new plan come late, when robot 3 has already asked for a
+  // replan from tick 1040. Robot 1 still plans the switch from everyone's switch-tick states
+  // (what the others planned), then the replan: never a plan of its own making.
+  const std::vector<Plan> plans = line_then_column();
+  const Fleet at_switch = on_slots(kStraight, line());
+  Fleet at_1040 = at_switch;
+  for (auto& [id, s] : at_1040.states) s.x_m += 0.2;
+  Harness h(1);
+  h.decide(999, at_switch, plans[0]);
+  h.decide(1000, at_switch, plans[1]);
+  h.at_switch[2] = at_switch;  // what the others offer of the switch
+  h.tell(at_1040, 1050, plans[1], 1040, at_1040);
+  Decision d = h.decide(1051, at_1040, plans[1]);
+  EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
+  EXPECT_EQ(d.input_tick, 1000u);
+  EXPECT_EQ(d.plan_end_s, plan_transition(plans[1], 20.0, at_switch.lookup(), kParams, kBlend)->end_s);
+  EXPECT_EQ(d.pose.input_tick, 1040u);  // and it offers its own state for the replan
+  h.tell(at_1040, 1051, plans[1], 1040, at_1040);
+  Fleet input = at_1040;
+  input.states[1] = d.pose.input_state;  // its own offer: the first state it has after 1040
+  d = h.decide(1052, at_1040, plans[1]);
+  EXPECT_EQ(d.switched, Decision::Switch::kReplanned);
+  EXPECT_EQ(d.input_tick, 1040u);
+  const auto again = plan_transition(plans[1], 1040 * 0.02, input.lookup(), kParams, kBlend);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(d.plan_end_s, again->end_s);
 }
 
 TEST(Transition, AnAgentPlansTheStartingFormationFromTheFirstTick) {
@@ -436,6 +471,7 @@ TEST(Transition, AStrayedFollowerAsksForAReplanAndEveryoneReplansFromThatTick) {
   from3.epoch = 2;
   from3.input_tick = 1100;
   from3.input_state = later.states.at(3);
+  from3.switch_state = fleet.states.at(3);
   h1.view.receive(from3);
   h1.tell(later, 1100, plans[1], 1000, fleet);  // the others' (robot 3's is in already)
   Fleet moved = later;

@@ -75,6 +75,7 @@ msg::RobotPose to_msg(const formation::PoseSample& pose, double t, std::int64_t 
   m.has_station(pose.has_station);
   m.station(to_pose(pose.station));
   m.plan_epoch(pose.epoch);
+  m.switch_state(to_pose(pose.switch_state));
   m.input_tick(pose.input_tick);
   m.input_state(to_pose(pose.input_state));
   return m;
@@ -88,6 +89,7 @@ formation::PoseSample from_msg(const msg::RobotPose& m) {
   s.has_station = m.has_station();
   s.station = from_pose(m.station());
   s.epoch = m.plan_epoch();
+  s.switch_state = from_pose(m.switch_state());
   s.input_tick = m.input_tick();
   s.input_state = from_pose(m.input_state());
   return s;

@@ -133,12 +133,14 @@ class RobotAgent {
   std::optional<Transition> transition_;
   std::uint32_t last_epoch_ = UINT32_MAX;
   double last_replan_s_ = 0.0;
-  // The planning input this robot offers (its state at input_tick_), and whether this agent
-  // waits for the others' offers for that tick (since waiting_since_s_).
-  std::uint64_t input_tick_ = 0;
-  control::RobotMeasurement input_state_{};
-  bool waiting_ = false, planning_ = false, first_of_epoch_ = false;
-  double waiting_since_s_ = 0.0;
+  // The planning inputs this robot offers: its state at the plan's switch tick, and at the
+  // latest tick a replan asked for (input_tick_; the switch tick when none has); and whether
+  // this agent waits for the others' offers of the switch (since switch_since_s_) or of a
+  // replan (since waiting_since_s_). planning_: this agent plans the epoch's transitions.
+  std::uint64_t switch_tick_ = 0, input_tick_ = 0;
+  control::RobotMeasurement switch_state_{}, input_state_{};
+  bool planning_ = false, first_pending_ = false, replan_pending_ = false;
+  double switch_since_s_ = 0.0, waiting_since_s_ = 0.0;
   std::optional<Transition::Stray> own_stray_;  // why it waits for a replan's input
   std::deque<std::pair<std::uint64_t, control::RobotMeasurement>> own_history_;
   // The assignment the controller state belongs to; a change resets it.

@@ -30,9 +30,11 @@ struct PoseSample {
   // sees it (a follower's received reference; none for the leader or an idle robot).
   bool has_station = false;
   control::RobotMeasurement station;
-  // Agreement on planned transitions: the plan this robot acts on, and the planning input it
-  // offers for it: its own state at input_tick (the switch tick, or a later replan's).
+  // Agreement on planned transitions: the plan this robot acts on, and the planning inputs it
+  // offers for it: its own state at the plan's switch tick, and at input_tick (a later
+  // replan's; the switch tick when none has been asked for).
   std::uint32_t epoch = 0;
+  control::RobotMeasurement switch_state;
   std::uint64_t input_tick = 0;
   control::RobotMeasurement input_state;
 };
