@@ -19,19 +19,20 @@ if awk -F, 'NR > 1 && $16 != 0 { bad++ } END { exit !bad }' "$out/dds/trajectory
   exit 1
 fi
 echo "identical: $rows lines"
+# Runs SCENARIO over DDS (lockstep) and its resolved copy in process; the trajectories must be
+# the same bytes (cmp fails the script otherwise: set -e).
+same_run() {
+  local name=$1 scenario=$2 what=$3
+  "$root/scripts/netns-run" "$echelon" --log-level warn run "$scenario" --out "$out/$name-dds" \
+    --domain "$domain"
+  "$echelon" --log-level warn run "$out/$name-dds/scenario.yaml" --out "$out/$name-in-process" \
+    --in-process
+  cmp "$out/$name-dds/trajectory.csv" "$out/$name-in-process/trajectory.csv"
+  echo "identical $what: $(wc -l < "$out/$name-dds/trajectory.csv") lines"
+}
 # The same for a planned formation switch: every robot's agent plans the whole formation from
 # the states every robot offers in its poses, and the plans must agree with the in-process run's.
-"$root/scripts/netns-run" "$echelon" --log-level warn run "$root/scenarios/line-to-column.yaml" \
-  --out "$out/switch-dds" --domain "$domain"
-"$echelon" --log-level warn run "$out/switch-dds/scenario.yaml" --out "$out/switch-in-process" \
-  --in-process
-cmp "$out/switch-dds/trajectory.csv" "$out/switch-in-process/trajectory.csv"
-echo "identical with a planned switch: $(wc -l < "$out/switch-dds/trajectory.csv") lines"
+same_run switch "$root/scenarios/line-to-column.yaml" "with a planned switch"
 # And over an impaired network: the link model decides, in sim time, which pose each robot reads
 # at each tick, and a lockstep robot waits for exactly those.
-"$root/scripts/netns-run" "$echelon" --log-level warn run "$root/tests/data/impaired-switch.yaml" \
-  --out "$out/impaired-dds" --domain "$domain"
-"$echelon" --log-level warn run "$out/impaired-dds/scenario.yaml" --out "$out/impaired-in-process" \
-  --in-process
-cmp "$out/impaired-dds/trajectory.csv" "$out/impaired-in-process/trajectory.csv"
-echo "identical over an impaired network: $(wc -l < "$out/impaired-dds/trajectory.csv") lines"
+same_run impaired "$root/tests/data/impaired-switch.yaml" "over an impaired network"

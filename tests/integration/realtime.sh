@@ -8,14 +8,8 @@
 set -uo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
-"$root/scripts/netns-run" "$echelon" --log-level info run "$root/tests/data/realtime-circle.yaml" \
-  --out "$out/run" --domain "$domain" > "$out/run.log" 2>&1
-rc=$?
-if [ $rc -ne 0 ]; then
-  echo "FAILED: echelon run exited $rc; its log (warnings and errors):"
-  grep -E "warn|error|critical" "$out/run.log" | tail -40
-  exit 1
-fi
+. "$(dirname "$0")/run_or_explain.sh"
+run_or_explain "$out/run.log" "$root/tests/data/realtime-circle.yaml" --out "$out/run" --domain "$domain"
 python3 - "$out/run" "$out/run.log" <<'PY'
 import csv, json, os, sys
 def fail(why):

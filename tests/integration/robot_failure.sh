@@ -7,7 +7,13 @@ set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 "$echelon" --log-level warn run "$root/tests/data/switch.yaml" --out "$out/resolved" --in-process
-scenario=$out/resolved/scenario.yaml
+# Paced at 2 x (20 s of wall time) rather than the file's 4 x: the status probe, started 2 s
+# after the kill, needs the run to last while it discovers a domain of seven participants, one
+# of them dead and not yet expired (on a loaded machine that took more than the 4 s the 4 x
+# run leaves).
+scenario=$out/scenario.yaml
+sed -E 's/realtime_factor: [0-9.]+/realtime_factor: 2/' "$out/resolved/scenario.yaml" > "$scenario"
+grep -q "realtime_factor: 2" "$scenario"
 ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns-run" bash -c '
   set -euo pipefail
   common=(--scenario "$SCENARIO" --domain "$DOMAIN")

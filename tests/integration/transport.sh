@@ -10,14 +10,8 @@
 set -uo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
-"$root/scripts/netns-run" "$echelon" --log-level info run "$root/tests/data/transport-circle.yaml" \
-  --out "$out/run" --domain "$domain" > "$out/run.log" 2>&1
-rc=$?
-if [ $rc -ne 0 ]; then
-  echo "FAILED: echelon run exited $rc; its warnings and errors:"
-  grep -E "warn|error|critical" "$out/run.log" | tail -30
-  exit 1
-fi
+. "$(dirname "$0")/run_or_explain.sh"
+run_or_explain "$out/run.log" "$root/tests/data/transport-circle.yaml" --out "$out/run" --domain "$domain"
 python3 - "$out/run/metrics.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
