@@ -40,6 +40,18 @@ case "${1:-}" in
     ;;
   test)
     deps; build
+    # The transport model's teardown (datagrams still held when the participants go) under
+    # AddressSanitizer: the echelon executable alone, built a second time with it. Before the
+    # suite, so that ctest's summary closes the output.
+    cmake -S . -B "$BUILD_DIR-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS="-fsanitize=address -fno-omit-frame-pointer" \
+      -DECHELON_BUILD_TESTS=OFF -DECHELON_BUILD_BENCH=OFF >/dev/null
+    cmake --build "$BUILD_DIR-asan" -j "$JOBS" --target echelon
+    # Fast DDS 2.9.1 itself trips the new/delete size check (docs: FASTDDS notes); leaks are
+    # not what this looks for.
+    ASAN_OPTIONS=new_delete_type_mismatch=0:detect_leaks=0 \
+      tests/integration/transport.sh "$BUILD_DIR-asan/services/echelon" "$PWD" \
+      "$BUILD_DIR-asan/transport-under-asan" 48
     scripts/netns-run ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
     ;;
   *) echo "usage: $0 demo|test|deps|build" >&2; exit 2 ;;

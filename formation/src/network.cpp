@@ -71,7 +71,7 @@ PeerView::PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots,
     : self_(self) {
   for (std::uint32_t id : robots)
     if (id != self)
-      peers_.emplace(id, Peer{LinkModel(id, self, net.between(id, self), net.seed, period_s)});
+      peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s)));
 }
 
 void PeerView::receive(const PoseSample& s) {

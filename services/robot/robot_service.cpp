@@ -241,7 +241,11 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   static formation::NetworkSpec read_model(const Scenario& sc) {
     formation::NetworkSpec net = sc.run.network;
     if (sc.network_model == "transport")
-      for (auto& l : net.links) l.impairment = formation::LinkImpairment{.noise = l.impairment.noise};
+      for (auto& l : net.links) {
+        formation::LinkImpairment noise_only;
+        noise_only.noise = l.impairment.noise;
+        l.impairment = noise_only;
+      }
     return net;
   }
   static std::vector<std::uint32_t> ids_of(const Scenario& sc) {

@@ -9,7 +9,13 @@ run_or_explain() {
   local rc=$?
   if [ $rc -ne 0 ]; then
     echo "FAILED: echelon run exited $rc; its log (warnings and errors):"
-    grep -E "warn|error|critical" "$log" | tail -40
+    grep -E "warn|error|critical|Sanitizer" "$log" | tail -40
+    exit 1
+  fi
+  # Under a sanitizer build, any report fails the test, even one that left the exit status 0.
+  if grep -q "Sanitizer" "$log"; then
+    echo "FAILED: a sanitizer reported:"
+    grep -A20 "Sanitizer" "$log" | head -60
     exit 1
   fi
 }

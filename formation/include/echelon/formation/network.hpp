@@ -15,6 +15,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "echelon/controllers/types.hpp"
@@ -143,6 +144,7 @@ class PeerView {
 
  private:
   struct Peer {
+    explicit Peer(LinkModel l) : link(std::move(l)) {}
     LinkModel link;
     std::uint64_t decided_up_to = 0;  // samples of ticks below this are decided
     std::deque<std::pair<std::uint64_t, Delivery>> pending;  // not lost, not yet usable or newer
