@@ -167,7 +167,9 @@ TEST(PeerView, OnALossyLinkHoldsTheLastSampleAndNeverGoesBack) {
     view.advance(k + 1);
     const PoseSample* s = view.latest(0);
     if (!s) continue;
-    if (any) EXPECT_GE(s->tick, last);
+    if (any) {
+      EXPECT_GE(s->tick, last);
+    }
     held += any && s->tick == last;
     last = s->tick;
     any = true;
