@@ -25,9 +25,9 @@ echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_fil
 target_link_libraries(test_formation PRIVATE echelon_formation)
 target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
-# Scenarios as the services load them, run in process.
-echelon_gtest(test_common common/test_agreement.cpp)
-target_link_libraries(test_common PRIVATE echelon_common)
+# Scenarios as the services load them, run in process; the transport model's decisions.
+echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp)
+target_link_libraries(test_common PRIVATE echelon_common echelon_dds)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME structure.pure_cores
@@ -71,6 +71,7 @@ add_test(NAME integration.malformed_network_lists_every_problem
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
                  "bad-network.yaml:12: network.model: must be sim or transport"
                  "bad-network.yaml:14: network.links[0].to: '7' is not a robot of this scenario (nor '*')"
+                 "bad-network.yaml:14: network.links[0].bandwidth_kbps: a capacity limits datagrams on the wire: model: transport only"
                  "bad-network.yaml:15: network.links[1].loss: is a probability: at most 1"
                  "bad-network.yaml:16: network.links[2].delay_ms: must be >= 0"
                  "bad-network.yaml:16: network.links[2].jitter_ms: must be a finite number"

@@ -11,7 +11,7 @@ followers: [{id: 1, controller: fuzzy, start: {x_m: -3.5, y_m: 0, heading_deg: 0
 network:
   model: carrier-pigeon
   links:
-    - {from: 0, to: 7, delay_ms: 100}
+    - {from: 0, to: 7, delay_ms: 100, bandwidth_kbps: 64}
     - {from: '*', to: '*', loss: 1.5}
     - {from: 0, to: 1, delay_ms: -5, jitter_ms: .nan}
     - {from: manager, to: 1, topic: plan, delay_ms: 10}

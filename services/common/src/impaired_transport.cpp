@@ -37,7 +37,8 @@ formation::LinkImpairment WireImpairment::between(std::uint32_t from) const {
   return network_.between(from, self_);
 }
 
-WireImpairment::Fate WireImpairment::decide(const std::uint8_t* prefix) {
+WireImpairment::Fate WireImpairment::decide(const std::uint8_t* prefix, std::size_t size,
+                                            std::chrono::steady_clock::time_point now) {
   GuidPrefix key;
   std::memcpy(key.data(), prefix, key.size());
   std::lock_guard<std::mutex> lock(mutex_);
@@ -56,6 +57,21 @@ WireImpairment::Fate WireImpairment::decide(const std::uint8_t* prefix) {
   const auto delay = [&] { return std::max(0.0, im.delay_ms + im.jitter_ms * gauss_(rng_)); };
   f.drop = uniform_(rng_) < loss;
   f.delay_ms = delay();
+  if (im.bandwidth_kbps > 0.0 && !f.drop) {
+    // Serialized behind what is on the link already; a datagram that would wait more than a
+    // second (a full buffer) is dropped.
+    auto& free_at = free_at_[who->second];
+    const auto start = std::max(now, free_at);
+    const double queued_ms = std::chrono::duration<double, std::milli>(start - now).count();
+    if (queued_ms > 1000.0) {
+      f.drop = true;
+    } else {
+      const double send_ms = static_cast<double>(size) * 8.0 / im.bandwidth_kbps;
+      free_at = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double, std::milli>(send_ms));
+      f.delay_ms += queued_ms + send_ms;
+    }
+  }
   if (uniform_(rng_) < im.duplicate) {
     f.copy_delay_ms = delay();
     ++counters_.duplicated;
@@ -111,7 +127,7 @@ class ImpairedTransport : public rtps::ChainingTransport {
       next->OnDataReceived(buffer, size, local, remote);
       return;
     }
-    const WireImpairment::Fate f = wire_->decide(buffer + 8);
+    const WireImpairment::Fate f = wire_->decide(buffer + 8, size);
     if (!f.impaired || (!f.drop && f.delay_ms == 0.0 && !f.copy_delay_ms)) {
       if (f.drop) return;
       std::lock_guard<std::mutex> deliver(deliver_);

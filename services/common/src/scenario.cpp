@@ -613,7 +613,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       const std::string pre = "network.links[" + std::to_string(i) + "]";
       const YAML::Node l = links[i];
       r.only(l, pre, {"from", "to", "topic", "delay_ms", "jitter_ms", "loss", "burst",
-                      "duplicate", "noise"});
+                      "duplicate", "bandwidth_kbps", "noise"});
       formation::LinkRule rule;
       for (auto [key, end] : {std::pair{"from", &rule.from}, std::pair{"to", &rule.to}}) {
         const std::string who = r.text(l, pre, key, "*");
@@ -649,6 +649,11 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       };
       im.loss = probability(l, pre, "loss", 0.0);
       im.duplicate = probability(l, pre, "duplicate", 0.0);
+      im.bandwidth_kbps = r.non_negative(l, pre, "bandwidth_kbps", 0.0);
+      if (im.bandwidth_kbps > 0.0 && sc.network_model != "transport")
+        r.problem(l["bandwidth_kbps"], pre + ".bandwidth_kbps",
+                  "a capacity limits datagrams on the wire: model: transport only (a pose "
+                  "sample every tick is a few kbit/s)");
       if (l["burst"].IsDefined()) {
         const YAML::Node bn = l["burst"];
         const std::string bp = pre + ".burst";

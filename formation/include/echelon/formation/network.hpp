@@ -64,9 +64,13 @@ struct LinkImpairment {
   double loss = 0.0;       // Bernoulli, per sample (ignored when burst is given)
   std::optional<BurstLoss> burst;
   double duplicate = 0.0;  // probability of a second copy with its own delay
+  // The wire's capacity (transport model only; 0: unlimited): each datagram takes size / rate
+  // on the link after those before it, and one that would wait more than a second is dropped.
+  double bandwidth_kbps = 0.0;
   LinkNoise noise;
   bool perfect() const {
-    return delay_ms == 0 && jitter_ms == 0 && loss == 0 && !burst && duplicate == 0 && !noise.any();
+    return delay_ms == 0 && jitter_ms == 0 && loss == 0 && !burst && duplicate == 0 &&
+           bandwidth_kbps == 0 && !noise.any();
   }
 };
 

@@ -13,6 +13,8 @@
 #pragma once
 
 #include <array>
+#include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -47,7 +49,9 @@ class WireImpairment {
     double delay_ms = 0.0;
     std::optional<double> copy_delay_ms;  // a duplicate
   };
-  Fate decide(const std::uint8_t* prefix);
+  // A datagram of `size` bytes from the participant with this GUID prefix, arriving at `now`.
+  Fate decide(const std::uint8_t* prefix, std::size_t size,
+              std::chrono::steady_clock::time_point now = std::chrono::steady_clock::now());
 
   struct Counters {
     std::uint64_t impaired = 0, dropped = 0, duplicated = 0;
@@ -60,6 +64,7 @@ class WireImpairment {
   formation::NetworkSpec network_;
   std::map<GuidPrefix, std::uint32_t> robot_of_;
   std::map<std::uint32_t, bool> bad_;  // Gilbert-Elliott state per link
+  std::map<std::uint32_t, std::chrono::steady_clock::time_point> free_at_;  // bandwidth: link busy until
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::normal_distribution<double> gauss_{0.0, 1.0};
