@@ -32,17 +32,7 @@ variant("reliable-keep-last-1", "RELIABLE", "<historyQos><kind>KEEP_LAST</kind><
 variant("reliable-keep-all", "RELIABLE", "<historyQos><kind>KEEP_ALL</kind></historyQos>")
 PY
 cp "$root/deploy/qos/loopback.xml" "$out/best-effort-keep-last-1.xml"
-/usr/bin/python3 - "$root" "$delay" "$loss" > "$out/scenario.yaml" <<'PY'
-import re, sys
-root, delay, loss = sys.argv[1:]
-s = open(root + "/scenarios/circle-column.yaml").read().replace("../config", root + "/config")
-s = re.sub(r"(?m)^duration_s: .*$", "duration_s: 30", s)
-s = re.sub(r"(?ms)^timing:\n(  .*?\n)+", "timing: {mode: realtime, realtime_factor: 1, control_period_s: 0.02, "
-           "physics_substeps: 20, torque_lifespan_s: 0.1}\n", s)
-s += ("network:\n  model: transport\n  links: [{from: '*', to: '*', delay_ms: %s, loss: %s}]\n"
-      "  compensation: {max_age_s: 0.5}\n" % (delay, loss))
-print(s, end="")
-PY
+/usr/bin/python3 "$root/tools/transport_scenario.py" "$root" "$delay" "$loss" > "$out/scenario.yaml"
 echo "qos,seed,rms_m,median_latency_ms,p99_latency_ms,loss" > "$out/qos-compare.csv"
 for seed in $(seq 1 "$seeds"); do
   for q in best-effort-keep-last-1 reliable-keep-last-1 reliable-keep-all; do

@@ -24,17 +24,7 @@ for cell in "50 0.1" "100 0.2"; do
     dir=$out/$delay-$loss-$seed
     mkdir -p "$dir"
     # The committed scenario, 30 s in real time at 1x, with the cell on the wire.
-    /usr/bin/python3 - "$root" "$delay" "$loss" > "$dir/scenario.yaml" <<'PY'
-import re, sys
-root, delay, loss = sys.argv[1:]
-s = open(root + "/scenarios/circle-column.yaml").read().replace("../config", root + "/config")
-s = re.sub(r"(?m)^duration_s: .*$", "duration_s: 30", s)
-s = re.sub(r"(?ms)^timing:\n(  .*?\n)+", "timing: {mode: realtime, realtime_factor: 1, control_period_s: 0.02, "
-           "physics_substeps: 20, torque_lifespan_s: 0.1}\n", s)
-s += ("network:\n  model: transport\n  links: [{from: '*', to: '*', delay_ms: %s, loss: %s}]\n"
-      "  compensation: {max_age_s: 0.5}\n" % (delay, loss))
-print(s, end="")
-PY
+    /usr/bin/python3 "$root/tools/transport_scenario.py" "$root" "$delay" "$loss" > "$dir/scenario.yaml"
     "$root/scripts/netns-run" "$echelon" --log-level warn run "$dir/scenario.yaml" --out "$dir/transport" --seed "$seed"
     sed -e 's/model: transport/model: sim/' -e 's/mode: realtime/mode: lockstep/' \
       "$dir/transport/scenario.yaml" > "$dir/sim.yaml"
