@@ -195,15 +195,14 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
   }
   // A follower that has strayed from its own path asks everyone for their state now (the
   // others learn of it from the input tick it offers).
+  // Only itself: its own state is exact, the others' are what the network let through.
   if (!transition_ || t - last_replan_s_ < spec_.transition->replan_interval_s) return;
-  const TransitionPath* path = transition_->find(spec_.id);
-  if (!path || path->kind() != TransitionPath::Kind::kPlanned || t >= path->end_s()) return;
-  const control::VirtualFollower target = path->at(t);
-  const double e = std::hypot(own.x_m - target.x_m, own.y_m - target.y_m);
-  if (e <= spec_.transition->replan_error_m) return;
+  const StateLookup itself = [&](std::uint32_t id) { return id == spec_.id ? &own : nullptr; };
+  const auto stray = transition_->strayed(t, itself, spec_.transition->replan_error_m);
+  if (!stray) return;
   offer(tick);
   replan_pending_ = true;
-  own_stray_ = Transition::Stray{spec_.id, e};
+  own_stray_ = stray;
   last_replan_s_ = t;
 }
 

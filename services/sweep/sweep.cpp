@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -77,8 +78,7 @@ struct Result {
   double used_share = 1.0;  // of the samples decided on the followers' reference links: read
 };
 
-Result run_one(const Options& o, const Job& job) {
-  Scenario sc = load_scenario(o.scenario, job.seed);
+Result run_one(Scenario sc, const Job& job) {
   // The cell's delay and loss on every robot-to-robot link; the scenario's jitter and noise
   // stay, bursts give way to the cell's Bernoulli loss.
   auto& links = sc.run.network.links;
@@ -159,6 +159,9 @@ int run(const Options& o) {
             first.name, o.delays_ms.size(), o.losses.size(), seeds.size(),
             o.compensation == "both" ? " x 2 (compensation off, on)" : "", jobs.size(), workers);
 
+  // Each seed's scenario is loaded once (starts drawn), every cell of it runs on a copy.
+  std::map<std::uint64_t, Scenario> scenario_of;
+  for (std::uint64_t seed : seeds) scenario_of.emplace(seed, load_scenario(o.scenario, seed));
   std::vector<Result> results(jobs.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex failure_mutex;
@@ -169,7 +172,7 @@ int run(const Options& o) {
     pool.emplace_back([&] {
       for (std::size_t i; (i = next++) < jobs.size();) {
         try {
-          results[i] = run_one(o, jobs[i]);
+          results[i] = run_one(scenario_of.at(jobs[i].seed), jobs[i]);
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(failure_mutex);
           failure = e.what();

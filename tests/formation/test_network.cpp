@@ -41,15 +41,19 @@ TEST(LinkModel, DelayIsQuantizedToTheTicksAfterTheSampleArrives) {
   }
 }
 
+// The share of n samples a link with `im` loses.
+double lost_share(const LinkImpairment& im, std::uint64_t seed, int n) {
+  LinkModel link(0, 1, im, seed, kPeriod);
+  int lost = 0;
+  for (int m = 0; m < n; ++m) lost += link.next(m).lost;
+  return lost / double(n);
+}
+
 TEST(LinkModel, BernoulliLossLosesItsShare) {
   LinkImpairment im;
   im.loss = 0.2;
-  LinkModel link(0, 1, im, 3, kPeriod);
-  int lost = 0;
-  const int n = 100000;
-  for (int m = 0; m < n; ++m) lost += link.next(m).lost;
-  // Binomial: sd = sqrt(n p (1 - p)) / n = 0.00126; 5 sd.
-  EXPECT_NEAR(lost / double(n), 0.2, 0.0064);
+  // Binomial over 100000 samples: sd = sqrt(p (1 - p) / n) = 0.00126; 5 sd.
+  EXPECT_NEAR(lost_share(im, 3, 100000), 0.2, 0.0064);
 }
 
 TEST(LinkModel, GilbertElliottLosesInBurstsAtTheChainsStationaryRate) {
@@ -78,11 +82,7 @@ TEST(LinkModel, ADuplicateOnlyHelps) {
   LinkImpairment im;
   im.loss = 0.3;
   im.duplicate = 1.0;
-  LinkModel link(0, 1, im, 9, kPeriod);
-  int lost = 0;
-  const int n = 100000;
-  for (int m = 0; m < n; ++m) lost += link.next(m).lost;
-  EXPECT_NEAR(lost / double(n), 0.09, 0.005);
+  EXPECT_NEAR(lost_share(im, 9, 100000), 0.09, 0.005);
 }
 
 TEST(LinkModel, TheSameSeedGivesTheSameNetworkAndLinksDiffer) {

@@ -134,7 +134,8 @@ struct Transition {
   std::vector<TransitionPath> paths;  // the followers of the plan
   const TransitionPath* find(std::uint32_t id) const;
   // The follower farthest off its path at t (still on it, before its end) if that is more than
-  // `limit`, with how far; nullopt otherwise.
+  // `limit`, with how far; nullopt otherwise. Followers `states` does not know are not checked
+  // (an agent checks only itself).
   struct Stray {
     std::uint32_t id;
     double error_m;
