@@ -8,7 +8,8 @@ function(echelon_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-echelon_gtest(test_simulator simulator/test_dynamics.cpp simulator/test_world.cpp)
+echelon_gtest(test_simulator simulator/test_dynamics.cpp simulator/test_world.cpp
+              simulator/test_motor_driver.cpp)
 target_link_libraries(test_simulator PRIVATE echelon_simulator)
 
 echelon_gtest(test_validation validation/test_mujoco.cpp)
@@ -26,7 +27,7 @@ target_link_libraries(test_formation PRIVATE echelon_formation)
 target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # Scenarios as the services load them, run in process; the transport model's decisions.
-echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp)
+echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp)
 target_link_libraries(test_common PRIVATE echelon_common echelon_dds)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -55,33 +56,44 @@ endfunction()
 
 echelon_dds_test(integration.lockstep_dds_equals_in_process lockstep_equals_in_process.sh 41)
 
-add_test(NAME integration.malformed_scenario_lists_every_problem
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
-                 "bad-scenario.yaml:2: duration_s: must be > 0"
-                 "bad-scenario.yaml:4: timing.mode: must be lockstep or realtime"
-                 "bad-scenario.yaml:7: formation.initial: unknown formation 'hexagon'"
-                 "bad-scenario.yaml:10: leader.path.geometry.radius_m: must be non-zero"
-                 "bad-scenario.yaml:13: followers[1].id: robot 1 is defined twice"
-                 "bad-scenario.yaml:13: followers[1].controller: unknown controller 'telepathy'"
-                 "bad-scenario.yaml:15: colour: unknown key"
-                 -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-scenario.yaml
-                 --out ${CMAKE_CURRENT_BINARY_DIR}/never --in-process)
+# A scenario file that must be refused, every listed message printed (file:line: key: what).
+function(echelon_refused_scenario name file)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh ${ARGN}
+                   -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/${file}
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/never --in-process)
+endfunction()
 
-add_test(NAME integration.malformed_network_lists_every_problem
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
-                 "bad-network.yaml:12: network.model: must be sim or transport"
-                 "bad-network.yaml:14: network.links[0].to: '7' is not a robot of this scenario (nor '*')"
-                 "bad-network.yaml:14: network.links[0].bandwidth_kbps: a capacity limits datagrams on the wire: model: transport only"
-                 "bad-network.yaml:15: network.links[1].loss: is a probability: at most 1"
-                 "bad-network.yaml:16: network.links[2].delay_ms: must be >= 0"
-                 "bad-network.yaml:16: network.links[2].jitter_ms: must be a finite number"
-                 "bad-network.yaml:17: network.links[3].from: the manager's links carry plans"
-                 "bad-network.yaml:17: network.links[3].topic: the sim model impairs robot-to-robot poses only"
-                 "bad-network.yaml:18: network.links[4].burst.p_bad_to_good: is a probability: at most 1"
-                 "bad-network.yaml:18: network.links[4].loss: give loss or burst, not both"
-                 "bad-network.yaml:18: network.links[4].latency: unknown key"
-                 -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-network.yaml
-                 --out ${CMAKE_CURRENT_BINARY_DIR}/never --in-process)
+echelon_refused_scenario(integration.malformed_scenario_lists_every_problem bad-scenario.yaml
+  "bad-scenario.yaml:2: duration_s: must be > 0"
+  "bad-scenario.yaml:4: timing.mode: must be lockstep or realtime"
+  "bad-scenario.yaml:7: formation.initial: unknown formation 'hexagon'"
+  "bad-scenario.yaml:10: leader.path.geometry.radius_m: must be non-zero"
+  "bad-scenario.yaml:13: followers[1].id: robot 1 is defined twice"
+  "bad-scenario.yaml:13: followers[1].controller: unknown controller 'telepathy'"
+  "bad-scenario.yaml:15: colour: unknown key")
+
+echelon_refused_scenario(integration.malformed_network_lists_every_problem bad-network.yaml
+  "bad-network.yaml:12: network.model: must be sim or transport"
+  "bad-network.yaml:14: network.links[0].to: '7' is not a robot of this scenario (nor '*')"
+  "bad-network.yaml:14: network.links[0].bandwidth_kbps: a capacity limits datagrams on the wire: model: transport only"
+  "bad-network.yaml:15: network.links[1].loss: is a probability: at most 1"
+  "bad-network.yaml:16: network.links[2].delay_ms: must be >= 0"
+  "bad-network.yaml:16: network.links[2].jitter_ms: must be a finite number"
+  "bad-network.yaml:17: network.links[3].from: the manager's links carry plans"
+  "bad-network.yaml:17: network.links[3].topic: the sim model impairs robot-to-robot poses only"
+  "bad-network.yaml:18: network.links[4].burst.p_bad_to_good: is a probability: at most 1"
+  "bad-network.yaml:18: network.links[4].loss: give loss or burst, not both"
+  "bad-network.yaml:18: network.links[4].latency: unknown key")
+
+echelon_refused_scenario(integration.duplicate_yaml_keys_are_refused duplicate-key.yaml
+  "duplicate-key.yaml:4: duration_s: given twice (first on line 2)"
+  "duplicate-key.yaml:13: followers[0].id: given twice (first on line 13)")
+
+echelon_refused_scenario(integration.out_of_range_scenario_values_are_refused bad-limits.yaml
+  "bad-limits.yaml:2: duration_s: at most 86400 s (a day)"
+  "bad-limits.yaml:9: robot_model.watchdog.brake: unknown key"
+  "bad-limits.yaml:9: robot_model.watchdog.timeout_s: must be > 0")
 
 echelon_dds_test(integration.runtime_formation_switch_converges runtime_switch.sh 42)
 
@@ -91,6 +103,8 @@ echelon_dds_test(integration.realtime_mode_holds_the_formation realtime.sh 45)
 echelon_dds_test(integration.killed_robot_does_not_stop_the_run robot_failure.sh 44)
 echelon_dds_test(integration.transport_impairs_as_configured transport.sh 46)
 echelon_dds_test(integration.net_set_changes_a_running_network net_set.sh 47)
+echelon_dds_test(integration.sweep_runs_cells_over_dds sweep_transport.sh 50)
+echelon_dds_test(integration.launcher_faults_leave_no_orphans launcher_failure.sh 49)
 
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
         line-to-column-push)

@@ -13,3 +13,6 @@ wheel_viscous_nms: 0.0
 footprint_length_m: 2.0     # outline for collision checks, centred on the axle midpoint
 footprint_width_m: 1.5
 model: first-principles     # or: paper (Eq. (5) as printed)
+# The motor drivers' command watchdog (docs/dynamics.md): no valid command for timeout_s and
+# the drivers brake both wheels to a stop at about deceleration_mps2.
+watchdog: {timeout_s: 0.1, deceleration_mps2: 1.0, settle_speed_mps: 0.05}

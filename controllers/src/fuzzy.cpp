@@ -300,6 +300,18 @@ class FllParser {
       if (sys_.term_names_[t] == w[0]) return problem("term '" + w[0] + "' defined twice");
     if (term.kind == TermKind::kGaussian && !(term.p[1] > 0.0))
       return problem("term '" + w[0] + "': Gaussian standard deviation must be > 0");
+    for (std::size_t i = 0; i < need; ++i)
+      if (std::isnan(term.p[i])) return problem("term '" + w[0] + "': a parameter is nan");
+    if (!std::isfinite(term.height)) return problem("term '" + w[0] + "': the height must be finite");
+    // Triangle and Trapezoid vertices in order, a Ramp's two ends apart: fuzzylite would
+    // accept the others and give memberships without meaning.
+    if (term.kind == TermKind::kTriangle || term.kind == TermKind::kTrapezoid)
+      for (std::size_t i = 1; i < need; ++i)
+        if (term.p[i] < term.p[i - 1])
+          return problem("term '" + w[0] + "': " + w[1] + " vertices must be in order (" +
+                         w[2 + i - 1] + " > " + w[2 + i] + ")");
+    if (term.kind == TermKind::kRamp && term.p[0] == term.p[1])
+      return problem("term '" + w[0] + "': a Ramp's start and end must differ");
     sys_.terms_.push_back(term);
     sys_.term_names_.push_back(w[0]);
     term_lines_.push_back(line_);
@@ -343,6 +355,7 @@ class FllParser {
         return problem("term '" + w[0] + "' defined twice");
       double v = 0.0;
       if (!number(w[2], v)) return;
+      if (!std::isfinite(v)) return problem("term '" + w[0] + "': the constant must be finite");
       out.term_names.push_back(w[0]);
       out.term_values.push_back(v);
       return;

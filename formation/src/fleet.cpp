@@ -23,7 +23,10 @@ Fleet::Fleet(const RunSpec& spec)
       period_s_(spec.control_period_s),
       substeps_(spec.physics_substeps),
       final_tick_(static_cast<std::uint64_t>(std::llround(spec.duration_s / spec.control_period_s))) {
-  for (const auto& r : spec.robots) ids_.push_back(r.id);
+  for (const auto& r : spec.robots) {
+    ids_.push_back(r.id);
+    drivers_.emplace_back(r.model, r.watchdog);
+  }
 }
 
 void Fleet::step() {

@@ -113,13 +113,19 @@ std::vector<RobotMetrics> compute_metrics(const std::vector<TrajectoryRow>& rows
     x.control_effort += (r.tau_l_nm * r.tau_l_nm + r.tau_r_nm * r.tau_r_nm) * o.control_period_s;
     x.energy_j += (std::abs(r.tau_l_nm * r.wl_radps) + std::abs(r.tau_r_nm * r.wr_radps)) *
                   o.control_period_s;
-    if (r.status != 0) ++x.braking_ticks;
+    // Status 255 is a row the recorder filled in for a robot whose torque never came: silent,
+    // not braking.
+    if (r.status == kNoCommandStatus) ++x.silent_ticks;
+    else if (r.status != 0) ++x.braking_ticks;
     x.max_torque_nm = std::max({x.max_torque_nm, std::abs(r.tau_l_nm), std::abs(r.tau_r_nm)});
   }
   std::vector<RobotMetrics> out;
   for (auto& [id, x] : m) {
     x.rms_error_m = std::sqrt(all[id].first / std::max(1, all[id].second));
-    x.rms_error_after_m = std::sqrt(after[id].first / std::max(1, after[id].second));
+    // A run that ended before the window has no error after it: NaN (null in metrics.json).
+    x.rms_error_after_m = after[id].second ? std::sqrt(after[id].first / after[id].second)
+                                           : std::numeric_limits<double>::quiet_NaN();
+    if (!after[id].second) x.max_error_after_m = std::numeric_limits<double>::quiet_NaN();
     out.push_back(x);
   }
   return out;

@@ -4,12 +4,15 @@
 #include <cstdio>
 #include <exception>
 
+#include "../run/launcher.hpp"
 #include "commands.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/version.hpp"
 
 int main(int argc, char** argv) {
+  // Started by `echelon run` or `echelon sweep`: never outlive it.
+  if (echelon::run::launcher_gone()) return 130;
   CLI::App app{
       "echelon: leader-follower formation control of wheeled robots over DDS.\n"
       "Dynamics and fuzzy torque control after Alipour, Ghiasvand and Tarvirdizadeh (2017).",

@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "checks.hpp"
 #include "commands.hpp"
 #include "echelon.h"
 #include "echelonPubSubTypes.h"
@@ -237,9 +238,11 @@ int status(const OperatorOptions& o) {
 }
 
 void domain_options(CLI::App* cmd, OperatorOptions& o) {
-  cmd->add_option("--domain", o.domain, "the run's DDS domain id (echelon run prints it)")->required();
+  cmd->add_option("--domain", o.domain, "the run's DDS domain id (echelon run prints it)")
+      ->required()
+      ->check(CLI::Range(0u, dds::kMaxDomain));
   cmd->add_option("--qos", o.qos, "QoS profiles file");
-  cmd->add_option("--timeout", o.timeout_s, "s to wait for an answer")->capture_default_str();
+  cmd->add_option("--timeout", o.timeout_s, "s to wait for an answer")->capture_default_str()->check(seconds(true));
 }
 
 }  // namespace
@@ -250,7 +253,8 @@ void add_operator(CLI::App& app) {
   formation->require_subcommand(1);
   auto* set = formation->add_subcommand("set", "Switch to a formation shape, now or at sim time T");
   set->add_option("shape", o->shape, "shape name (echelon formation list)")->required();
-  set->add_option("--at", o->at_s, "sim time of the switch in s (default: as soon as possible)");
+  set->add_option("--at", o->at_s, "sim time of the switch in s (default: as soon as possible)")
+      ->check(seconds(false));
   domain_options(set, *o);
   set->callback([o] { set_exit_status(request(*o, "set")); });
   auto* list = formation->add_subcommand("list", "List the shapes the manager knows");

@@ -8,6 +8,7 @@
 
 #include "../run/launcher.hpp"
 #include "../sweep/sweep.hpp"
+#include "checks.hpp"
 #include "commands.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/service.hpp"
@@ -20,7 +21,7 @@ void common_options(CLI::App* cmd, service::Options& o) {
   cmd->add_option("--scenario", o.scenario, "resolved scenario file (echelon run writes one)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--domain", o.domain, "DDS domain id")->required();
+  cmd->add_option("--domain", o.domain, "DDS domain id")->required()->check(CLI::Range(0u, dds::kMaxDomain));
   cmd->add_option("--qos", o.qos, "QoS profiles file (default: $ECHELON_QOS or deploy/qos/loopback.xml)");
   cmd->add_option("--startup-timeout", o.startup_timeout_s, "s to wait for the other services")
       ->capture_default_str();
@@ -80,10 +81,13 @@ void add_services(CLI::App& app) {
   run->add_option("scenario", r->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
   run->add_option("--out", r->out, "results folder")->required();
   run->add_flag("--in-process", r->in_process, "compose the same cores in this process, no DDS");
-  run->add_option("--domain", r->domain, "DDS domain id (default: picked from the process id)");
+  run->add_option("--domain", r->domain, "DDS domain id (default: picked from the process id)")
+      ->check(CLI::Range(1u, dds::kMaxDomain));
   run->add_option("--qos", r->qos, "QoS profiles file");
-  run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)");
-  run->add_option("--seed", r->seed, "replace the scenario's seed (initial poses, link noise)");
+  run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)")
+      ->check(seconds(true));
+  run->add_option("--seed", r->seed, "replace the scenario's seed (initial poses, link noise)")
+      ->check(whole_number());
   run->callback([r, &app] {
     r->log_level = app.get_option("--log-level")->as<std::string>();
     set_exit_status(run::run(*r));
@@ -102,7 +106,11 @@ void add_services(CLI::App& app) {
   sw->add_option("--model", s->model, "sim (sim-time link model, in process) or transport")
       ->capture_default_str();
   sw->add_option("--compensation", s->compensation, "on, off or both")->capture_default_str();
-  sw->add_option("--jobs", s->jobs, "parallel runs (default: one per core)");
+  sw->add_option("--jobs", s->jobs, "parallel runs (default: one per core; transport: 1)");
+  sw->add_option("--domain", s->domain, "transport: DDS domain of the first parallel run "
+                                        "(the next ones count up; default: picked)")
+      ->check(CLI::Range(1u, dds::kMaxDomain));
+  sw->add_option("--qos", s->qos, "transport: QoS profiles file for the runs");
   sw->add_flag("!--no-plots", s->plots, "write sweep.csv only");
   sw->callback([s, texts] {
     if (!(*texts)[0].empty()) s->delays_ms = sweep::parse_list((*texts)[0], "--delay-ms");

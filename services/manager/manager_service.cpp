@@ -106,6 +106,11 @@ int run_manager(const Options& o) {
       // "As soon as possible" is half a second of sim time ahead, on a tick.
       double at = r.at_time() < 0.0 ? now + 0.5 : r.at_time();
       at = std::ceil(at / period - 1e-9) * period;
+      if (at > sc.run.duration_s) {
+        answer(r, false, "time " + std::to_string(r.at_time()) + " s is after the run's end (" +
+                             std::to_string(sc.run.duration_s) + " s)");
+        continue;
+      }
       if (at < now) {
         answer(r, false, "time " + std::to_string(r.at_time()) + " s has passed (sim time " +
                              std::to_string(now) + " s)");

@@ -95,7 +95,7 @@ int run_record(const Options& o) {
         const auto& m = s->second;
         formation::TrajectoryRow row{next,   t,        r.id,       m.x(), m.y(), m.phi(),
                                      m.speed(), m.yaw_rate(), m.wl(), m.wr(), 0,     0,
-                                     0,      0,        0,          255};
+                                     0,      0,        0,          formation::kNoCommandStatus};
         if (const auto q = tq.find(r.id); q != tq.end()) {
           row.tau_l_nm = q->second.tau_l();
           row.tau_r_nm = q->second.tau_r();
@@ -122,7 +122,7 @@ int run_record(const Options& o) {
   else if (!dds::g_stop)
     log::error("recorder: the simulator's world writer did not appear within {} s",
                o.startup_timeout_s);
-  bool sim_seen = false;
+  bool sim_seen = false, sim_lost = false;
   while (heard && !dds::g_stop && next <= final_tick) {
     // The simulator's state writer went away: nothing more will come (in real time, states
     // may have been dropped on the way, so the last ticks can stay incomplete).
@@ -157,6 +157,8 @@ int run_record(const Options& o) {
     flush(false);
     if (sim_gone) {  // what was queued when it left has just been taken in: write it all
       flush(true);
+      sim_lost = next <= final_tick;
+      if (sim_lost) log::error("recorder: the simulator went away at tick {} of {}", next, final_tick);
       break;
     }
   }
@@ -172,7 +174,8 @@ int run_record(const Options& o) {
   std::vector<results::LinkReport> link_list;
   for (const auto& [key, l] : links) link_list.push_back(l);
   results::write_metrics((std::filesystem::path(o.out) / "metrics.json").string(), sc, rows,
-                         lockstep ? "dds-lockstep" : "dds-realtime", link_list);
+                         lockstep ? "dds-lockstep" : "dds-realtime", link_list,
+                         dds::g_stop ? dds::stop_reason() : sim_lost ? "simulator lost" : "finished");
   if (rows.empty()) {
     // A lost experiment must not pass for a short one.
     log::error("recorder: recorded NOTHING: no world sample reached the recorder ({} world "

@@ -2,10 +2,12 @@
 
 #include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +83,16 @@ int in_process(const Scenario& sc, const std::string& out) {
 
 }  // namespace
 
+bool launcher_gone() {
+  const char* named = std::getenv(kLauncherPidVariable);
+  if (!named || !*named) return false;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  // The launcher may have died between our start and the prctl: then nobody would tell us.
+  return std::to_string(getppid()) != named;
+}
+
+void name_as_launcher() { setenv(kLauncherPidVariable, std::to_string(getpid()).c_str(), 1); }
+
 int run(const Options& o) {
   // Resolve once (random poses drawn with the seed), write it, and run from what was written:
   // every process, and an in-process rerun, reads the same file.
@@ -110,6 +122,7 @@ int run(const Options& o) {
     children.push_back({name, spawn(args)});
   };
   dds::install_stop_handlers();
+  name_as_launcher();
   log::info("scenario '{}' over DDS on domain {}: {} robots, {} s ({})", sc.name, domain,
             sc.run.robots.size(), sc.run.duration_s,
             sc.mode == TimingMode::kLockstep ? "lockstep" : "real time");
@@ -128,7 +141,7 @@ int run(const Options& o) {
   const double limit = o.timeout_s > 0 ? o.timeout_s : 120.0 + 10.0 * sc.run.duration_s;
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(limit * 1000));
-  bool interrupted = false;
+  bool interrupted = false, timed_out = false;
   while (true) {
     reap(children);
     const bool core_done = children.front().done && children.back().done;  // record, sim
@@ -139,9 +152,9 @@ int run(const Options& o) {
       terminate(children, SIGTERM);
     }
     if (std::chrono::steady_clock::now() > deadline) {
-      log::error("the run did not finish within {:.0f} s: stopping it", limit);
-      terminate(children, SIGTERM);
-      interrupted = true;
+      log::error("the run did not finish within {:g} s: stopping it (--timeout)", limit);
+      terminate(children, dds::kTimeoutSignal);  // the recorder marks the run "timeout"
+      timed_out = true;
       break;
     }
     // A failed simulator ends the run at once.
@@ -168,13 +181,21 @@ int run(const Options& o) {
   if (killed) std::system("fastdds shm clean >/dev/null 2>&1");  // segments of killed processes
   int worst = 0;
   for (const auto& c : children)
-    if (c.status == 130 && interrupted) {
-      log::info("{} stopped", c.name);  // 130: it obeyed the interrupt
+    if (c.status == 130 && (interrupted || timed_out)) {
+      log::info("{} stopped", c.name);  // 130: it obeyed the stop
     } else if (c.status != 0) {
       log::error("{} exited with status {}", c.name, c.status);
       worst = worst ? worst : c.status;
     }
-  if (interrupted) return worst ? worst : 130;
+  // Distinct exit statuses: 124 a timeout (as timeout(1)), 130 an interrupt.
+  if (timed_out) {
+    log::error("timed out: partial results in {}", o.out);
+    return kTimeoutExit;
+  }
+  if (interrupted) {
+    log::warn("interrupted: partial results in {}", o.out);
+    return 130;
+  }
   if (worst == 0) log::info("results in {}", o.out);
   return worst;
 }

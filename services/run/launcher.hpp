@@ -20,6 +20,18 @@ struct Options {
   std::optional<std::uint64_t> seed;  // replaces the scenario's
 };
 
+// Exit status of a run stopped at its --timeout (as timeout(1)); an interrupt exits 130.
+constexpr int kTimeoutExit = 124;
+
+// The environment variable through which a launcher (echelon run, echelon sweep) names itself
+// to its children: a child started with it dies with that launcher (die_with_launcher).
+constexpr const char* kLauncherPidVariable = "ECHELON_LAUNCHER_PID";
+// Children call this first: once their launcher is gone (even SIGKILLed) they get SIGTERM and
+// stop as on Ctrl-C; a launcher that died before the call means stop now (true).
+bool launcher_gone();
+// A launcher calls this before it starts children.
+void name_as_launcher();
+
 int run(const Options& o);
 
 }  // namespace echelon::run

@@ -4,9 +4,11 @@
 // lifespan is applied (zero otherwise).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
-#include <mutex>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -30,7 +32,8 @@ using Clock = std::chrono::steady_clock;
 struct Command {
   std::uint64_t tick = 0;
   double tau_l = 0.0, tau_r = 0.0;
-  bool valid = false;
+  bool valid = false;   // an answer for `tick` came
+  bool usable = true;   // false: it was refused (it answers the tick, nothing is applied)
 };
 
 // The robots' torques as they arrive, kept in the middleware's listener thread: the newest
@@ -40,7 +43,8 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
  public:
   // final_tick: the run's last tick; a robot that has answered it and goes is done, not lost.
   TorqueBoard(const std::vector<formation::RobotSetup>& robots, std::uint64_t final_tick)
-      : robots_(robots), final_tick_(final_tick), latest_(robots.size()), live_(robots.size(), true) {
+      : robots_(robots), final_tick_(final_tick), latest_(robots.size()), live_(robots.size(), true),
+        refused_(robots.size(), 0) {
     for (std::size_t i = 0; i < robots.size(); ++i) index_[robots[i].id] = i;
   }
 
@@ -54,6 +58,15 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       if (it == index_.end()) continue;  // a stranger on our domain
       const std::size_t i = it->second;
       publisher_of_[info.publication_handle] = i;
+      // Never applied: a torque that is not a number or beyond the motors' limit. The robot
+      // gets what its drivers do without a command (zero, then the brake).
+      const double limit = robots_[i].model.params().max_torque_nm * (1.0 + 1e-9);
+      const bool usable = std::isfinite(t.tau_l()) && std::isfinite(t.tau_r()) &&
+                          std::abs(t.tau_l()) <= limit && std::abs(t.tau_r()) <= limit;
+      if (!usable && refused_[i]++ == 0)
+        log::warn("robot {}: refused its torque ({}, {}) N m for tick {}: not finite or beyond "
+                  "the {} N m limit (counted; the first is logged)",
+                  t.robot_id(), t.tau_l(), t.tau_r(), t.tick(), robots_[i].model.params().max_torque_nm);
       if (!live_[i]) {
         live_[i] = true;
         log::info("robot {} is back", t.robot_id());
@@ -62,7 +75,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       // newer command replaces the older.
       Command& c = latest_[i];
       if (t.tick() <= awaited_ && (!c.valid || t.tick() >= c.tick))
-        c = {t.tick(), t.tau_l(), t.tau_r(), true};
+        c = {t.tick(), t.tau_l(), t.tau_r(), true, usable};
     }
     if (complete()) cv_.notify_all();
   }
@@ -111,14 +124,20 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
     return false;
   }
 
-  // The torque to apply to robot i over the awaited tick: lockstep, its answer to this tick
-  // if it is live; real time, its newest command within the lifespan. Zero otherwise.
-  sim::WheelTorque command(std::size_t i, bool lockstep, std::uint64_t lifespan_ticks) {
+  // Robot i's command over the awaited tick: lockstep, its answer to this tick if it is live;
+  // real time, its newest command within the lifespan. None otherwise.
+  std::optional<sim::WheelTorque> command(std::size_t i, bool lockstep, std::uint64_t lifespan_ticks) {
     std::lock_guard<std::mutex> lock(mutex_);
     const Command& c = latest_[i];
     const bool fresh = lockstep ? live_[i] && answered(i)
                                 : c.valid && awaited_ - c.tick <= lifespan_ticks;
-    return fresh ? sim::WheelTorque{c.tau_l, c.tau_r} : sim::WheelTorque{};
+    if (!fresh || !c.usable) return std::nullopt;
+    return sim::WheelTorque{c.tau_l, c.tau_r};
+  }
+
+  std::uint64_t refused(std::size_t i) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return refused_[i];
   }
 
  private:
@@ -136,6 +155,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
   std::condition_variable cv_;
   std::vector<Command> latest_;
   std::vector<bool> live_;
+  std::vector<std::uint64_t> refused_;  // torques not applied (not finite, beyond the limit)
   std::map<dds::fdds::InstanceHandle_t, std::size_t> publisher_of_;
   std::uint64_t awaited_ = 0;
   int matched_ = 0;
@@ -241,7 +261,15 @@ int run_sim(const Options& o) {
           wall_start + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>((t + period) / sc.realtime_factor)));
     if (k == ticks) break;
-    for (std::size_t i = 0; i < n; ++i) fleet.set_torque(i, torques.command(i, lockstep, lifespan_ticks));
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool was_braking = fleet.driver(i).braking();
+      fleet.set_torque(i, torques.command(i, lockstep, lifespan_ticks));
+      if (fleet.driver(i).braking() != was_braking) {
+        if (was_braking) log::info("robot {}: commands again at t = {:.2f} s: brake released", robots[i].id, t);
+        else log::warn("robot {}: no command for {} s at t = {:.2f} s: its drivers brake it to a stop",
+                       robots[i].id, robots[i].watchdog.timeout_s, t);
+      }
+    }
     fleet.step();
     if (Clock::now() - last_report > std::chrono::seconds(2)) {
       last_report = Clock::now();
@@ -255,6 +283,9 @@ int run_sim(const Options& o) {
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   log::info("done: {:.0f} s simulated in {:.2f} s ({:.0f} x real time)", sc.run.duration_s, wall,
             sc.run.duration_s / wall);
+  for (std::size_t i = 0; i < n; ++i)
+    if (const auto r = torques.refused(i))
+      log::warn("robot {}: {} torque command(s) refused over the run", robots[i].id, r);
   if (loop_us.size() > 10) {
     std::sort(loop_us.begin(), loop_us.end());
     const auto at = [&](double q) { return loop_us[static_cast<std::size_t>(q * (loop_us.size() - 1))]; };

@@ -1,6 +1,13 @@
 #include "sweep.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,9 +20,14 @@
 #include <sstream>
 #include <thread>
 
+#include "../run/launcher.hpp"
+#include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/log.hpp"
+#include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
+
+extern char** environ;
 
 namespace echelon::sweep {
 
@@ -75,12 +87,14 @@ struct Result {
   double formation_rms = 0, worst_final = 0, worst_settling = 0, clearance = 0;
   bool contact = false, switch_done = true;
   double switch_completion_s = std::numeric_limits<double>::quiet_NaN();
-  double used_share = 1.0;  // of the samples decided on the followers' reference links: read
+  // Transport cells: what the robots measured on their links (means over the links).
+  double measured_latency_ms = std::numeric_limits<double>::quiet_NaN();
+  double measured_loss = std::numeric_limits<double>::quiet_NaN();
 };
 
-Result run_one(Scenario sc, const Job& job) {
-  // The cell's delay and loss on every robot-to-robot link; the scenario's jitter and noise
-  // stay, bursts give way to the cell's Bernoulli loss.
+// The cell's delay and loss on every robot-to-robot link; the scenario's jitter and noise
+// stay, bursts give way to the cell's Bernoulli loss.
+void apply(const Job& job, Scenario& sc) {
   auto& links = sc.run.network.links;
   if (links.empty()) links.push_back({});
   for (auto& l : links) {
@@ -92,7 +106,38 @@ Result run_one(Scenario sc, const Job& job) {
     if (!job.compensation) a.compensation.reset();
     else if (!a.compensation) a.compensation.emplace();
   }
-  const auto rows = formation::run_in_process(sc.run);
+}
+
+// The same cell as a scenario file for a real-time run over DDS with the transport model: the
+// edits of apply() made to the resolved scenario, at 1 x real time (the wire delays in wall
+// time: only at 1 x is that the cell's delay in sim time).
+std::string transport_cell(const Job& job, const Scenario& sc) {
+  YAML::Node root = YAML::Load(sc.resolved_yaml);
+  root["timing"]["mode"] = "realtime";
+  root["timing"]["realtime_factor"] = 1;
+  if (!root["network"]) root["network"] = YAML::Node(YAML::NodeType::Map);
+  YAML::Node net = root["network"];
+  net["model"] = "transport";
+  if (!net["links"] || net["links"].size() == 0) {
+    YAML::Node every(YAML::NodeType::Map);
+    every["from"] = "*";
+    every["to"] = "*";
+    net["links"].push_back(every);
+  }
+  for (YAML::Node l : net["links"]) {
+    l["delay_ms"] = job.delay_ms;
+    l["loss"] = job.loss;
+    l.remove("burst");
+  }
+  if (!job.compensation) net.remove("compensation");
+  else if (!net["compensation"]) net["compensation"]["max_age_s"] = formation::CompensationParams{}.max_age_s;
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+Result measure(const Job& job, const Scenario& sc, const std::vector<formation::TrajectoryRow>& rows) {
   const auto metrics = formation::compute_metrics(rows, sc.run.leader_id, sc.metrics);
   Result r{job, {}};
   double sum = 0;
@@ -120,6 +165,65 @@ Result run_one(Scenario sc, const Job& job) {
   return r;
 }
 
+Result run_in_process(Scenario sc, const Job& job) {
+  apply(job, sc);
+  return measure(job, sc, formation::run_in_process(sc.run));
+}
+
+std::string cell_name(const Job& job) {
+  char b[96];
+  std::snprintf(b, sizeof b, "d%g_l%g_s%llu_c%d", job.delay_ms, job.loss,
+                static_cast<unsigned long long>(job.seed), job.compensation ? 1 : 0);
+  return b;
+}
+
+// One cell over DDS: `echelon run` of the cell's scenario as a child process on its own domain
+// (it inherits this process's network namespace), its log in the cell's folder; the cell is
+// measured from the trajectory the recorder wrote, as an in-process cell is.
+Result run_over_dds(const Scenario& sc, const Job& job, const Options& o, std::uint32_t domain) {
+  const fs::path dir = fs::path(o.out) / "cells" / cell_name(job);
+  fs::create_directories(dir);
+  const std::string input = (dir / "cell.yaml").string(), log_file = (dir / "log.txt").string();
+  {
+    std::ofstream f(input);
+    f << transport_cell(job, sc);
+    if (!f) throw InputError(input + ": cannot write file");
+  }
+  std::vector<std::string> args = {"echelon", "--log-level", "info", "run", input, "--out",
+                                   dir.string(), "--domain", std::to_string(domain)};
+  if (!o.qos.empty()) args.insert(args.end(), {"--qos", o.qos});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&files, 1, 2);
+  pid_t pid = -1;
+  const int failed = posix_spawn(&pid, "/proc/self/exe", &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  if (failed) throw InputError("cannot start echelon run for cell " + cell_name(job));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError("cell " + cell_name(job) + ": echelon run failed (" +
+                     (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                        : "signal " + std::to_string(WTERMSIG(status))) +
+                     "); its log: " + log_file);
+  Result r = measure(job, sc, results::read_trajectory((dir / "trajectory.csv").string()));
+  // metrics.json is JSON, which YAML reads.
+  const YAML::Node m = YAML::LoadFile((dir / "metrics.json").string());
+  double latency = 0, loss = 0;
+  int n = 0;
+  for (const auto& l : m["links"]) {
+    if (!l["median_latency_ms"].IsScalar() || l["median_latency_ms"].Scalar() == "null") continue;
+    latency += l["median_latency_ms"].as<double>(), loss += l["loss"].as<double>(), ++n;
+  }
+  if (n) r.measured_latency_ms = latency / n, r.measured_loss = loss / n;
+  return r;
+}
+
 std::string fmt(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -131,18 +235,17 @@ std::string fmt(double v) {
 }  // namespace
 
 int run(const Options& o) {
-  if (o.model == "transport")
-    throw InputError(
-        "--model transport (RTPS datagrams impaired in real time over DDS) is not built yet; "
-        "--model sim runs the grid on the sim-time link model");
-  if (o.model != "sim") throw InputError("--model: must be sim or transport");
+  if (o.model != "sim" && o.model != "transport") throw InputError("--model: must be sim or transport");
+  const bool transport = o.model == "transport";
   if (o.compensation != "on" && o.compensation != "off" && o.compensation != "both")
     throw InputError("--compensation: must be on, off or both");
   for (double p : o.losses)
     if (p > 1.0) throw InputError("--loss: " + fmt(p) + " is a probability: at most 1");
   const Scenario first = load_scenario(o.scenario);  // refuse a bad file before any work
-  if (first.mode != TimingMode::kLockstep)
+  if (!transport && first.mode != TimingMode::kLockstep)
     log::warn("sweep: the scenario's real-time timing is ignored: cells run in process, lockstep");
+  if (transport && (first.mode != TimingMode::kRealtime || first.realtime_factor != 1.0))
+    log::info("sweep: cells run over DDS in real time at 1 x (the wire delays in wall time)");
   const std::vector<std::uint64_t> seeds = o.seeds.empty() ? parse_seeds("1-20") : o.seeds;
 
   std::vector<Job> jobs;
@@ -154,14 +257,37 @@ int run(const Options& o) {
         for (std::uint64_t s : seeds) jobs.push_back({d, p, s, comp});
   }
   fs::create_directories(o.out);
-  const int workers = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  log::info("sweep of {}: {} delays x {} losses x {} seeds{} = {} runs on {} threads",
-            first.name, o.delays_ms.size(), o.losses.size(), seeds.size(),
-            o.compensation == "both" ? " x 2 (compensation off, on)" : "", jobs.size(), workers);
+  // Real-time cells share the cores with their own five-plus processes: one at a time unless
+  // asked, or the machine's load becomes part of the measured network.
+  const int workers = std::max(1, o.jobs > 0 ? o.jobs
+                                  : transport ? 1
+                                              : static_cast<int>(std::thread::hardware_concurrency()));
+  const std::uint32_t base_domain = o.domain ? o.domain : dds::pick_domain();
+  if (transport && base_domain + workers - 1 > dds::kMaxDomain)
+    throw InputError("--domain: cells use domains " + std::to_string(base_domain) + " to " +
+                     std::to_string(base_domain + workers - 1) + "; at most " +
+                     std::to_string(dds::kMaxDomain) + " fits the RTPS port formula");
+  log::info("sweep of {}: {} delays x {} losses x {} seeds{} = {} runs, {} at a time{}", first.name,
+            o.delays_ms.size(), o.losses.size(), seeds.size(),
+            o.compensation == "both" ? " x 2 (compensation off, on)" : "", jobs.size(), workers,
+            transport ? ", over DDS from domain " + std::to_string(base_domain) : " in process");
+  if (transport) {
+    dds::install_stop_handlers();
+    run::name_as_launcher();  // a cell's run dies with the sweep
+  }
 
-  // Each seed's scenario is loaded once (starts drawn), every cell of it runs on a copy.
+  // Each seed's scenario is loaded once (starts drawn), every cell of it runs on a copy; a
+  // transport cell's file is checked before any run starts.
   std::map<std::uint64_t, Scenario> scenario_of;
   for (std::uint64_t seed : seeds) scenario_of.emplace(seed, load_scenario(o.scenario, seed));
+  if (transport) {
+    const fs::path check = fs::path(o.out) / "cell-check.yaml";
+    for (const Job& job : jobs) {
+      std::ofstream(check) << transport_cell(job, scenario_of.at(job.seed));
+      load_scenario(check.string());
+    }
+    fs::remove(check);
+  }
   std::vector<Result> results(jobs.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex failure_mutex;
@@ -169,10 +295,13 @@ int run(const Options& o) {
   const auto started = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
   for (int w = 0; w < workers; ++w)
-    pool.emplace_back([&] {
+    pool.emplace_back([&, w] {
       for (std::size_t i; (i = next++) < jobs.size();) {
         try {
-          results[i] = run_one(scenario_of.at(jobs[i].seed), jobs[i]);
+          const Scenario& sc = scenario_of.at(jobs[i].seed);
+          results[i] = transport ? run_over_dds(sc, jobs[i], o, base_domain + w)
+                                 : run_in_process(sc, jobs[i]);
+          if (dds::g_stop) throw InputError("interrupted");
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(failure_mutex);
           failure = e.what();
@@ -181,31 +310,38 @@ int run(const Options& o) {
         ++done;
       }
     });
-  // Progress on stderr while the workers run.
+  // Progress on stderr while the workers run: a line redrawn on a terminal, a line per
+  // finished run into a file.
+  const bool terminal = isatty(STDERR_FILENO);
+  std::size_t shown = 0;
   while (done < jobs.size() && failure.empty()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const std::size_t d = done;
-    std::fprintf(stderr, "\rsweep: %zu / %zu runs (%.0f %%), %.0f s, about %.0f s left   ", d,
-                 jobs.size(), 100.0 * d / jobs.size(), wall,
-                 d ? wall * (jobs.size() - d) / d : 0.0);
+    if (!terminal && d == shown) continue;
+    shown = d;
+    std::fprintf(stderr, "%ssweep: %zu / %zu runs (%.0f %%), %.0f s, about %.0f s left%s",
+                 terminal ? "\r" : "", d, jobs.size(), 100.0 * d / jobs.size(), wall,
+                 d ? wall * (jobs.size() - d) / d : 0.0, terminal ? "   " : "\n");
   }
   for (auto& t : pool) t.join();
-  std::fprintf(stderr, "\n");
+  if (terminal) std::fprintf(stderr, "\n");
   if (!failure.empty()) throw InputError("sweep: a run failed: " + failure);
 
   const std::string csv = (fs::path(o.out) / "sweep.csv").string();
   std::ofstream f(csv);
   if (!f) throw InputError(csv + ": cannot write file");
   f << "delay_ms,loss,seed,compensation,formation_rms_after_m,worst_final_error_m,"
-       "worst_settling_s,smallest_clearance_m,contact,switch_completion_s,switch_completed";
+       "worst_settling_s,smallest_clearance_m,contact,switch_completion_s,switch_completed,"
+       "measured_latency_ms,measured_loss";
   for (const auto& [id, v] : results.front().rms_after) f << ",rms_after_" << id << "_m";
   f << "\n";
   for (const Result& r : results) {
     f << fmt(r.job.delay_ms) << "," << fmt(r.job.loss) << "," << r.job.seed << ","
       << (r.job.compensation ? 1 : 0) << "," << fmt(r.formation_rms) << "," << fmt(r.worst_final)
       << "," << fmt(r.worst_settling) << "," << fmt(r.clearance) << "," << (r.contact ? 1 : 0)
-      << "," << fmt(r.switch_completion_s) << "," << (r.switch_done ? 1 : 0);
+      << "," << fmt(r.switch_completion_s) << "," << (r.switch_done ? 1 : 0) << ","
+      << fmt(r.measured_latency_ms) << "," << fmt(r.measured_loss);
     for (const auto& [id, v] : r.rms_after) f << "," << fmt(v);
     f << "\n";
   }

@@ -50,3 +50,32 @@ add_test(NAME cli.sweep_refuses_bad_seeds
          COMMAND ${ECHELON} sweep ${DATA}/short-circle.yaml --out ${OUT}/never --seeds 5-2)
 set_tests_properties(cli.sweep_refuses_bad_seeds PROPERTIES
   PASS_REGULAR_EXPRESSION "--seeds: bad range '5-2'")
+
+# Bad values on the command line: named, with what was expected (issue 11's list).
+add_test(NAME cli.run_refuses_a_negative_seed
+         COMMAND ${ECHELON} run ${DATA}/short-circle.yaml --out ${OUT}/never --in-process --seed -1)
+set_tests_properties(cli.run_refuses_a_negative_seed PROPERTIES
+  PASS_REGULAR_EXPRESSION "--seed: '-1' is not a whole number from 0")
+add_test(NAME cli.run_refuses_a_domain_beyond_the_port_formula
+         COMMAND ${ECHELON} run ${DATA}/short-circle.yaml --out ${OUT}/never --domain 300)
+set_tests_properties(cli.run_refuses_a_domain_beyond_the_port_formula PROPERTIES
+  PASS_REGULAR_EXPRESSION "--domain: Value 300 not in range 1 to 232")
+add_test(NAME cli.run_refuses_a_zero_timeout
+         COMMAND ${ECHELON} run ${DATA}/short-circle.yaml --out ${OUT}/never --timeout 0)
+set_tests_properties(cli.run_refuses_a_zero_timeout PROPERTIES
+  PASS_REGULAR_EXPRESSION "--timeout: '0' is not a number of seconds > 0")
+add_test(NAME cli.formation_set_refuses_an_infinite_time
+         COMMAND ${ECHELON} formation set line --at 1e400 --domain 5)
+set_tests_properties(cli.formation_set_refuses_an_infinite_time PROPERTIES
+  PASS_REGULAR_EXPRESSION "--at: '1e400' is not a number of seconds >= 0")
+add_test(NAME cli.run_refuses_an_empty_file
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh "empty.yaml: the file is empty"
+                 -- sh -c ": > ${OUT}/empty.yaml && exec ${ECHELON} run ${OUT}/empty.yaml --out ${OUT}/never --in-process")
+add_test(NAME cli.fis_check_refuses_unordered_and_nan_terms
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
+                 "bad-terms.fll:4: term 'lo': Triangle vertices must be in order (0.5 > 0.2)"
+                 "bad-terms.fll:5: term 'mid': a parameter is nan"
+                 "bad-terms.fll:6: term 'hi': Trapezoid vertices must be in order (0.5 > 0.4)"
+                 "bad-terms.fll:7: term 'flat': a Ramp's start and end must differ"
+                 "bad-terms.fll:10: term 'a': the constant must be finite"
+                 -- ${ECHELON} fis check ${DATA}/bad-terms.fll)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # An operator switches a running formation (line -> wedge) with `echelon formation set`; the
 # followers plan the transition and converge to the new formation. A request for an unknown shape is refused with the
-# reason and disturbs nothing, as is one with a NaN switch time. Runs inside a private network namespace.
+# reason and disturbs nothing, as is one with a NaN switch time or one after the run's end. Runs inside a private network namespace.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -18,11 +18,17 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
   fi
   cat "$OUT/refused.txt"
   grep -q "refused: unknown formation .hexagon." "$OUT/refused.txt"
-  if "$ECHELON" formation set wedge --at nan --domain "$DOMAIN" > "$OUT/nan.txt"; then
+  # A NaN time never leaves the command line; the manager refuses one after the end of the run.
+  if "$ECHELON" formation set wedge --at nan --domain "$DOMAIN" > "$OUT/nan.txt" 2>&1; then
     echo "a NaN switch time was accepted"; exit 1
   fi
   cat "$OUT/nan.txt"
-  grep -q "refused: switch time nan is not a number" "$OUT/nan.txt"
+  grep -q "is not a number of seconds" "$OUT/nan.txt"
+  if "$ECHELON" formation set wedge --at 1e9 --domain "$DOMAIN" > "$OUT/late.txt"; then
+    echo "a switch after the end of the run was accepted"; exit 1
+  fi
+  cat "$OUT/late.txt"
+  grep -q "refused: time .* is after the run.s end" "$OUT/late.txt"
   "$ECHELON" formation set wedge --domain "$DOMAIN" | tee "$OUT/accepted.txt"
   grep -q "accepted: formation .wedge. from t = " "$OUT/accepted.txt"
   "$ECHELON" status --domain "$DOMAIN" --timeout 2 | tee "$OUT/status.txt"

@@ -13,14 +13,25 @@
 namespace echelon::dds {
 
 std::atomic<bool> g_stop{false};
+std::atomic<int> g_stop_signal{0};
 
 namespace {
-void on_signal(int) { g_stop.store(true); }
+void on_signal(int signal) {
+  g_stop_signal.store(signal);
+  g_stop.store(true);
+}
 }  // namespace
 
 void install_stop_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);   // the terminal went away: stop like Ctrl-C
+  std::signal(SIGALRM, on_signal);  // the launcher's timeout (kTimeoutSignal)
+}
+
+std::string stop_reason() {
+  const int s = g_stop_signal.load();
+  return !g_stop ? "finished" : s == kTimeoutSignal ? "timeout" : "interrupted";
 }
 
 std::string profiles_file(const std::string& flag) {

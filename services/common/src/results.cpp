@@ -3,10 +3,12 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
 
+#include "echelon/common/csv.hpp"
 #include "echelon/common/error.hpp"
 
 namespace echelon::results {
@@ -50,9 +52,27 @@ void write_trajectory(const std::string& path, const std::vector<formation::Traj
   if (std::ferror(out.f)) throw InputError(path + ": write failed");
 }
 
+std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path) {
+  const csv::Table t = csv::read_numeric(path, kHeader);
+  std::vector<formation::TrajectoryRow> rows;
+  rows.reserve(t.rows.size());
+  for (const auto& v : t.rows) {
+    formation::TrajectoryRow r;
+    r.tick = static_cast<std::uint64_t>(v[0]);
+    r.t_s = v[1];
+    r.robot = static_cast<std::uint32_t>(v[2]);
+    r.x_m = v[3], r.y_m = v[4], r.phi_rad = v[5], r.speed_mps = v[6], r.yaw_rate_radps = v[7];
+    r.wl_radps = v[8], r.wr_radps = v[9], r.x_d_m = v[10], r.y_d_m = v[11], r.error_m = v[12];
+    r.tau_l_nm = v[13], r.tau_r_nm = v[14];
+    r.status = static_cast<std::uint8_t>(v[15]);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
 void write_metrics(const std::string& path, const Scenario& sc,
                    const std::vector<formation::TrajectoryRow>& rows, const std::string& mode,
-                   const std::vector<LinkReport>& links) {
+                   const std::vector<LinkReport>& links, const std::string& ended) {
   const auto metrics = formation::compute_metrics(rows, sc.run.leader_id, sc.metrics);
   const auto closest = formation::closest_approach(rows);
   const auto contact = formation::smallest_clearance(rows, sc.metrics.footprint);
@@ -64,9 +84,31 @@ void write_metrics(const std::string& path, const Scenario& sc,
     if (i == 0 || rows[i].tick != rows[i - 1].tick) ++ticks;
   const auto expected =
       static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s)) + 1;
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write file");
+  const double last_t = rows.empty() ? 0.0 : rows.back().t_s;
+  std::vector<std::string> notes;
+  if (ended != "finished")
+    notes.push_back("the run ended early (" + ended + ") at t = " + J(last_t) + " s of " +
+                    J(sc.run.duration_s) + " s");
+  if (ticks < expected)
+    notes.push_back(std::to_string(expected - ticks) + " of " + std::to_string(expected) +
+                    " ticks have no rows");
+  if (rows.empty() || last_t < sc.metrics.window_start_s)
+    notes.push_back("no row after the metrics window (from " + J(sc.metrics.window_start_s) +
+                    " s): the errors after it are null");
+  const bool clearance_measured = std::isfinite(clearance.distance_m);
+  if (!clearance_measured)
+    notes.push_back("no two robots in the same tick from " + J(sc.metrics.clearance_from_s) +
+                    " s: clearance and safe are null");
+  const bool complete = ended == "finished" && ticks == expected;
+  // Written next to the target and renamed over it: a reader never sees half a file.
+  const std::string partial = path + ".partial";
+  std::ofstream out(partial);
+  if (!out) throw InputError(partial + ": cannot write file");
   out << "{\n  \"scenario\": \"" << sc.name << "\",\n  \"mode\": \"" << mode << "\",\n"
+      << "  \"ended\": \"" << ended << "\",\n  \"complete\": " << (complete ? "true" : "false")
+      << ",\n  \"notes\": [";
+  for (std::size_t i = 0; i < notes.size(); ++i) out << (i ? ", " : "") << "\"" << notes[i] << "\"";
+  out << "],\n"
       << "  \"duration_s\": " << J(sc.run.duration_s) << ",\n"
       << "  \"window_start_s\": " << J(sc.metrics.window_start_s) << ",\n"
       << "  \"settling_threshold_m\": " << J(sc.metrics.settling_threshold_m) << ",\n"
@@ -80,7 +122,9 @@ void write_metrics(const std::string& path, const Scenario& sc,
       << ", \"smallest_m\": " << J(clearance.distance_m)
       << ", \"t_s\": " << J(clearance.t_s) << ", \"robots\": [" << clearance.a << ", " << clearance.b
       << "], \"safety_m\": " << J(sc.metrics.safety_clearance_m) << ", \"safe\": "
-      << (clearance.distance_m >= sc.metrics.safety_clearance_m ? "true" : "false")
+      << (!clearance_measured                                        ? "null"
+          : clearance.distance_m >= sc.metrics.safety_clearance_m ? "true"
+                                                                   : "false")
       << "},\n  \"robots\": [\n";
   for (std::size_t i = 0; i < metrics.size(); ++i) {
     const auto& m = metrics[i];
@@ -92,7 +136,8 @@ void write_metrics(const std::string& path, const Scenario& sc,
         << ", \"settling_time_s\": " << J(m.settling_time_s)
         << ", \"control_effort_n2m2s\": " << J(m.control_effort)
         << ", \"energy_j\": " << J(m.energy_j) << ", \"max_torque_nm\": " << J(m.max_torque_nm)
-        << ", \"braking_ticks\": " << m.braking_ticks << "}"
+        << ", \"braking_ticks\": " << m.braking_ticks << ", \"silent_ticks\": " << m.silent_ticks
+        << "}"
         << (i + 1 < metrics.size() ? "," : "") << "\n";
   }
   out << "  ]";
@@ -113,6 +158,11 @@ void write_metrics(const std::string& path, const Scenario& sc,
     out << "  ]";
   }
   out << "\n}\n";
+  out.close();
+  if (!out) throw InputError(partial + ": write failed");
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) throw InputError(path + ": cannot replace it: " + ec.message());
 }
 
 }  // namespace echelon::results

@@ -136,14 +136,43 @@ class Reader {
   std::vector<std::string> problems_;
 };
 
+// yaml-cpp keeps both entries of a key written twice and answers lookups with the first: a
+// second value would be silently ignored. Lists every such key.
+void find_duplicate_keys(const YAML::Node& n, const std::string& prefix, Reader& r) {
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      find_duplicate_keys(n[i], prefix + "[" + std::to_string(i) + "]", r);
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : n) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("(not a scalar)");
+    const auto [at, fresh] = first_line.emplace(key, kv.first.Mark().line + 1);
+    if (!fresh)
+      r.problem(kv.first, Reader::join(prefix, key),
+                "given twice (first on line " + std::to_string(at->second) + ")");
+    find_duplicate_keys(kv.second, Reader::join(prefix, key), r);
+  }
+}
+
+// Every configuration file is a YAML mapping of keys, without a key given twice.
 YAML::Node load_yaml(const std::string& path) {
+  YAML::Node root;
   try {
-    return YAML::LoadFile(path);
+    root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw InputError(path + ": cannot open file");
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
   }
+  if (root.IsNull()) throw InputError(path + ": the file is empty");
+  if (!root.IsMap())
+    throw InputError(path + ": not a YAML mapping of keys (key: value lines); is it the right file?");
+  Reader r(path);
+  find_duplicate_keys(root, "", r);
+  r.throw_if_any();
+  return root;
 }
 
 fs::path relative_to(const std::string& file, const std::string& path) {
@@ -152,15 +181,24 @@ fs::path relative_to(const std::string& file, const std::string& path) {
 }
 
 sim::RobotParams read_robot(Reader& r, const YAML::Node& n, const std::string& prefix,
-                            sim::ModelVariant& variant, formation::Footprint* footprint = nullptr) {
+                            sim::ModelVariant& variant, formation::Footprint* footprint = nullptr,
+                            sim::WatchdogParams* watchdog = nullptr) {
   r.only(n, prefix,
          {"half_track_m", "com_offset_m", "platform_mass_kg", "wheel_mass_kg",
           "platform_inertia_kgm2", "wheel_spin_inertia_kgm2", "wheel_yaw_inertia_kgm2",
           "wheel_radius_m", "max_torque_nm", "wheel_viscous_nms", "model", "footprint_length_m",
-          "footprint_width_m"});
+          "footprint_width_m", "watchdog"});
   if (footprint) {
     footprint->length_m = r.positive(n, prefix, "footprint_length_m", footprint->length_m);
     footprint->width_m = r.positive(n, prefix, "footprint_width_m", footprint->width_m);
+  }
+  if (watchdog) {  // the motor drivers' command watchdog (docs/dynamics.md)
+    const std::string wp = Reader::join(prefix, "watchdog");
+    const YAML::Node w = r.child(n, prefix, "watchdog", false);
+    r.only(w, wp, {"timeout_s", "deceleration_mps2", "settle_speed_mps"});
+    watchdog->timeout_s = r.positive(w, wp, "timeout_s", watchdog->timeout_s);
+    watchdog->deceleration_mps2 = r.positive(w, wp, "deceleration_mps2", watchdog->deceleration_mps2);
+    watchdog->settle_speed_mps = r.positive(w, wp, "settle_speed_mps", watchdog->settle_speed_mps);
   }
   sim::RobotParams p{};
   p.half_track_m = r.positive(n, prefix, "half_track_m");
@@ -332,6 +370,11 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   sc.name = r.text(root, "", "name");
   sc.description = r.text(root, "", "description", std::string());
   sc.run.duration_s = r.positive(root, "", "duration_s");
+  // A day: every run keeps its rows (about 130 bytes a robot a tick) until it writes them.
+  constexpr double kMaxDuration = 86400.0;
+  if (sc.run.duration_s > kMaxDuration)
+    r.problem(root["duration_s"], "duration_s",
+              "at most " + std::to_string(static_cast<int>(kMaxDuration)) + " s (a day)");
   sc.seed = static_cast<std::uint64_t>(r.non_negative(root, "", "seed"));
   if (seed) sc.seed = *seed;
 
@@ -363,19 +406,20 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   // The robot model (a file, or inline in a resolved scenario).
   sim::ModelVariant variant = sim::ModelVariant::kFirstPrinciples;
   sim::RobotParams params = sim::RobotParams::table1();
+  sim::WatchdogParams watchdog;
   YAML::Node robot_node = r.child(root, "", "robot_model", true);
   if (robot_node.IsDefined() && robot_node.IsScalar()) {
     const std::string file = relative_to(path, robot_node.as<std::string>()).string();
     try {
       robot_node = load_yaml(file);
       Reader rr(file);
-      params = read_robot(rr, robot_node, "", variant, &sc.metrics.footprint);
+      params = read_robot(rr, robot_node, "", variant, &sc.metrics.footprint, &watchdog);
       rr.throw_if_any();
     } catch (const InputError& e) {
       r.problem(root["robot_model"], "robot_model", e.what());
     }
   } else if (robot_node.IsDefined() && robot_node.IsMap()) {
-    params = read_robot(r, robot_node, "robot_model", variant, &sc.metrics.footprint);
+    params = read_robot(r, robot_node, "robot_model", variant, &sc.metrics.footprint, &watchdog);
   }
 
   // Controllers (a file, or inline).
@@ -495,12 +539,14 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   if (transition_kind != "direct" && transition_kind != "planned")
     r.problem(form["transition"], "formation.transition",
               "'" + transition_kind + "' is not 'direct' (the paper's) or 'planned'");
-  const std::string shapes_dir =
-      fs::absolute(relative_to(path, r.text(form, "formation", "shapes_dir"))).lexically_normal();
-  try {
-    sc.shapes = load_shapes(shapes_dir);
-  } catch (const InputError& e) {
-    r.problem(form["shapes_dir"], "formation.shapes_dir", e.what());
+  const std::string shapes_text = r.text(form, "formation", "shapes_dir");
+  const std::string shapes_dir = fs::absolute(relative_to(path, shapes_text)).lexically_normal();
+  if (!shapes_text.empty()) {  // missing: reported above; never the scenario's own folder
+    try {
+      sc.shapes = load_shapes(shapes_dir);
+    } catch (const InputError& e) {
+      r.problem(form["shapes_dir"], "formation.shapes_dir", e.what());
+    }
   }
 
   // Leader and path.
@@ -791,7 +837,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   std::vector<std::uint32_t> order = {sc.run.leader_id};
   order.insert(order.end(), sc.follower_ids.begin(), sc.follower_ids.end());
   for (std::uint32_t id : order) {
-    sc.run.robots.push_back({id, model, starts.at(id), disturbances[id]});
+    sc.run.robots.push_back({id, model, starts.at(id), disturbances[id], watchdog});
     formation::AgentSpec a;
     a.id = id;
     a.path = id == sc.run.leader_id ? sc.run.path : nullptr;

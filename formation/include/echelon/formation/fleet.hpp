@@ -5,9 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "echelon/formation/run.hpp"
+#include "echelon/simulator/motor_driver.hpp"
 
 namespace echelon::formation {
 
@@ -30,16 +32,23 @@ class Fleet {
   control::RobotMeasurement measurement(std::size_t i) const {
     return measure(world_.model(i), world_.state(i));
   }
+  // Robot i's command for the coming period, through its motor drivers: applied as given, or,
+  // with none (its agent silent or its command refused), zero torque and past the watchdog's
+  // timeout the brake.
   void set_torque(std::size_t i, const control::WheelTorqueCommand& torque) {
-    world_.set_torque(i, {torque.left_nm, torque.right_nm});
+    set_torque(i, sim::WheelTorque{torque.left_nm, torque.right_nm});
   }
-  void set_torque(std::size_t i, const sim::WheelTorque& torque) { world_.set_torque(i, torque); }
+  void set_torque(std::size_t i, const std::optional<sim::WheelTorque>& command) {
+    world_.set_torque(i, drivers_[i].apply(command, world_.state(i), period_s_));
+  }
+  const sim::MotorDriver& driver(std::size_t i) const { return drivers_[i]; }
   // Integrates one control period (physics_substeps RK4 steps).
   void step();
 
  private:
   static sim::World make_world(const RunSpec& spec);
   sim::World world_;
+  std::vector<sim::MotorDriver> drivers_;
   std::vector<std::uint32_t> ids_;
   std::vector<Plan> plans_;
   double period_s_;

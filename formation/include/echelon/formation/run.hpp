@@ -10,6 +10,7 @@
 #include "echelon/formation/agent.hpp"
 #include "echelon/formation/footprint.hpp"
 #include "echelon/formation/network.hpp"
+#include "echelon/simulator/motor_driver.hpp"
 #include "echelon/simulator/world.hpp"
 
 namespace echelon::formation {
@@ -19,6 +20,7 @@ struct RobotSetup {
   sim::RobotModel model{sim::RobotParams::table1()};
   sim::RobotState initial;
   std::vector<sim::Disturbance> disturbances;
+  sim::WatchdogParams watchdog;  // its motor drivers when commands stop (robot model file)
 };
 
 struct RunSpec {
@@ -36,6 +38,9 @@ struct RunSpec {
 
 // One row per robot per control tick: the state at tick k and the torque commanded at tick k
 // (applied over [t_k, t_k+1]).
+// TrajectoryRow::status of a robot whose command for the tick never arrived (DDS runs).
+constexpr std::uint8_t kNoCommandStatus = 255;
+
 struct TrajectoryRow {
   std::uint64_t tick = 0;
   double t_s = 0.0;
@@ -76,7 +81,8 @@ struct RobotMetrics {
   double control_effort = 0;      // integral of tau_l^2 + tau_r^2, N^2 m^2 s
   double energy_j = 0;            // integral of |tau_l wl| + |tau_r wr|
   double max_torque_nm = 0;       // largest |tau_l| or |tau_r| commanded
-  std::uint64_t braking_ticks = 0;
+  std::uint64_t braking_ticks = 0;  // its agent braked (invalid or stale input)
+  std::uint64_t silent_ticks = 0;   // no command from its agent arrived (status 255)
 };
 
 struct MetricsOptions {

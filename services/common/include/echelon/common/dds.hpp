@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -46,9 +47,15 @@ inline constexpr const char* kNetStatusTopic = "echelon/net_status";
 // The profiles file: --qos, else $ECHELON_QOS, else the project's deploy/qos/loopback.xml.
 std::string profiles_file(const std::string& flag);
 
-// Set by SIGINT/SIGTERM (install_stop_handlers); every service loop polls it.
+// Set by SIGINT, SIGTERM, SIGHUP and SIGALRM (install_stop_handlers); every service loop polls
+// it. g_stop_signal says which came.
 extern std::atomic<bool> g_stop;
+extern std::atomic<int> g_stop_signal;
 void install_stop_handlers();
+// What `echelon run` sends its services when the run overran its time (not an interrupt).
+constexpr int kTimeoutSignal = SIGALRM;
+// How the process is ending: "finished", "interrupted" or "timeout".
+std::string stop_reason();
 
 class WireImpairment;  // impaired_transport.hpp
 
@@ -163,6 +170,10 @@ struct Topics {
   fdds::Topic* net_status;   // NetStatus
 };
 Topics make_topics(Participant& p);
+
+// The largest domain id the RTPS port formula allows (port base 7400 + 250 per domain, plus
+// the unicast offsets of the participants, must stay below 65536).
+constexpr std::uint32_t kMaxDomain = 232;
 
 // A domain id for a run that nothing else on this machine uses at the same time: from the
 // process id, within Fast DDS's range.
