@@ -7,6 +7,7 @@ add_library(echelon_formation
   src/transition.cpp
   src/network.cpp
   src/fleet.cpp
+  src/supervisor.cpp
   src/run.cpp)
 target_include_directories(echelon_formation PUBLIC include)
 target_link_libraries(echelon_formation PUBLIC echelon_controllers echelon_simulator)

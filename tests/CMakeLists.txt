@@ -27,7 +27,8 @@ target_link_libraries(test_formation PRIVATE echelon_formation)
 target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # Scenarios as the services load them, run in process; the transport model's decisions.
-echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp)
+echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp
+              common/test_failover.cpp)
 target_link_libraries(test_common PRIVATE echelon_common echelon_dds)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -105,6 +106,7 @@ echelon_dds_test(integration.transport_impairs_as_configured transport.sh 46)
 echelon_dds_test(integration.net_set_changes_a_running_network net_set.sh 47)
 echelon_dds_test(integration.sweep_runs_cells_over_dds sweep_transport.sh 50)
 echelon_dds_test(integration.launcher_faults_leave_no_orphans launcher_failure.sh 49)
+echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_failure.sh 51)
 
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
         line-to-column-push)

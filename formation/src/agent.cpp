@@ -230,8 +230,14 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   if (spec_.transition) update_transition(tick, t, dt, own, peers, *plan, d);
   if (plan->leader_id == spec_.id) {
     d.role = Role::kLeader;
+    // A follower promoted to lead (supervisor.hpp) takes the leader's path, late by the plan's
+    // delay.
+    if (!tracker_ && spec_.leader_path) {
+      spec_.path = spec_.leader_path;
+      tracker_ = std::make_unique<control::PathTracker>(spec_.tracker);
+    }
     if (!tracker_) return brake(control::CommandStatus::kBrakingInvalidInput);
-    const control::PathSample ref = spec_.path->sample(t);
+    const control::PathSample ref = leader_reference(*spec_.path, plan, t);
     const control::TrackerCommand cmd = tracker_->update(own, ref);
     d.torque = cmd.torque;
     d.status = cmd.status;

@@ -22,11 +22,28 @@ Fleet::Fleet(const RunSpec& spec)
       plans_(spec.plans),
       period_s_(spec.control_period_s),
       substeps_(spec.physics_substeps),
-      final_tick_(static_cast<std::uint64_t>(std::llround(spec.duration_s / spec.control_period_s))) {
+      final_tick_(static_cast<std::uint64_t>(std::llround(spec.duration_s / spec.control_period_s))),
+      supervisor_(spec.supervisor, spec.shapes, [&] {
+        std::vector<std::uint32_t> ranks;
+        for (const auto& r : spec.robots) ranks.push_back(r.id);
+        return ranks;
+      }(), spec.path) {
   for (const auto& r : spec.robots) {
     ids_.push_back(r.id);
     drivers_.emplace_back(r.model, r.watchdog);
   }
+}
+
+std::optional<Plan> Fleet::supervise(std::uint64_t k) {
+  std::map<std::uint32_t, double> silent;
+  std::map<std::uint32_t, std::pair<double, double>> position;
+  for (std::size_t i = 0; i < size(); ++i) {
+    silent[ids_[i]] = drivers_[i].silent_s();
+    position[ids_[i]] = {world_.state(i).x0_m, world_.state(i).y0_m};
+  }
+  auto plan = supervisor_.observe(time(k), silent, position, plans_);
+  if (plan) plans_.push_back(*plan);
+  return plan;
 }
 
 void Fleet::step() {

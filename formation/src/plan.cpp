@@ -1,6 +1,7 @@
 #include "echelon/formation/plan.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 namespace echelon::formation {
@@ -35,6 +36,21 @@ Resolved resolve(const Shape& shape, std::uint32_t leader_id,
   }
   out.plan = std::move(plan);
   return out;
+}
+
+control::PathSample leader_reference(const control::ReferencePath& path, const Plan* plan, double t) {
+  if (!plan) return path.sample(t);
+  control::PathSample s = path.sample(t - plan->path_delay_s);
+  const double off = plan->path_offset_m;
+  if (off == 0.0) return s;
+  s.x_m -= std::sin(s.heading_rad) * off;
+  s.y_m += std::cos(s.heading_rad) * off;
+  const double curvature = s.speed_mps != 0.0 ? s.yaw_rate_radps / s.speed_mps : 0.0;
+  const double scale = 1.0 - curvature * off;
+  s.speed_mps *= scale;
+  s.accel_mps2 *= scale;
+  s.arc_length_m *= scale;
+  return s;
 }
 
 const Plan* plan_at(const std::vector<Plan>& plans, double t) {

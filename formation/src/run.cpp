@@ -18,9 +18,10 @@ control::RobotMeasurement measure(const sim::RobotModel& model, const sim::Robot
 bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint32_t leader_id,
                       const control::ReferencePath* path, const StateLookup& states,
                       double& x_d, double& y_d) {
-  if (robot == leader_id) {
+  // The plan's leader (a promoted follower after a failover) on the path, as late as it says.
+  if (robot == (plan ? plan->leader_id : leader_id)) {
     if (!path) return false;
-    const auto ref = path->sample(t);
+    const auto ref = leader_reference(*path, plan, t);
     x_d = ref.x_m, y_d = ref.y_m;
     return true;
   }
@@ -36,7 +37,8 @@ bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint
 
 std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
                                           const std::function<void(double)>& progress,
-                                          const SwitchObserver& switched) {
+                                          const SwitchObserver& switched,
+                                          const FleetObserver& events) {
   if (spec.robots.size() != spec.agents.size())
     throw std::invalid_argument("run: robots and agents differ in number");
   Fleet fleet(spec);
@@ -59,15 +61,30 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
     return it == index.end() ? nullptr : &measured[it->second];
   };
 
+  const auto silent = [&](std::uint32_t id, double t) {
+    for (const SilentAgent& s : spec.silent)
+      if (s.robot == id && s.at(t)) return true;
+    return false;
+  };
   const double period = spec.control_period_s;
   std::vector<TrajectoryRow> rows;
   rows.reserve((fleet.final_tick() + 1) * n);
   for (std::uint64_t k = 0; k <= fleet.final_tick(); ++k) {
     const double t = fleet.time(k);
     for (std::size_t i = 0; i < n; ++i) measured[i] = fleet.measurement(i);
+    fleet.supervise(k);
+    if (events) for (const auto& e : fleet.take_events()) events(e);
     const Plan* plan = fleet.plan_at(k);
     for (std::size_t i = 0; i < n; ++i) {
       views[i].advance(k);
+      if (silent(ids[i], t)) {  // a dead agent: no decision, no pose, no command
+        const sim::RobotState& s = fleet.world().state(i);
+        rows.push_back({k, t, ids[i], s.x0_m, s.y0_m, s.phi_rad, measured[i].speed_mps,
+                        measured[i].yaw_rate_radps, s.wl_radps, s.wr_radps, 0, 0, 0, 0, 0,
+                        kNoCommandStatus});
+        fleet.set_torque(i, std::optional<sim::WheelTorque>{});
+        continue;
+      }
       const Decision d = agents[i].decide(k, t, period, measured[i], views[i], plan);
       // Every sample goes to every view at once; the link model decides when each reads it.
       for (std::size_t j = 0; j < n; ++j)

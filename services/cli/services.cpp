@@ -69,6 +69,9 @@ void add_services(CLI::App& app) {
   auto* record = app.add_subcommand("record", "Service: writes trajectory.csv and metrics.json");
   common_options(record, *o);
   record->add_option("--out", o->out, "results folder")->required();
+  record->add_flag("--resume", o->resume,
+                   "continue the trajectory.csv already in --out (a restarted recorder; the ticks "
+                   "missed meanwhile are a gap)");
   record->callback([o] {
     dds::install_stop_handlers();
     set_exit_status(service::run_record(*o));

@@ -1,5 +1,7 @@
 // echelon record: subscribes to states, torques and plans and writes the trajectory CSV (state
 // at tick k, torque commanded at tick k, desired pose, error) and the metrics JSON.
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -25,7 +27,9 @@ int run_record(const Options& o) {
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Inbox<msg::LinkStatus> link_inbox;
-  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder");
+  // Resumed: ports of its own, above those of the run's first participants (dds.hpp).
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder", nullptr,
+                     o.resume ? 50 + static_cast<int>(::getpid() % 40) : -1);
   const auto topics = dds::make_topics(p);
   auto* world_reader =
       p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
@@ -48,8 +52,16 @@ int run_record(const Options& o) {
   std::map<std::uint64_t, std::map<std::uint32_t, msg::RobotState>> state_at;
   std::map<std::uint64_t, std::uint32_t> epoch_at;  // the plan in force, as the simulator says
   std::map<std::uint64_t, std::map<std::uint32_t, msg::WheelTorque>> torque_at;
-  std::vector<formation::TrajectoryRow> rows;
-  std::uint64_t next = 0;     // the first tick not written yet
+  // Written as it goes (a killed recorder leaves every tick it had flushed); a restarted one
+  // resumes the file.
+  std::filesystem::create_directories(o.out);
+  results::TrajectoryAppender trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(),
+                                         n, o.resume);
+  const std::vector<formation::TrajectoryRow>& rows = trajectory.rows();
+  // The first tick not written yet.
+  std::uint64_t next = rows.empty() ? 0 : rows.back().tick + 1;
+  if (o.resume)
+    log::info("recorder: resuming {} from tick {} ({} rows kept)", o.out, next, rows.size());
   std::uint64_t skipped = 0;  // ticks whose world sample never came
   std::vector<dds::Inbox<msg::WorldState>::Item> s_items;
   std::vector<dds::Inbox<msg::WheelTorque>::Item> t_items;
@@ -104,7 +116,7 @@ int run_record(const Options& o) {
         if (formation::desired_position(r.id, t, plan, sc.run.leader_id, sc.run.path.get(), lookup,
                                         row.x_d_m, row.y_d_m))
           row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
-        rows.push_back(row);
+        trajectory.append(row);
       }
       state_at.erase(next);
       torque_at.erase(next);
@@ -148,13 +160,14 @@ int run_record(const Options& o) {
     take_links();
     // The schedule's plans must be in before the first row uses them.
     if (plans.size() < sc.run.plans.size()) {
-      if (std::chrono::steady_clock::now() - started > std::chrono::seconds(60)) {
+      if (sim_gone || std::chrono::steady_clock::now() - started > std::chrono::seconds(60)) {
         log::error("recorder: the formation plans did not arrive");
         return 1;
       }
       continue;
     }
     flush(false);
+    trajectory.flush();  // every 10 ms: a SIGKILL loses nothing written before it
     if (sim_gone) {  // what was queued when it left has just been taken in: write it all
       flush(true);
       sim_lost = next <= final_tick;
@@ -163,8 +176,7 @@ int run_record(const Options& o) {
     }
   }
   if (dds::g_stop || next <= final_tick) flush(true);
-  std::filesystem::create_directories(o.out);
-  results::write_trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(), rows);
+  trajectory.flush();
   // The robots' last word on their links comes as they finish, just after the last tick.
   const auto linger = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
   while (!dds::g_stop && std::chrono::steady_clock::now() < linger) {

@@ -71,7 +71,7 @@ int in_process(const Scenario& sc, const std::string& out) {
   const auto started = std::chrono::steady_clock::now();
   const auto rows = formation::run_in_process(
       sc.run, [&](double t) { log::debug("t = {:.1f} / {:.0f} s", t, sc.run.duration_s); },
-      log::switch_outcome);
+      log::switch_outcome, log::fleet_event);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   results::write_trajectory((fs::path(out) / "trajectory.csv").string(), rows);
@@ -142,9 +142,26 @@ int run(const Options& o) {
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(limit * 1000));
   bool interrupted = false, timed_out = false;
+  constexpr int kRecorderRestarts = 3;
+  int restarts = 0;
   while (true) {
     reap(children);
-    const bool core_done = children.front().done && children.back().done;  // record, sim
+    Child& recorder = children.front();
+    // A recorder that died while the simulator runs is started again on the same folder; it
+    // resumes the trajectory, and the ticks it missed are a gap in the recording.
+    if (recorder.done && recorder.status != 0 && !children.back().done && !dds::g_stop &&
+        restarts < kRecorderRestarts) {
+      ++restarts;
+      log::warn("the recorder died (status {}): starting it again on {} ({} of {} restarts)",
+                recorder.status, o.out, restarts, kRecorderRestarts);
+      // The dead recorder's shared-memory segments go; the new one takes ports of its own
+      // (record --resume, dds.hpp).
+      std::system("fastdds shm clean >/dev/null 2>&1");
+      auto again = record;
+      again.push_back("--resume");
+      recorder = {"record", spawn(again)};
+    }
+    const bool core_done = recorder.done && children.back().done;  // record, sim
     if (core_done) break;
     if (dds::g_stop && !interrupted) {
       interrupted = true;
@@ -179,6 +196,10 @@ int run(const Options& o) {
       c.status = 137;
     }
   if (killed) std::system("fastdds shm clean >/dev/null 2>&1");  // segments of killed processes
+  // Killed for good, the recorder wrote no metrics: they are made here from what it had
+  // flushed, marked as such.
+  if (const Child& recorder = children.front(); recorder.status != 0 && recorder.status != 130)
+    results::recover(o.out, sc, "recorder lost");
   int worst = 0;
   for (const auto& c : children)
     if (c.status == 130 && (interrupted || timed_out)) {

@@ -21,6 +21,7 @@
 #include "echelon/common/ready.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
+#include "echelon/common/switch_log.hpp"
 #include "echelon/formation/fleet.hpp"
 
 namespace echelon::service {
@@ -182,6 +183,9 @@ int run_sim(const Options& o) {
   auto* writer = p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
+  // Plans of the supervisor (robot loss, failover): the simulator makes them at the tick the
+  // rule fires, so the same tick in every run, and names them in the world sample from then on.
+  auto* plan_writer = p.writer(topics.plan, "echelon.plan");
   p.reader(topics.ready, "echelon.ready", &ready_inbox);
 
   // Start when every robot, the recorder and the manager listen (states are volatile: a reader
@@ -236,6 +240,11 @@ int run_sim(const Options& o) {
     const auto published = Clock::now();
     torques.expect(k);
     plans::take(plan_inbox, fleet.plans());
+    if (const auto replanned = fleet.supervise(k)) {
+      msg::FormationPlan m = convert::to_msg(*replanned);
+      plan_writer->write(&m);
+    }
+    for (const auto& e : fleet.take_events()) log::fleet_event(e);
     const formation::Plan* plan = fleet.plan_at(k);
     world_msg.tick(k);
     world_msg.t(t);

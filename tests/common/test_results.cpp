@@ -49,6 +49,33 @@ TEST_F(ShortRun, TheTrajectoryReadsBackBitForBit) {
   }
 }
 
+TEST_F(ShortRun, AnAppendedTrajectoryIsTheWrittenOne) {
+  {
+    results::TrajectoryAppender a((dir / "appended.csv").string(), 4, false);
+    for (const auto& r : rows) a.append(r);
+    a.flush();
+  }
+  results::write_trajectory((dir / "written.csv").string(), rows);
+  EXPECT_EQ(text(dir / "appended.csv"), text(dir / "written.csv"));
+}
+
+TEST_F(ShortRun, AResumedTrajectoryDropsATornLineAndAnIncompleteTick) {
+  const fs::path path = dir / "trajectory.csv";
+  results::write_trajectory(path.string(), rows);
+  // The writer died inside the last tick's rows, in the middle of a line.
+  std::string t = text(path);
+  const std::size_t cut = t.rfind('\n', t.size() - 2);
+  const std::size_t torn = t.rfind('\n', cut - 1) + 20;  // 20 bytes into the last-but-one line
+  std::ofstream(path, std::ios::trunc) << t.substr(0, torn);
+  results::TrajectoryAppender resumed(path.string(), 4, true);
+  // Ticks are 4 rows each: the torn line's tick had 2 whole rows left, so it goes.
+  ASSERT_EQ(resumed.rows().size(), rows.size() - 4);
+  EXPECT_EQ(resumed.rows().back().tick, rows.back().tick - 1);
+  resumed.append(rows.back());
+  resumed.flush();
+  EXPECT_EQ(results::read_trajectory(path.string()).size(), rows.size() - 3);
+}
+
 TEST_F(ShortRun, AFinishedRunIsComplete) {
   results::write_metrics((dir / "metrics.json").string(), sc, rows, "in-process");
   const YAML::Node m = YAML::LoadFile((dir / "metrics.json").string());

@@ -47,6 +47,9 @@ ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns
 '
 grep -E "robot 3 (left|sent no torque)" "$out/sim.log"
 grep -E "robot 3: no command for .* brake it to a stop" "$out/sim.log"
+# The supervisor re-plans the formation without it (its slot left empty).
+grep -E "robot 3 lost at t = " "$out/sim.log"
+grep -E "re-planned at t = .* followers 1, 2 " "$out/sim.log"
 # Robot 3 shows as NO, or not at all: once in CI (a loaded machine) the simulator's and the
 # manager's endpoints matched the status tool only after it had looked, while the robots'
 # matched at once (the two are the ones matched with the killed robot, whose lease had not run

@@ -32,6 +32,8 @@ msg::FormationPlan to_msg(const formation::Plan& plan) {
   out.shape(plan.shape);
   out.switch_time(plan.switch_time_s);
   out.leader_id(plan.leader_id);
+  out.path_delay(plan.path_delay_s);
+  out.path_offset(plan.path_offset_m);
   for (const auto& a : plan.assignments) {
     msg::Assignment m;
     m.follower_id(a.follower_id);
@@ -47,6 +49,8 @@ formation::Plan from_msg(const msg::FormationPlan& m) {
   formation::Plan p{m.shape().to_string(), m.epoch(), m.switch_time(), m.leader_id(), {}};
   for (const auto& a : m.assignments())
     p.assignments.push_back({a.follower_id(), a.reference_id(), {a.distance(), a.angle()}});
+  p.path_delay_s = m.path_delay();
+  p.path_offset_m = m.path_offset();
   return p;
 }
 

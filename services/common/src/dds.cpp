@@ -43,7 +43,7 @@ std::string profiles_file(const std::string& flag) {
 std::uint32_t pick_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) % 200; }
 
 Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name,
-                         std::shared_ptr<WireImpairment> wire) {
+                         std::shared_ptr<WireImpairment> wire, int participant_id) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK)
     throw std::runtime_error("dds: cannot load the QoS profiles file " + file);
@@ -53,7 +53,12 @@ Participant::Participant(std::uint32_t domain, const std::string& file, const st
     throw std::runtime_error("dds: " + file + " has no participant profile 'echelon.participant'");
   qos.name(name);
   if (wire) impair_transports(qos, std::move(wire));
+  if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   participant_ = factory->create_participant(domain, qos);
+  if (!participant_ && participant_id >= 0) {  // that id is taken: the first free one then
+    qos.wire_protocol().participant_id = -1;
+    participant_ = factory->create_participant(domain, qos);
+  }
   if (!participant_) throw std::runtime_error("dds: cannot create the participant " + name);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 
 #include "echelon/common/csv.hpp"
 #include "echelon/common/error.hpp"
+#include "echelon/common/log.hpp"
 
 namespace echelon::results {
 
@@ -33,23 +35,68 @@ struct File {
     if (f) std::fclose(f);
   }
 };
+
+
+void write_header(std::FILE* f) {
+  for (std::size_t i = 0; i < kHeader.size(); ++i) std::fprintf(f, "%s%s", i ? "," : "", kHeader[i].c_str());
+  std::fprintf(f, "\n");
+}
+
+// %.17g: the file holds the doubles exactly, so two runs can be compared byte for byte.
+void write_row(std::FILE* f, const formation::TrajectoryRow& r) {
+  std::fprintf(f,
+               "%" PRIu64 ",%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+               "%.17g,%.17g,%.17g,%u\n",
+               r.tick, r.t_s, r.robot, r.x_m, r.y_m, r.phi_rad, r.speed_mps, r.yaw_rate_radps,
+               r.wl_radps, r.wr_radps, r.x_d_m, r.y_d_m, r.error_m, r.tau_l_nm, r.tau_r_nm,
+               static_cast<unsigned>(r.status));
+}
+
 }  // namespace
 
 void write_trajectory(const std::string& path, const std::vector<formation::TrajectoryRow>& rows) {
   File out{std::fopen(path.c_str(), "w")};
   if (!out.f) throw InputError(path + ": cannot write file");
-  for (std::size_t i = 0; i < kHeader.size(); ++i)
-    std::fprintf(out.f, "%s%s", i ? "," : "", kHeader[i].c_str());
-  std::fprintf(out.f, "\n");
-  // %.17g: the file holds the doubles exactly, so two runs can be compared byte for byte.
-  for (const auto& r : rows)
-    std::fprintf(out.f,
-                 "%" PRIu64 ",%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                 "%.17g,%.17g,%.17g,%u\n",
-                 r.tick, r.t_s, r.robot, r.x_m, r.y_m, r.phi_rad, r.speed_mps, r.yaw_rate_radps,
-                 r.wl_radps, r.wr_radps, r.x_d_m, r.y_d_m, r.error_m, r.tau_l_nm, r.tau_r_nm,
-                 static_cast<unsigned>(r.status));
+  write_header(out.f);
+  for (const auto& r : rows) write_row(out.f, r);
   if (std::ferror(out.f)) throw InputError(path + ": write failed");
+}
+
+TrajectoryAppender::TrajectoryAppender(const std::string& path, std::size_t robots, bool resume)
+    : path_(path) {
+  std::error_code ec;
+  if (resume && std::filesystem::exists(path, ec)) {
+    // Cut a torn last line, read what is whole, drop an incomplete last tick, write it back.
+    std::ifstream in(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    std::filesystem::resize_file(path, text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+    if (std::filesystem::file_size(path) > 0) rows_ = read_trajectory(path);
+    if (!rows_.empty()) {
+      const std::uint64_t last = rows_.back().tick;
+      std::size_t in_last = 0;
+      for (auto it = rows_.rbegin(); it != rows_.rend() && it->tick == last; ++it) ++in_last;
+      if (in_last < robots) rows_.resize(rows_.size() - in_last);
+    }
+  }
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw InputError(path + ": cannot write file");
+  write_header(file_);
+  for (const auto& r : rows_) write_row(file_, r);
+  flush();
+}
+
+TrajectoryAppender::~TrajectoryAppender() {
+  if (file_) std::fclose(file_);
+}
+
+void TrajectoryAppender::append(const formation::TrajectoryRow& row) {
+  write_row(file_, row);
+  rows_.push_back(row);
+}
+
+void TrajectoryAppender::flush() {
+  if (std::fflush(file_) != 0 || std::ferror(file_)) throw InputError(path_ + ": write failed");
 }
 
 std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path) {
@@ -78,10 +125,18 @@ void write_metrics(const std::string& path, const Scenario& sc,
   const auto contact = formation::smallest_clearance(rows, sc.metrics.footprint);
   const auto clearance = formation::smallest_clearance(rows, sc.metrics.footprint,
                                                        sc.metrics.clearance_from_s);
-  // Rows come tick by tick: count the ticks that have any, against the run's.
+  // Rows come tick by tick: count the ticks that have any, against the run's, and list the
+  // gaps between them (a recorder restarted, world samples lost on the way).
   std::uint64_t ticks = 0;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> gaps;  // first and last missing tick
+  std::uint64_t expect_tick = 0;
   for (std::size_t i = 0; i < rows.size(); ++i)
-    if (i == 0 || rows[i].tick != rows[i - 1].tick) ++ticks;
+    if (i == 0 || rows[i].tick != rows[i - 1].tick) {
+      ++ticks;
+      if (rows[i].tick > expect_tick) gaps.emplace_back(expect_tick, rows[i].tick - 1);
+      expect_tick = rows[i].tick + 1;
+    }
+  constexpr std::size_t kGapsListed = 50;
   const auto expected =
       static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s)) + 1;
   const double last_t = rows.empty() ? 0.0 : rows.back().t_s;
@@ -113,7 +168,11 @@ void write_metrics(const std::string& path, const Scenario& sc,
       << "  \"window_start_s\": " << J(sc.metrics.window_start_s) << ",\n"
       << "  \"settling_threshold_m\": " << J(sc.metrics.settling_threshold_m) << ",\n"
       << "  \"recording\": {\"ticks_expected\": " << expected << ", \"ticks_recorded\": " << ticks
-      << ", \"complete\": " << (ticks == expected ? "true" : "false") << "},\n"
+      << ", \"complete\": " << (ticks == expected ? "true" : "false") << ", \"gap_count\": "
+      << gaps.size() << ", \"gaps\": [";
+  for (std::size_t i = 0; i < gaps.size() && i < kGapsListed; ++i)
+    out << (i ? ", " : "") << "[" << gaps[i].first << ", " << gaps[i].second << "]";
+  out << "]},\n"
       << "  \"closest_approach\": {\"distance_m\": " << J(closest.distance_m)
       << ", \"t_s\": " << J(closest.t_s) << ", \"robots\": [" << closest.a << ", " << closest.b
       << "]},\n  \"contact\": {\"smallest_clearance_m\": " << J(contact.distance_m)
@@ -163,6 +222,19 @@ void write_metrics(const std::string& path, const Scenario& sc,
   std::error_code ec;
   std::filesystem::rename(partial, path, ec);
   if (ec) throw InputError(path + ": cannot replace it: " + ec.message());
+}
+
+void recover(const std::string& dir, const Scenario& sc, const std::string& ended) {
+  const std::filesystem::path d(dir);
+  try {
+    const TrajectoryAppender trajectory((d / "trajectory.csv").string(), sc.run.robots.size(), true);
+    write_metrics((d / "metrics.json").string(), sc, trajectory.rows(),
+                  sc.mode == TimingMode::kLockstep ? "dds-lockstep" : "dds-realtime", {}, ended);
+    log::warn("metrics.json written from the {} rows the recorder had flushed ({})",
+              trajectory.rows().size(), ended);
+  } catch (const std::exception& e) {
+    log::error("{}: could not recover the results: {}", dir, e.what());
+  }
 }
 
 }  // namespace echelon::results

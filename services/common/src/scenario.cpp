@@ -366,7 +366,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   sc.file = path;
   r.only(root, "", {"name", "description", "duration_s", "seed", "timing", "robot_model",
                     "controllers", "formation", "leader", "followers", "initial_poses", "link", "network",
-                    "disturbances", "metrics"});
+                    "disturbances", "metrics", "faults"});
   sc.name = r.text(root, "", "name");
   sc.description = r.text(root, "", "description", std::string());
   sc.run.duration_s = r.positive(root, "", "duration_s");
@@ -831,6 +831,29 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       disturbances[robot].push_back(x);
     }
   }
+
+  // Faults (docs/scenarios.md, "faults"): robot loss and failover, and agents made silent in
+  // process for the experiments.
+  const YAML::Node faults = r.child(root, "", "faults", false);
+  r.only(faults, "faults", {"supervise", "loss_after_s", "silent"});
+  sc.run.supervisor.enabled = r.flag(faults, "faults", "supervise", true);
+  sc.run.supervisor.loss_after_s = r.positive(faults, "faults", "loss_after_s", 0.5);
+  const YAML::Node silent = r.child(faults, "faults", "silent", false);
+  if (silent.IsDefined() && !silent.IsSequence())
+    r.problem(silent, "faults.silent", "must be a list of {robot, from_s, to_s}");
+  for (std::size_t i = 0; silent.IsSequence() && i < silent.size(); ++i) {
+    const std::string prefix = "faults.silent[" + std::to_string(i) + "]";
+    const YAML::Node s = silent[i];
+    r.only(s, prefix, {"robot", "from_s", "to_s"});
+    formation::SilentAgent a;
+    a.robot = static_cast<std::uint32_t>(r.non_negative(s, prefix, "robot"));
+    if (!ids.count(a.robot)) r.problem(s["robot"], prefix + ".robot", "no such robot");
+    a.from_s = r.non_negative(s, prefix, "from_s");
+    a.to_s = r.positive(s, prefix, "to_s", std::numeric_limits<double>::infinity());
+    if (a.to_s <= a.from_s) r.problem(s["to_s"], prefix + ".to_s", "must be after from_s");
+    sc.run.silent.push_back(a);
+  }
+  sc.run.shapes = sc.shapes;
   r.throw_if_any();
 
   // The run: the leader first, then the followers in file order.
@@ -851,10 +874,10 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     a.kinematic_rules = kinematic_rules;
     a.reference_filter = filter;
     a.compensation = compensation;
-    if (transition_kind == "planned") {
-      a.transition = transition;
-      a.leader_path = sc.run.path;
-    }
+    // Every agent has the leader's path: a follower may be promoted to lead (supervisor.hpp),
+    // and planned transitions predict the leader along it.
+    a.leader_path = sc.run.path;
+    if (transition_kind == "planned") a.transition = transition;
     for (const FollowerEntry& e : entries)
       if (e.id == id) a.controller = e.kind;
     sc.run.agents.push_back(std::move(a));

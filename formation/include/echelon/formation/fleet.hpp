@@ -45,6 +45,12 @@ class Fleet {
   // Integrates one control period (physics_substeps RK4 steps).
   void step();
 
+  // Robot loss and failover (supervisor.hpp), at the start of tick k: a plan put in force
+  // from this tick (already in plans()) when the live robots no longer match the plan.
+  std::optional<Plan> supervise(std::uint64_t k);
+  std::vector<Supervisor::Event> take_events() { return supervisor_.take_events(); }
+  bool lost(std::uint32_t id) const { return supervisor_.lost(id); }
+
  private:
   static sim::World make_world(const RunSpec& spec);
   sim::World world_;
@@ -54,6 +60,7 @@ class Fleet {
   double period_s_;
   int substeps_;
   std::uint64_t final_tick_;
+  Supervisor supervisor_;
 };
 
 }  // namespace echelon::formation

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "echelon/controllers/paths.hpp"
 #include "echelon/controllers/types.hpp"
 
 namespace echelon::formation {
@@ -37,6 +38,11 @@ struct Plan {
   double switch_time_s = 0.0;  // sim time from which it holds
   std::uint32_t leader_id = 0;
   std::vector<Assignment> assignments;
+  // The leader takes its reference path this late (t_path = t - path_delay_s) and this far to
+  // its left (negative: right): a follower promoted to lead continues the path from where it
+  // is, beside a lost robot that stopped on it (supervisor.hpp).
+  double path_delay_s = 0.0;
+  double path_offset_m = 0.0;
 
   const Assignment* find(std::uint32_t follower_id) const;
 };
@@ -50,6 +56,11 @@ struct Resolved {
 Resolved resolve(const Shape& shape, std::uint32_t leader_id,
                  const std::vector<std::uint32_t>& follower_ids, std::uint32_t epoch,
                  double switch_time_s);
+
+// The leader's reference at time t under `plan` (none: the path as it is): the path sample at
+// t - path_delay_s, moved path_offset_m along its left normal (the speed and acceleration of
+// the parallel curve: scaled by 1 - curvature * offset).
+control::PathSample leader_reference(const control::ReferencePath& path, const Plan* plan, double t);
 
 // Looks a robot's state up by id (nullptr when unknown or not received for this tick).
 using StateLookup = std::function<const control::RobotMeasurement*(std::uint32_t)>;

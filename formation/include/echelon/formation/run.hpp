@@ -4,12 +4,15 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "echelon/formation/agent.hpp"
 #include "echelon/formation/footprint.hpp"
 #include "echelon/formation/network.hpp"
+#include "echelon/formation/supervisor.hpp"
 #include "echelon/simulator/motor_driver.hpp"
 #include "echelon/simulator/world.hpp"
 
@@ -23,10 +26,22 @@ struct RobotSetup {
   sim::WatchdogParams watchdog;  // its motor drivers when commands stop (robot model file)
 };
 
+// A robot's agent silent over [from_s, to_s): it sends nothing (a crashed or hung process, for
+// the fault experiments in process).
+struct SilentAgent {
+  std::uint32_t robot = 0;
+  double from_s = 0.0;
+  double to_s = std::numeric_limits<double>::infinity();
+  bool at(double t) const { return t >= from_s && t < to_s; }
+};
+
 struct RunSpec {
-  std::vector<RobotSetup> robots;  // the simulator's order
+  std::vector<RobotSetup> robots;  // the simulator's order: the leader first, then by rank
   std::vector<AgentSpec> agents;   // same order and ids
   std::vector<Plan> plans;         // the schedule
+  std::map<std::string, Shape> shapes;  // what the supervisor re-plans with
+  SupervisorParams supervisor;
+  std::vector<SilentAgent> silent;      // in process only
   std::uint32_t leader_id = 0;
   std::shared_ptr<const control::ReferencePath> path;
   double duration_s = 0.0;
@@ -64,11 +79,14 @@ bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint
 // Runs the whole scenario in lockstep in this process. `progress` (may be empty) is called
 // with the sim time now and then.
 // `switched` (may be empty) hears of every robot's formation switch (Decision::switched).
+// `events` (may be empty) hears of every loss, return, promotion and re-plan (supervisor.hpp).
 using SwitchObserver =
     std::function<void(std::uint32_t robot, const Plan& plan, double t, const Decision& d)>;
+using FleetObserver = std::function<void(const Supervisor::Event&)>;
 std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
                                           const std::function<void(double)>& progress = {},
-                                          const SwitchObserver& switched = {});
+                                          const SwitchObserver& switched = {},
+                                          const FleetObserver& events = {});
 
 struct RobotMetrics {
   std::uint32_t robot = 0;

@@ -29,6 +29,8 @@ class MotorDriver {
   WheelTorque apply(const std::optional<WheelTorque>& command, const RobotState& state, double dt_s);
 
   bool braking() const { return braking_; }
+  // Since the last valid command (0 while commands come).
+  double silent_s() const { return silent_s_; }
   // The per-wheel torque bound of the brake: deceleration * mass_u * r / 2, within max_torque.
   double brake_torque_nm() const { return brake_nm_; }
 

@@ -64,9 +64,12 @@ class Participant {
   // Throws std::runtime_error when the profiles file does not load or lacks the profile:
   // the library default (multicast on every interface) is never a fallback.
   // `wire`: impair the RTPS datagrams this participant receives from other robots
-  // (network.model: transport; UDP only then).
+  // (network.model: transport; UDP only then). `participant_id`: its RTPS participant id (and
+  // so its ports) instead of the first free one: a service restarted in place of a killed one
+  // must not take the dead one's ports, which the others still write to until its lease runs
+  // out (seen: a restarted recorder that never received the plans).
   Participant(std::uint32_t domain, const std::string& profiles_file, const std::string& name,
-              std::shared_ptr<WireImpairment> wire = nullptr);
+              std::shared_ptr<WireImpairment> wire = nullptr, int participant_id = -1);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

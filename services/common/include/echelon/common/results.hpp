@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,27 @@ void write_trajectory(const std::string& path, const std::vector<formation::Traj
 // Reads what write_trajectory wrote (exactly: the file holds the doubles to 17 digits). Throws
 // InputError naming the file, line and column of the first problem.
 std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path);
+
+// The recorder's file, written as the run goes: rows are appended and flushed to the kernel
+// (a killed recorder loses nothing it flushed). Opening an existing file resumes it: a line
+// torn by the death of the last writer is cut off, and so is a last tick with fewer rows than
+// `robots` (the rest of it never made it out of that writer's buffer); rows() has what stays.
+class TrajectoryAppender {
+ public:
+  TrajectoryAppender(const std::string& path, std::size_t robots, bool resume);
+  ~TrajectoryAppender();
+  TrajectoryAppender(const TrajectoryAppender&) = delete;
+  TrajectoryAppender& operator=(const TrajectoryAppender&) = delete;
+
+  const std::vector<formation::TrajectoryRow>& rows() const { return rows_; }
+  void append(const formation::TrajectoryRow& row);
+  void flush();  // throws InputError when the disk refused a write
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::vector<formation::TrajectoryRow> rows_;
+};
 
 // A link into a robot as that robot measured it (echelon/link_status), for metrics.json.
 struct LinkReport {
@@ -32,5 +54,9 @@ struct LinkReport {
 void write_metrics(const std::string& path, const Scenario& scenario,
                    const std::vector<formation::TrajectoryRow>& rows, const std::string& mode,
                    const std::vector<LinkReport>& links = {}, const std::string& ended = "finished");
+
+// For a run whose recorder died: repairs DIR/trajectory.csv (TrajectoryAppender's resume) and
+// writes DIR/metrics.json from it with `ended`. Never throws: a failure is logged.
+void recover(const std::string& dir, const Scenario& scenario, const std::string& ended);
 
 }  // namespace echelon::results
