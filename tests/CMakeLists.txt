@@ -96,6 +96,12 @@ echelon_refused_scenario(integration.out_of_range_scenario_values_are_refused ba
   "bad-limits.yaml:9: robot_model.watchdog.brake: unknown key"
   "bad-limits.yaml:9: robot_model.watchdog.timeout_s: must be > 0")
 
+echelon_refused_scenario(integration.malformed_faults_are_refused bad-faults.yaml
+  "bad-faults.yaml:14: faults.restart: unknown key"
+  "bad-faults.yaml:14: faults.loss_after_s: must be > 0"
+  "bad-faults.yaml:14: faults.silent[0].robot: no such robot"
+  "bad-faults.yaml:14: faults.silent[0].to_s: must be after from_s")
+
 echelon_dds_test(integration.runtime_formation_switch_converges runtime_switch.sh 42)
 
 echelon_dds_test(integration.late_robot_receives_the_plan late_joiner.sh 43)
@@ -107,6 +113,7 @@ echelon_dds_test(integration.net_set_changes_a_running_network net_set.sh 47)
 echelon_dds_test(integration.sweep_runs_cells_over_dds sweep_transport.sh 50)
 echelon_dds_test(integration.launcher_faults_leave_no_orphans launcher_failure.sh 49)
 echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_failure.sh 51)
+echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52)
 
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
         line-to-column-push)

@@ -79,9 +79,14 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
       views[i].advance(k);
       if (silent(ids[i], t)) {  // a dead agent: no decision, no pose, no command
         const sim::RobotState& s = fleet.world().state(i);
-        rows.push_back({k, t, ids[i], s.x0_m, s.y0_m, s.phi_rad, measured[i].speed_mps,
-                        measured[i].yaw_rate_radps, s.wl_radps, s.wr_radps, 0, 0, 0, 0, 0,
-                        kNoCommandStatus});
+        TrajectoryRow row{k, t, ids[i], s.x0_m, s.y0_m, s.phi_rad, measured[i].speed_mps,
+                          measured[i].yaw_rate_radps, s.wl_radps, s.wr_radps, 0, 0, 0, 0, 0,
+                          kNoCommandStatus};
+        // Where it should be, as the recorder of a DDS run has it (the same bytes).
+        if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), truth, row.x_d_m,
+                             row.y_d_m))
+          row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
+        rows.push_back(row);
         fleet.set_torque(i, std::optional<sim::WheelTorque>{});
         continue;
       }

@@ -47,7 +47,8 @@ int net_set(const OperatorOptions& o) {
   if (o.loss > 1.0) throw InputError("--loss: is a probability: at most 1");
   if (o.duplicate > 1.0) throw InputError("--duplicate: is a probability: at most 1");
   dds::Inbox<msg::NetStatus> answers;
-  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator");
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator", nullptr,
+                     dds::late_participant_id());
   const auto topics = dds::make_topics(p);
   auto* writer = p.writer(topics.net_request, "echelon.request");
   p.reader(topics.net_status, "echelon.request", &answers);
@@ -105,7 +106,8 @@ int net_set(const OperatorOptions& o) {
 int request(const OperatorOptions& o, const std::string& command) {
   // Inboxes outlive the participant: its listeners may run until it is deleted.
   dds::Inbox<msg::FormationStatus> answers;
-  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator");
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator", nullptr,
+                     dds::late_participant_id());
   const auto topics = dds::make_topics(p);
   auto* writer = p.writer(topics.request, "echelon.request");
   p.reader(topics.status, "echelon.request", &answers);
@@ -153,7 +155,8 @@ int status(const OperatorOptions& o) {
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plans;
   dds::Inbox<msg::LinkStatus> link_inbox;
-  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.status");
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.status", nullptr,
+                     dds::late_participant_id());
   const auto topics = dds::make_topics(p);
   p.reader(topics.world, "echelon.world.realtime", &states);
   p.reader(topics.torque, "echelon.torque", &torques);
@@ -215,7 +218,9 @@ int status(const OperatorOptions& o) {
                                   ? std::to_string(r.torque.reference_id()) : "-";
       const auto e = r.has_torque ? shape_of_epoch.find(r.torque.plan_epoch()) : shape_of_epoch.end();
       const std::string shape = e == shape_of_epoch.end() ? "-" : e->second + " #" + std::to_string(e->first);
-      const bool alive = r.has_torque && Clock::now() - r.commanded < std::chrono::seconds(2);
+      // Alive: its agent commands (a sample marked "no command", status 255, is a hung agent).
+      const bool alive = r.has_torque && Clock::now() - r.commanded < std::chrono::seconds(2) &&
+                         r.torque.status() != formation::kNoCommandStatus;
       std::printf("%-6u %-10s %-9s %-14s %10.3f %10llu %8.2f %s%s\n", id, role, ref.c_str(),
                   shape.c_str(), r.has_torque ? r.torque.error() : 0.0,
                   static_cast<unsigned long long>(r.state.tick()), r.state.t(),

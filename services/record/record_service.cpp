@@ -1,7 +1,5 @@
 // echelon record: subscribes to states, torques and plans and writes the trajectory CSV (state
 // at tick k, torque commanded at tick k, desired pose, error) and the metrics JSON.
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -27,9 +25,9 @@ int run_record(const Options& o) {
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Inbox<msg::LinkStatus> link_inbox;
-  // Resumed: ports of its own, above those of the run's first participants (dds.hpp).
+  // Resumed: ports of its own, not the dead recorder's (dds.hpp).
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder", nullptr,
-                     o.resume ? 50 + static_cast<int>(::getpid() % 40) : -1);
+                     o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
   auto* world_reader =
       p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);

@@ -57,7 +57,10 @@ class ControlLoop : public dds::fdds::DataReaderListener {
         plan_inbox_(plan_inbox),
         lockstep_(sc.mode == TimingMode::kLockstep),
         period_(sc.run.control_period_s),
-        final_tick_(static_cast<std::int64_t>(std::llround(sc.run.duration_s / period_))) {}
+        final_tick_(static_cast<std::int64_t>(std::llround(sc.run.duration_s / period_))) {
+    for (const auto& s : sc.run.silent)
+      if (s.robot == o.robot_id) silent_.push_back(s);
+  }
 
   void on_data_available(dds::fdds::DataReader* reader) override {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
@@ -290,6 +293,24 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       return true;
     }
     const double t = world.t();
+    // faults.silent: a hung agent, for fault experiments over DDS too. It sends its peers
+    // nothing and the simulator no command: only a torque sample marked "no command" (status
+    // 255), so that a lockstep simulator need not wait out its --dead-after and the run stays
+    // the same as in process.
+    for (const auto& s : silent_)
+      if (s.at(t)) {
+        if (!silent_logged_) log::warn("robot {}: silent from t = {:.2f} s (faults.silent)", o_.robot_id, t);
+        silent_logged_ = true;
+        msg::WheelTorque none;
+        none.robot_id(o_.robot_id);
+        none.tick(world.tick());
+        none.status(formation::kNoCommandStatus);
+        none.role(static_cast<std::uint8_t>(formation::Role::kUnassigned));
+        torque_writer_->write(&none);
+        done_ = static_cast<std::int64_t>(world.tick());
+        return true;
+      }
+    silent_logged_ = false;
     in_step_ = true;
     view_.advance(world.tick());
     const formation::Decision d =
@@ -328,6 +349,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   const bool lockstep_;
   const double period_;
   const std::int64_t final_tick_;
+  std::vector<formation::SilentAgent> silent_;  // faults.silent: spans it sends nothing
+  bool silent_logged_ = false;
   // One sample at a time, and arm() against the listeners. Recursive: a sample from a peer can
   // come in the same call as its own, delivered inside its own write (in_step_).
   std::recursive_mutex mutex_;

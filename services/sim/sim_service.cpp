@@ -62,9 +62,12 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       // Never applied: a torque that is not a number or beyond the motors' limit. The robot
       // gets what its drivers do without a command (zero, then the brake).
       const double limit = robots_[i].model.params().max_torque_nm * (1.0 + 1e-9);
-      const bool usable = std::isfinite(t.tau_l()) && std::isfinite(t.tau_r()) &&
+      // Status 255: an agent that says it has no command (faults.silent): it answers the tick,
+      // its drivers get nothing.
+      const bool none = t.status() == formation::kNoCommandStatus;
+      const bool usable = !none && std::isfinite(t.tau_l()) && std::isfinite(t.tau_r()) &&
                           std::abs(t.tau_l()) <= limit && std::abs(t.tau_r()) <= limit;
-      if (!usable && refused_[i]++ == 0)
+      if (!usable && !none && refused_[i]++ == 0)
         log::warn("robot {}: refused its torque ({}, {}) N m for tick {}: not finite or beyond "
                   "the {} N m limit (counted; the first is logged)",
                   t.robot_id(), t.tau_l(), t.tau_r(), t.tick(), robots_[i].model.params().max_torque_nm);

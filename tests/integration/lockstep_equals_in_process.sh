@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A lockstep run over DDS (separate processes) and the in-process run of the same resolved
 # scenario must give byte-identical trajectories (a circle, the planned line-to-column switch,
-# and a planned switch over a lossy, delayed network). Runs in its own network namespace and
-# domain.
+# a planned switch over a lossy, delayed network, and a failover). Runs in its own network
+# namespace and domain.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -36,3 +36,7 @@ same_run switch "$root/scenarios/line-to-column.yaml" "with a planned switch"
 # And over an impaired network: the link model decides, in sim time, which pose each robot reads
 # at each tick, and a lockstep robot waits for exactly those.
 same_run impaired "$root/tests/data/impaired-switch.yaml" "over an impaired network"
+# And through faults: the leader's agent dead from 15 s, robot 2's hung from 30 s to 40 s. The
+# simulator's supervisor promotes robot 1 and re-plans at the same tick as in process; the
+# trajectories (the dead and the hung robot braked by their drivers) stay the same bytes.
+same_run failover "$root/tests/data/failover.yaml" "through a failover and a rejoin"

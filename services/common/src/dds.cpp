@@ -40,6 +40,8 @@ std::string profiles_file(const std::string& flag) {
   return ECHELON_DEFAULT_QOS;
 }
 
+int late_participant_id() { return 50 + static_cast<int>(::getpid() % 40); }
+
 std::uint32_t pick_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) % 200; }
 
 Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name,

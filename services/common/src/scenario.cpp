@@ -839,9 +839,10 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   sc.run.supervisor.enabled = r.flag(faults, "faults", "supervise", true);
   sc.run.supervisor.loss_after_s = r.positive(faults, "faults", "loss_after_s", 0.5);
   const YAML::Node silent = r.child(faults, "faults", "silent", false);
-  if (silent.IsDefined() && !silent.IsSequence())
+  const bool listed = silent.IsDefined() && silent.IsSequence();  // (a missing key: no Type())
+  if (silent.IsDefined() && !listed)
     r.problem(silent, "faults.silent", "must be a list of {robot, from_s, to_s}");
-  for (std::size_t i = 0; silent.IsSequence() && i < silent.size(); ++i) {
+  for (std::size_t i = 0; listed && i < silent.size(); ++i) {
     const std::string prefix = "faults.silent[" + std::to_string(i) + "]";
     const YAML::Node s = silent[i];
     r.only(s, prefix, {"robot", "from_s", "to_s"});

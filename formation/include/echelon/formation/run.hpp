@@ -27,7 +27,7 @@ struct RobotSetup {
 };
 
 // A robot's agent silent over [from_s, to_s): it sends nothing (a crashed or hung process, for
-// the fault experiments in process).
+// fault experiments: in process, and by the robot service over DDS).
 struct SilentAgent {
   std::uint32_t robot = 0;
   double from_s = 0.0;
@@ -41,7 +41,7 @@ struct RunSpec {
   std::vector<Plan> plans;         // the schedule
   std::map<std::string, Shape> shapes;  // what the supervisor re-plans with
   SupervisorParams supervisor;
-  std::vector<SilentAgent> silent;      // in process only
+  std::vector<SilentAgent> silent;
   std::uint32_t leader_id = 0;
   std::shared_ptr<const control::ReferencePath> path;
   double duration_s = 0.0;

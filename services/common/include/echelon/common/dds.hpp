@@ -178,6 +178,13 @@ Topics make_topics(Participant& p);
 // the unicast offsets of the participants, must stay below 65536).
 constexpr std::uint32_t kMaxDomain = 232;
 
+// The participant id of a participant that joins a running domain (operator tools, restarted
+// services): 50 + pid % 40, above the run's own (which take the first free ids from 0), so it
+// never takes the ports of one that was killed and is still written to until its lease runs
+// out (seen: a restarted recorder that never got its plans; a status probe, 2 s after a
+// SIGKILL, that found no robot). Within the 100 ports the initial peers are probed on.
+int late_participant_id();
+
 // A domain id for a run that nothing else on this machine uses at the same time: from the
 // process id, within Fast DDS's range.
 std::uint32_t pick_domain();
