@@ -114,6 +114,8 @@ echelon_dds_test(integration.sweep_runs_cells_over_dds sweep_transport.sh 50)
 echelon_dds_test(integration.launcher_faults_leave_no_orphans launcher_failure.sh 49)
 echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_failure.sh 51)
 echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52)
+echelon_dds_test(integration.second_run_on_a_domain_is_refused shared_domain.sh 54)
+echelon_dds_test(integration.killed_manager_is_restarted_and_serves manager_failure.sh 55)
 
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
         line-to-column-push)

@@ -61,6 +61,9 @@ void add_services(CLI::App& app) {
 
   auto* manager = app.add_subcommand("manager", "Service: the formation manager");
   common_options(manager, *o);
+  manager->add_flag("--resume", o->resume,
+                    "a restarted manager: takes the plans in force from the simulator and counts "
+                    "its epochs on from them");
   manager->callback([o] {
     dds::install_stop_handlers();
     set_exit_status(service::run_manager(*o));

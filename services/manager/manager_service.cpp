@@ -6,12 +6,14 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "echelon.h"
 #include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/log.hpp"
+#include "echelon/common/plans.hpp"
 #include "echelon/common/ready.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
@@ -23,12 +25,16 @@ int run_manager(const Options& o) {
   // Inboxes outlive the participant: its listeners may run until it is deleted.
   dds::Inbox<msg::FormationRequest> requests;
   dds::Inbox<msg::WorldState> states;
-  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.manager");
+  dds::Inbox<msg::FormationPlan> plan_inbox;
+  // Restarted: ports of its own, not the dead manager's (dds.hpp).
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.manager", nullptr,
+                     o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
   auto* plans = p.writer(topics.plan, "echelon.plan");
   auto* status = p.writer(topics.status, "echelon.request");
   p.reader(topics.request, "echelon.request", &requests);
   auto* world_reader = p.reader(topics.world, "echelon.world.realtime", &states);
+  if (o.resume) p.reader(topics.plan, "echelon.plan", &plan_inbox);
 
   std::uint32_t epoch = 0;
   for (const auto& plan : sc.run.plans) {
@@ -44,6 +50,19 @@ int run_manager(const Options& o) {
     return 1;
   }
   ready::announce(p, topics, "echelon.manager");
+  if (o.resume) {
+    // A restarted manager: the plans in force come back from the simulator, which keeps them
+    // all; its epochs go on from theirs (the supervisor's are its own range).
+    std::vector<formation::Plan> in_force;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (std::chrono::steady_clock::now() < until && !dds::g_stop) {
+      plans::take(plan_inbox, in_force);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    for (const auto& plan : in_force)
+      if (plan.epoch < formation::kSupervisorEpochBase) epoch = std::max(epoch, plan.epoch);
+    log::warn("manager restarted: {} plan(s) in force, epochs go on from {}", in_force.size(), epoch);
+  }
 
   const double period = sc.run.control_period_s;
   const double end_time = sc.run.duration_s;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -34,6 +35,7 @@ struct Child {
   pid_t pid = -1;
   int status = -1;
   bool done = false;
+  std::vector<std::string> args;
 };
 
 pid_t spawn(const std::vector<std::string>& args) {
@@ -110,8 +112,22 @@ int run(const Options& o) {
   const Scenario sc = load_scenario(resolved);
   if (o.in_process) return in_process(sc, o.out);
 
-  const std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
   const std::string qos = dds::profiles_file(o.qos);
+  // Two runs on one domain would take each other's plans and ticks: a domain in use is
+  // refused (given) or skipped (picked).
+  std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
+  for (int tries = 0;; ++tries) {
+    const auto others = dds::participants_on(domain, qos, std::chrono::milliseconds(600));
+    if (others.empty()) break;
+    std::string who;
+    for (const auto& n : others) who += (who.empty() ? "" : ", ") + n;
+    if (o.domain)
+      throw InputError("--domain " + std::to_string(domain) + " is in use (participants: " + who +
+                       "): another run? Give another domain, or none to have one picked");
+    if (tries == 10) throw InputError("no free DDS domain found (the last tried: " + std::to_string(domain) + ")");
+    log::info("domain {} is in use ({}): trying {}", domain, who, domain % dds::kMaxDomain + 1);
+    domain = domain % dds::kMaxDomain + 1;
+  }
   auto common = [&](const std::string& service) {
     return std::vector<std::string>{"echelon",   "--log-level", o.log_level, service,
                                     "--scenario", resolved,      "--domain",  std::to_string(domain),
@@ -119,7 +135,7 @@ int run(const Options& o) {
   };
   std::vector<Child> children;
   auto start = [&](const std::string& name, std::vector<std::string> args) {
-    children.push_back({name, spawn(args)});
+    children.push_back({name, spawn(args), -1, false, args});
   };
   dds::install_stop_handlers();
   name_as_launcher();
@@ -142,25 +158,30 @@ int run(const Options& o) {
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(limit * 1000));
   bool interrupted = false, timed_out = false;
-  constexpr int kRecorderRestarts = 3;
+  constexpr int kRestarts = 3;  // of the recorder and the manager, together
   int restarts = 0;
   while (true) {
     reap(children);
-    Child& recorder = children.front();
-    // A recorder that died while the simulator runs is started again on the same folder; it
-    // resumes the trajectory, and the ticks it missed are a gap in the recording.
-    if (recorder.done && recorder.status != 0 && !children.back().done && !dds::g_stop &&
-        restarts < kRecorderRestarts) {
+    // A recorder or manager that died while the simulator runs is started again: the recorder
+    // resumes the trajectory (the ticks it missed are a gap in the recording), the manager
+    // takes the plans in force from the simulator.
+    for (std::size_t c = 0; c < 2; ++c) {
+      Child& service = children[c];  // record, manager
+      if (!service.done || service.status == 0 || children.back().done || dds::g_stop ||
+          restarts >= kRestarts)
+        continue;
       ++restarts;
-      log::warn("the recorder died (status {}): starting it again on {} ({} of {} restarts)",
-                recorder.status, o.out, restarts, kRecorderRestarts);
-      // The dead recorder's shared-memory segments go; the new one takes ports of its own
-      // (record --resume, dds.hpp).
+      log::warn("the {} died (status {}): starting it again ({} of {} restarts)",
+                service.name == "record" ? "recorder" : service.name, service.status, restarts,
+                kRestarts);
+      // The dead one's shared-memory segments go; the new one takes ports of its own
+      // (--resume, dds.hpp).
       std::system("fastdds shm clean >/dev/null 2>&1");
-      auto again = record;
-      again.push_back("--resume");
-      recorder = {"record", spawn(again)};
+      auto again = service.args;
+      if (std::find(again.begin(), again.end(), "--resume") == again.end()) again.push_back("--resume");
+      service = {service.name, spawn(again), -1, false, again};
     }
+    const Child& recorder = children.front();
     const bool core_done = recorder.done && children.back().done;  // record, sim
     if (core_done) break;
     if (dds::g_stop && !interrupted) {

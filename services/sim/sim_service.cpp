@@ -215,6 +215,11 @@ int run_sim(const Options& o) {
                o.startup_timeout_s);
     return 1;
   }
+  for (const auto& plan : fleet.plans()) {
+    msg::FormationPlan m = convert::to_msg(plan);
+    plan_writer->write(&m);
+  }
+
   // ... and when each of them hears the world writer (ServiceReady): a best-effort reader that
   // does not know the writer yet drops tick 0 and what follows (the real-time run's empty
   // recording, issue 19).
@@ -242,7 +247,13 @@ int run_sim(const Options& o) {
     const double t = fleet.time(k);
     const auto published = Clock::now();
     torques.expect(k);
-    plans::take(plan_inbox, fleet.plans());
+    // Every plan it holds, it publishes too (transient local): they outlive the manager, and a
+    // restarted manager counts its epochs on from them.
+    const std::size_t added = plans::take(plan_inbox, fleet.plans());
+    for (std::size_t j = fleet.plans().size() - added; j < fleet.plans().size(); ++j) {
+      msg::FormationPlan m = convert::to_msg(fleet.plans()[j]);
+      plan_writer->write(&m);
+    }
     if (const auto replanned = fleet.supervise(k)) {
       msg::FormationPlan m = convert::to_msg(*replanned);
       plan_writer->write(&m);

@@ -20,17 +20,13 @@ s["timing"].update({"mode": sys.argv[2], "realtime_factor": 2})
 s["metrics"] = {"window_start_s": 30, "settling_threshold_m": 0.1, "clearance_from_s": 0}
 print(yaml.safe_dump(s))
 PY
-  ECHELON=$echelon OUT=$out/$mode DOMAIN=$domain "$root/scripts/netns-run" bash -c '
+  ECHELON=$echelon ROOT=$root OUT=$out/$mode DOMAIN=$domain "$root/scripts/netns-run" bash -c '
     set -uo pipefail
-    common=(--scenario "$OUT/scenario.yaml" --domain "$DOMAIN")
-    "$ECHELON" --log-level warn record "${common[@]}" --out "$OUT/run" & rec=$!
-    "$ECHELON" --log-level warn manager "${common[@]}" & man=$!
-    for id in 1 2 3; do "$ECHELON" --log-level warn robot "${common[@]}" --id $id --dead-after 1 & done
-    "$ECHELON" --log-level warn robot "${common[@]}" --id 0 --dead-after 1 & leader=$!
-    "$ECHELON" --log-level info sim "${common[@]}" --dead-after 1 2> "$OUT/sim.log" & sim=$!
+    source "$ROOT/tests/integration/fleet.sh"
+    start_fleet "$OUT/scenario.yaml" "$DOMAIN" "$OUT/run" "$OUT/sim.log" 0 1 2 3
     for _ in $(seq 100); do grep -q "robots up" "$OUT/sim.log" 2>/dev/null && break; sleep 0.1; done
     sleep 4
-    kill -9 $leader
+    kill -9 ${robot_pid[0]}
     sleep 4
     "$ECHELON" status --domain "$DOMAIN" --timeout 10 > "$OUT/status.txt"; st=$?
     wait $sim; sim_rc=$?

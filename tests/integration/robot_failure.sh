@@ -22,18 +22,12 @@ explain() {
   [ -f "$out/sim.log" ] && { echo "--- simulator log (last 30 lines)"; tail -30 "$out/sim.log"; }
 }
 trap 'explain $LINENO "$BASH_COMMAND"' ERR
-ECHELON=$echelon OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns-run" bash -c '
+ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns-run" bash -c '
   set -uo pipefail
-  common=(--scenario "$SCENARIO" --domain "$DOMAIN")
-  "$ECHELON" --log-level warn record "${common[@]}" --out "$OUT/dds" & rec=$!
-  "$ECHELON" --log-level warn manager "${common[@]}" & man=$!
-  # A planned formation: every agent hears every robot (for replans), and waits for its pose
-  # half as long as the simulator waits for its torque.
-  for id in 0 1 2; do "$ECHELON" --log-level warn robot "${common[@]}" --id $id --dead-after 1 & done
-  "$ECHELON" --log-level warn robot "${common[@]}" --id 3 --dead-after 1 & victim=$!
-  "$ECHELON" --log-level info sim "${common[@]}" --dead-after 1 2> "$OUT/sim.log" & sim=$!
+  source "$ROOT/tests/integration/fleet.sh"
+  start_fleet "$SCENARIO" "$DOMAIN" "$OUT/dds" "$OUT/sim.log" 0 1 2 3
   sleep 4
-  kill -9 $victim
+  kill -9 ${robot_pid[3]}
   # The operator sees it: robot 3 is not alive, the others are.
   sleep 2
   "$ECHELON" status --domain "$DOMAIN" --timeout 10 > "$OUT/status.txt"; st=$?

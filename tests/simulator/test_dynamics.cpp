@@ -94,7 +94,10 @@ TEST(Dynamics, NullSpaceBasisAnnihilatesTheConstraints) {
   for (int i = 0; i < 100; ++i) {
     general::Vector5 q;
     q << angle(rng), angle(rng), angle(rng), angle(rng), angle(rng);
-    const auto product = general::constraint_matrix(kRobot, q) * general::null_space_basis(kRobot, q);
+    // Evaluated here: an Eigen product kept as `auto` refers to the two temporaries after they
+    // are gone (AddressSanitizer: stack-use-after-scope).
+    const auto product =
+        (general::constraint_matrix(kRobot, q) * general::null_space_basis(kRobot, q)).eval();
     EXPECT_LT(product.cwiseAbs().maxCoeff(), 1e-14);
   }
 }

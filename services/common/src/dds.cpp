@@ -3,8 +3,11 @@
 #include "echelon/common/impaired_transport.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 #include <csignal>
+#include <mutex>
+#include <set>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
@@ -44,8 +47,10 @@ int late_participant_id() { return 50 + static_cast<int>(::getpid() % 40); }
 
 std::uint32_t pick_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) % 200; }
 
-Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name,
-                         std::shared_ptr<WireImpairment> wire, int participant_id) {
+namespace {
+
+// The project's participant profile: never the library's default.
+fdds::DomainParticipantQos participant_qos(const std::string& file, const std::string& name) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK)
     throw std::runtime_error("dds: cannot load the QoS profiles file " + file);
@@ -54,6 +59,51 @@ Participant::Participant(std::uint32_t domain, const std::string& file, const st
       ReturnCode::RETCODE_OK)
     throw std::runtime_error("dds: " + file + " has no participant profile 'echelon.participant'");
   qos.name(name);
+  return qos;
+}
+
+class DiscoveryLog : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    names_.insert(info.info.m_participantName.to_string());
+  }
+  std::set<std::string> names() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return names_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<std::string> names_;
+};
+
+}  // namespace
+
+std::set<std::string> participants_on(std::uint32_t domain, const std::string& file,
+                                      std::chrono::milliseconds listen) {
+  DiscoveryLog log;  // outlives the participant
+  fdds::DomainParticipantQos qos = participant_qos(file, "echelon.probe");
+  qos.wire_protocol().participant_id = late_participant_id();
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* p = factory->create_participant(domain, qos, &log);
+  if (!p) {
+    qos.wire_protocol().participant_id = -1;
+    p = factory->create_participant(domain, qos, &log);
+  }
+  if (!p) throw std::runtime_error("dds: cannot create a participant on domain " + std::to_string(domain));
+  std::this_thread::sleep_for(listen);
+  p->set_listener(nullptr);
+  factory->delete_participant(p);
+  return log.names();
+}
+
+Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name,
+                         std::shared_ptr<WireImpairment> wire, int participant_id) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = participant_qos(file, name);
   if (wire) impair_transports(qos, std::move(wire));
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   participant_ = factory->create_participant(domain, qos);

@@ -6,10 +6,16 @@
 
 namespace echelon::plans {
 
-void take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans) {
+std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans) {
   std::vector<dds::Inbox<msg::FormationPlan>::Item> items;
   inbox.drain(items, std::chrono::microseconds(0));
-  for (const auto& it : items) plans.push_back(convert::from_msg(it.data));
+  std::size_t added = 0;
+  for (const auto& it : items) {
+    if (formation::plan_with_epoch(plans, it.data.epoch())) continue;
+    plans.push_back(convert::from_msg(it.data));
+    ++added;
+  }
+  return added;
 }
 
 bool wait_for(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,

@@ -23,6 +23,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -184,6 +185,11 @@ constexpr std::uint32_t kMaxDomain = 232;
 // out (seen: a restarted recorder that never got its plans; a status probe, 2 s after a
 // SIGKILL, that found no robot). Within the 100 ports the initial peers are probed on.
 int late_participant_id();
+
+// The names of the participants heard on `domain` within `listen` (from a short-lived probe of
+// the project's profile): another run on the domain shows up here.
+std::set<std::string> participants_on(std::uint32_t domain, const std::string& profiles_file,
+                                      std::chrono::milliseconds listen);
 
 // A domain id for a run that nothing else on this machine uses at the same time: from the
 // process id, within Fast DDS's range.

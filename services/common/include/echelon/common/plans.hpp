@@ -12,8 +12,10 @@
 
 namespace echelon::plans {
 
-// Moves what has arrived into `plans`.
-void take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans);
+// Moves what has arrived into `plans`, once per epoch (a plan may come from the manager and
+// again from the simulator, which keeps every plan for those who join late); returns how many
+// were new (they are the last ones in `plans`).
+std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans);
 
 // Waits until at least `expected` plans are in (the scenario's schedule); false on timeout or
 // stop.
