@@ -116,6 +116,7 @@ echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_f
 echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52)
 echelon_dds_test(integration.second_run_on_a_domain_is_refused shared_domain.sh 54)
 echelon_dds_test(integration.killed_manager_is_restarted_and_serves manager_failure.sh 55)
+echelon_dds_test(integration.killed_robot_is_restarted_and_rejoins robot_restart.sh 56)
 
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
         line-to-column-push)

@@ -47,6 +47,8 @@ void add_services(CLI::App& app) {
   auto* robot = app.add_subcommand("robot", "Service: one robot's agent (leader or follower)");
   common_options(robot, *o);
   robot->add_option("--id", o->robot_id, "robot id")->required();
+  robot->add_flag("--resume", o->resume,
+                  "a restarted agent: joins the running domain on ports of its own");
   robot->add_option("--torque-readers", o->torque_readers,
                     "readers of this robot's torques to wait for before the first tick")
       ->capture_default_str();

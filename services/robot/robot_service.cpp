@@ -395,8 +395,10 @@ int run_robot(const Options& o) {
     wire = std::make_shared<dds::WireImpairment>(o.robot_id, sc.run.network);
     loop.set_wire(wire);
   }
+  // Restarted: ports of its own, not the dead agent's (dds.hpp).
   dds::Participant p(o.domain, dds::profiles_file(o.qos),
-                     "echelon.robot." + std::to_string(o.robot_id), wire);
+                     "echelon.robot." + std::to_string(o.robot_id), wire,
+                     o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
   auto* world_reader =
       p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &loop);

@@ -36,6 +36,7 @@ struct Child {
   int status = -1;
   bool done = false;
   std::vector<std::string> args;
+  int restarts = 0;
 };
 
 pid_t spawn(const std::vector<std::string>& args) {
@@ -135,7 +136,7 @@ int run(const Options& o) {
   };
   std::vector<Child> children;
   auto start = [&](const std::string& name, std::vector<std::string> args) {
-    children.push_back({name, spawn(args), -1, false, args});
+    children.push_back({name, spawn(args), -1, false, args, 0});
   };
   dds::install_stop_handlers();
   name_as_launcher();
@@ -158,28 +159,28 @@ int run(const Options& o) {
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(limit * 1000));
   bool interrupted = false, timed_out = false;
-  constexpr int kRestarts = 3;  // of the recorder and the manager, together
-  int restarts = 0;
+  constexpr int kRestarts = 3;  // of each service
   while (true) {
     reap(children);
-    // A recorder or manager that died while the simulator runs is started again: the recorder
-    // resumes the trajectory (the ticks it missed are a gap in the recording), the manager
-    // takes the plans in force from the simulator.
-    for (std::size_t c = 0; c < 2; ++c) {
-      Child& service = children[c];  // record, manager
+    // A service that died while the simulator runs is started again: the recorder resumes the
+    // trajectory (the ticks it missed are a gap in the recording), the manager takes the plans
+    // in force from the simulator, a robot's agent joins the running fleet (the supervisor
+    // gives it its slot back once it commands again).
+    for (std::size_t c = 0; c + 1 < children.size(); ++c) {
+      Child& service = children[c];  // record, manager, the robots (not the simulator)
       if (!service.done || service.status == 0 || children.back().done || dds::g_stop ||
-          restarts >= kRestarts)
+          service.restarts >= kRestarts)
         continue;
-      ++restarts;
+      ++service.restarts;
       log::warn("the {} died (status {}): starting it again ({} of {} restarts)",
-                service.name == "record" ? "recorder" : service.name, service.status, restarts,
-                kRestarts);
+                service.name == "record" ? "recorder" : service.name, service.status,
+                service.restarts, kRestarts);
       // The dead one's shared-memory segments go; the new one takes ports of its own
       // (--resume, dds.hpp).
       std::system("fastdds shm clean >/dev/null 2>&1");
       auto again = service.args;
       if (std::find(again.begin(), again.end(), "--resume") == again.end()) again.push_back("--resume");
-      service = {service.name, spawn(again), -1, false, again};
+      service = {service.name, spawn(again), -1, false, again, service.restarts};
     }
     const Child& recorder = children.front();
     const bool core_done = recorder.done && children.back().done;  // record, sim

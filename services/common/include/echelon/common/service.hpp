@@ -14,7 +14,8 @@ struct Options {
   int torque_readers = 2;              // robot: simulator and recorder
   std::string out;                     // record: results folder
   bool resume = false;                 // record: continue the trajectory already in `out`;
-                                       // manager: take the plans in force from the simulator
+                                       // manager: take the plans in force from the simulator;
+                                       // robot: join a running domain
   int extra_state_readers = 2;         // sim: state readers besides the robots (recorder, manager)
   double startup_timeout_s = 30.0;     // discovery
   double dead_robot_timeout_s = 5.0;   // lockstep: a robot (sim) or a peer's pose (robot) silent this long is dead
