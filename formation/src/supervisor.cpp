@@ -1,10 +1,21 @@
 #include "echelon/formation/supervisor.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <limits>
 
 namespace echelon::formation {
+
+namespace {
+std::string with_unit(double v, const char* unit) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.2f %s", v, unit);
+  return b;
+}
+std::string seconds(double s) { return with_unit(s, "s"); }
+std::string metres(double m) { return with_unit(m, "m"); }
+}  // namespace
 
 Supervisor::Supervisor(SupervisorParams params, std::map<std::string, Shape> shapes,
                        std::vector<std::uint32_t> ranks,
@@ -55,8 +66,7 @@ std::optional<Plan> Supervisor::observe(double t, const std::map<std::uint32_t, 
   if (!params_.enabled) return std::nullopt;
   for (const auto& [id, silent] : silent_s) {
     if (silent >= params_.loss_after_s - 1e-9 && lost_.insert(id).second)
-      events_.push_back({Event::Kind::kLost, id, t,
-                         "no command for " + std::to_string(silent) + " s"});
+      events_.push_back({Event::Kind::kLost, id, t, "no command for " + seconds(silent)});
     else if (silent == 0.0 && lost_.erase(id)) {
       returned_.insert(id);
       events_.push_back({Event::Kind::kBack, id, t, "commands again"});
@@ -129,8 +139,8 @@ std::optional<Plan> Supervisor::observe(double t, const std::map<std::uint32_t, 
   if (leader != current->leader_id)
     events_.push_back({Event::Kind::kPromoted, leader, t,
                        "leads in place of robot " + std::to_string(current->leader_id) +
-                           ", the path " + std::to_string(r.plan->path_delay_s) + " s late, " +
-                           std::to_string(r.plan->path_offset_m) + " m to its left"});
+                           " on the path " + seconds(r.plan->path_delay_s) + " late, " +
+                           metres(r.plan->path_offset_m) + " to its left"});
   std::string who;
   for (const Assignment& a : r.plan->assignments)
     who += (who.empty() ? "" : ", ") + std::to_string(a.follower_id);
