@@ -35,13 +35,12 @@ Fleet::Fleet(const RunSpec& spec)
 }
 
 std::optional<Plan> Fleet::supervise(std::uint64_t k) {
-  std::map<std::uint32_t, double> silent;
-  std::map<std::uint32_t, std::pair<double, double>> position;
+  // Members, refilled in place: no allocation per tick after the first.
   for (std::size_t i = 0; i < size(); ++i) {
-    silent[ids_[i]] = drivers_[i].silent_s();
-    position[ids_[i]] = {world_.state(i).x0_m, world_.state(i).y0_m};
+    silent_[ids_[i]] = drivers_[i].silent_s();
+    position_[ids_[i]] = {world_.state(i).x0_m, world_.state(i).y0_m};
   }
-  auto plan = supervisor_.observe(time(k), silent, position, plans_);
+  auto plan = supervisor_.observe(time(k), silent_, position_, plans_);
   if (plan) plans_.push_back(*plan);
   return plan;
 }

@@ -72,6 +72,8 @@ std::optional<Plan> Supervisor::observe(double t, const std::map<std::uint32_t, 
       events_.push_back({Event::Kind::kBack, id, t, "commands again"});
     }
   }
+  // Nothing lost, nobody back: the plan in force stands (every tick, in the control loop).
+  if (lost_.empty() && returned_.empty()) return std::nullopt;
   const Plan* current = plan_at(plans, t);
   if (!current) return std::nullopt;
   // Only a plan with a lost robot in it, or without one that came back, is changed: a plan
@@ -93,8 +95,8 @@ std::optional<Plan> Supervisor::observe(double t, const std::map<std::uint32_t, 
     if (lost(leader) && members.count(id) && !lost(id)) leader = id;
   if (lost(leader)) return std::nullopt;  // nobody left to lead
   // The shape keeps its slots: resolved with every member in rank order, lost ones included
-  // (also those an earlier re-plan left out), then the lost ones' slots left empty. No follower crosses the formation to fill a gap, or
-  // drives over the lost robot's place to close one. A follower whose reference is lost keeps
+  // (also those an earlier re-plan left out), then the lost ones' slots left empty: no
+  // follower crosses the formation to fill a gap. A follower whose reference is lost keeps
   // station on that robot's reference, the two offsets composed (exact on a straight line).
   std::vector<std::uint32_t> followers;
   for (std::uint32_t id : ranks_)

@@ -1,7 +1,8 @@
 // Robot loss and leader failover in process (tests/data/failover.yaml): the leader's agent dies
 // at 15 s, robot 2's hangs from 30 s to 40 s. A follower is promoted within a second, the
-// formation re-forms on it without any two outlines touching, the hung robot rejoins and
-// settles, and the whole run repeats bit for bit.
+// formation re-forms on it, the hung robot rejoins and settles, and the whole run repeats bit
+// for bit. No contact is checked for this seed (7) only: over seeds 301-330 outlines touch in
+// 14 of 30 (tools/failover_seeds.sh; docs/architecture.md, "Failures").
 #include <gtest/gtest.h>
 
 #include <map>

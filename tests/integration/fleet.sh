@@ -16,3 +16,10 @@ start_fleet() {
   done
   "$ECHELON" --log-level info sim "${common[@]}" --dead-after 1 2> "$sim_log" & sim=$!
 }
+
+# Waits up to 10 s until FILE has a line matching PATTERN (a service's log); false otherwise.
+#   wait_for_line PATTERN FILE
+wait_for_line() {
+  for _ in $(seq 100); do grep -q "$1" "$2" 2>/dev/null && return 0; sleep 0.1; done
+  return 1
+}

@@ -26,7 +26,7 @@ PY
     set -uo pipefail
     source "$ROOT/tests/integration/fleet.sh"
     start_fleet "$OUT/scenario.yaml" "$DOMAIN" "$OUT/run" "$OUT/sim.log" 0 1 2 3
-    for _ in $(seq 100); do grep -q "robots up" "$OUT/sim.log" 2>/dev/null && break; sleep 0.1; done
+    wait_for_line "robots up" "$OUT/sim.log" || true
     sleep 4
     kill -9 ${robot_pid[0]}
     sleep 4

@@ -8,12 +8,13 @@ echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
   set -uo pipefail
+  source "$ROOT/tests/integration/fleet.sh"
   "$ECHELON" --log-level info run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" \
     2> "$OUT/run.log" &
   run=$!
-  for _ in $(seq 100); do grep -q "x real time" "$OUT/run.log" 2>/dev/null && break; sleep 0.1; done
+  wait_for_line "x real time" "$OUT/run.log" || true
   pkill -9 -f "echelon .* manager .* --domain $DOMAIN( |$)" || { echo "no manager to kill"; exit 1; }
-  for _ in $(seq 100); do grep -q "manager restarted" "$OUT/run.log" && break; sleep 0.1; done
+  wait_for_line "manager restarted" "$OUT/run.log" || true
   "$ECHELON" formation set wedge --domain "$DOMAIN" | tee "$OUT/accepted.txt"
   wait $run; rc=$?
   fastdds shm clean > /dev/null 2>&1 || true

@@ -17,11 +17,12 @@ sed -i "s|\.\./\.\./|$root/|g" "$out/switch.yaml"
 for scenario in switch realtime-circle; do
   ECHELON=$echelon ROOT=$root OUT=$out/$scenario DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns-run" bash -c '
     set -uo pipefail
+    source "$ROOT/tests/integration/fleet.sh"
     mkdir -p "$OUT"
     "$ECHELON" --log-level info run "$OUT/../$SCENARIO.yaml" --out "$OUT/run" --domain "$DOMAIN" \
       2> "$OUT/run.log" &
     run=$!
-    for _ in $(seq 100); do grep -q "x real time" "$OUT/run.log" 2>/dev/null && break; sleep 0.1; done
+    wait_for_line "x real time" "$OUT/run.log" || true
     sleep 1
     pkill -9 -f "echelon .* record .* --domain $DOMAIN( |$)" || { echo "no recorder to kill"; exit 1; }
     wait $run; rc=$?

@@ -18,11 +18,12 @@ s["timing"].update({"mode": "realtime", "realtime_factor": 2})
 s["metrics"] = {"window_start_s": 30, "settling_threshold_m": 0.1, "clearance_from_s": 0}
 print(yaml.safe_dump(s))
 PY
-ECHELON=$echelon OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
+ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
   set -uo pipefail
+  source "$ROOT/tests/integration/fleet.sh"
   "$ECHELON" --log-level info run "$OUT/scenario.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
   run=$!
-  for _ in $(seq 100); do grep -q "x real time" "$OUT/run.log" 2>/dev/null && break; sleep 0.1; done
+  wait_for_line "x real time" "$OUT/run.log" || true
   sleep 2
   pkill -9 -f "echelon .* robot .* --domain $DOMAIN .*--id 3( |$)" || { echo "no robot 3 to kill"; exit 1; }
   wait $run; rc=$?

@@ -6,10 +6,11 @@ echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
   set -uo pipefail
+  source "$ROOT/tests/integration/fleet.sh"
   "$ECHELON" --log-level info run "$ROOT/tests/data/switch.yaml" --out "$OUT/first" --domain "$DOMAIN" \
     2> "$OUT/first.log" &
   first=$!
-  for _ in $(seq 100); do grep -q "x real time" "$OUT/first.log" 2>/dev/null && break; sleep 0.1; done
+  wait_for_line "x real time" "$OUT/first.log" || true
   "$ECHELON" run "$ROOT/tests/data/short-circle.yaml" --out "$OUT/second" --domain "$DOMAIN" \
     > "$OUT/second.log" 2>&1
   rc=$?

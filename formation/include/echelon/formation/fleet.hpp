@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -61,6 +62,8 @@ class Fleet {
   int substeps_;
   std::uint64_t final_tick_;
   Supervisor supervisor_;
+  std::map<std::uint32_t, double> silent_;                          // supervise()'s inputs
+  std::map<std::uint32_t, std::pair<double, double>> position_;
 };
 
 }  // namespace echelon::formation
