@@ -10,7 +10,10 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
   "$ECHELON" run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
   run=$!
   trap "kill $run 2>/dev/null || true" EXIT  # a failed check must not leave the run going
-  sleep 1
+  # Until the simulator ticks (echelon run now first listens 0.6 s for another run on the
+  # domain: a fixed second was not always enough in CI, and the status probe found no robot).
+  source "$ROOT/tests/integration/fleet.sh"
+  wait_for_line "robots up" "$OUT/run.log"
   "$ECHELON" formation list --domain "$DOMAIN" | tee "$OUT/list.txt"
   grep -q "column" "$OUT/list.txt"
   if "$ECHELON" formation set hexagon --domain "$DOMAIN" > "$OUT/refused.txt"; then
