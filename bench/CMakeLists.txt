@@ -20,3 +20,13 @@ add_executable(bench_transition bench_transition.cpp)
 target_link_libraries(bench_transition PRIVATE echelon_formation benchmark::benchmark)
 target_compile_definitions(bench_transition PRIVATE
   ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# The simulator's checkpoint against one control period of physics.
+add_executable(bench_checkpoint bench_checkpoint.cpp)
+target_link_libraries(bench_checkpoint PRIVATE echelon_common benchmark::benchmark)
+target_compile_definitions(bench_checkpoint PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The safety filter's cost per tick against one follower update.
+add_executable(bench_safety bench_safety.cpp)
+target_link_libraries(bench_safety PRIVATE echelon_formation benchmark::benchmark)
+target_compile_definitions(bench_safety PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -8,6 +8,8 @@ add_library(echelon_formation
   src/network.cpp
   src/fleet.cpp
   src/supervisor.cpp
-  src/run.cpp)
+  src/run.cpp
+  src/metrics.cpp
+  src/safety.cpp)
 target_include_directories(echelon_formation PUBLIC include)
 target_link_libraries(echelon_formation PUBLIC echelon_controllers echelon_simulator)

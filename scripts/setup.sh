@@ -40,18 +40,29 @@ case "${1:-}" in
     ;;
   test)
     deps; build
-    # The transport model's teardown (datagrams still held when the participants go) under
-    # AddressSanitizer: the echelon executable alone, built a second time with it. Before the
-    # suite, so that ctest's summary closes the output.
-    cmake -S . -B "$BUILD_DIR-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DCMAKE_CXX_FLAGS="-fsanitize=address -fno-omit-frame-pointer" \
-      -DECHELON_BUILD_TESTS=OFF -DECHELON_BUILD_BENCH=OFF >/dev/null
-    cmake --build "$BUILD_DIR-asan" -j "$JOBS" --target echelon
-    # Fast DDS 2.9.1 itself trips the new/delete size check (docs: FASTDDS notes); leaks are
-    # not what this looks for.
-    ASAN_OPTIONS=new_delete_type_mismatch=0:detect_leaks=0 \
-      tests/integration/transport.sh "$BUILD_DIR-asan/services/echelon" "$PWD" \
-      "$BUILD_DIR-asan/transport-under-asan" 48
+    # The sanitizer build (docs/testing.md): clang with AddressSanitizer, UndefinedBehavior-
+    # Sanitizer and libFuzzer's coverage, the fuzz targets linked with libFuzzer. Fast DDS
+    # 2.9.1 itself trips the new/delete size check (docs/testing.md); leaks are not what this
+    # looks for.
+    CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR-san" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+      -DECHELON_FUZZ=ON -DECHELON_BUILD_BENCH=OFF >/dev/null
+    cmake --build "$BUILD_DIR-san" -j "$JOBS"
+    export ASAN_OPTIONS=new_delete_type_mismatch=0:detect_leaks=0
+    export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+    # The transport model's teardown (datagrams still held when the participants go).
+    tests/integration/transport.sh "$BUILD_DIR-san/services/echelon" "$PWD" \
+      "$BUILD_DIR-san/transport-under-asan" 48
+    # Each fuzz target for a bounded time from the committed seeds.
+    ECHELON_FUZZ_SEED=${ECHELON_FUZZ_SEED:-1} \
+      scripts/fuzz.sh "$BUILD_DIR-san" "${ECHELON_FUZZ_SECONDS:-30}" "$BUILD_DIR-san/fuzz"
+    # The suite under the sanitizers, one test at a time (two sanitized fleets at once starved
+    # each other past the lockstep agents' 2.5 s wait for a peer's first pose: a robot taken
+    # for gone, and a run no longer the in-process one), then the Release suite (its summary
+    # closes the output).
+    scripts/netns-run ctest --test-dir "$BUILD_DIR-san" --output-on-failure -j 1 \
+      -LE "${ECHELON_SAN_EXCLUDE:-wall_clock}"
+    unset ASAN_OPTIONS UBSAN_OPTIONS
     scripts/netns-run ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
     ;;
   *) echo "usage: $0 demo|test|deps|build" >&2; exit 2 ;;

@@ -22,20 +22,24 @@ target_link_libraries(test_controllers PRIVATE echelon_controllers echelon_simul
 target_compile_definitions(test_controllers PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_filter.cpp
-              formation/test_transition.cpp formation/test_network.cpp)
+              formation/test_transition.cpp formation/test_network.cpp formation/test_safety.cpp)
 target_link_libraries(test_formation PRIVATE echelon_formation)
 target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # Scenarios as the services load them, run in process; the transport model's decisions.
 echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp
-              common/test_failover.cpp)
-target_link_libraries(test_common PRIVATE echelon_common echelon_dds)
+              common/test_failover.cpp common/test_inbound.cpp common/test_checkpoint.cpp
+              common/test_safety_runs.cpp)
+target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME structure.pure_cores
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_pure_cores.sh ${PROJECT_SOURCE_DIR})
 
 include(cli/cli_tests.cmake)
+
+# Fuzz targets: the committed corpus and the regressions replayed (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
 
 # fuzzylite 6.0 (LGPL-3+, Debian) is the reference in tests and benchmarks only; the echelon
 # executable does not link it.
@@ -51,7 +55,7 @@ target_compile_definitions(test_fuzzy_differential PRIVATE
 function(echelon_dds_test name script domain)
   add_test(NAME ${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script} $<TARGET_FILE:echelon>
-                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${domain})
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${domain} ${ARGN})
   set_tests_properties(${name} PROPERTIES TIMEOUT 120)
 endfunction()
 
@@ -102,12 +106,23 @@ echelon_refused_scenario(integration.malformed_faults_are_refused bad-faults.yam
   "bad-faults.yaml:14: faults.silent[0].robot: no such robot"
   "bad-faults.yaml:14: faults.silent[0].to_s: must be after from_s")
 
+echelon_refused_scenario(integration.malformed_safety_is_refused bad-safety.yaml
+  "bad-safety.yaml:21: safety.sidestep: unknown key"
+  "bad-safety.yaml:21: safety.clearance_m: must be >= 0"
+  "bad-safety.yaml:21: safety.yield_for_s: must be a finite number"
+  "bad-safety.yaml:21: safety.brake_decel_mps2: with brake_yaw_decel_radps2 needs more torque than the motors have")
+
 echelon_dds_test(integration.runtime_formation_switch_converges runtime_switch.sh 42)
 
 echelon_dds_test(integration.late_robot_receives_the_plan late_joiner.sh 43)
 echelon_dds_test(integration.realtime_mode_holds_the_formation realtime.sh 45)
+# Real time asks for CPU on time: under the sanitizers (at 5x, before the test ran at 2x) its
+# agents missed ticks and the drivers braked. The sanitizer run leaves it out (scripts/setup.sh,
+# -LE wall_clock).
+set_tests_properties(integration.realtime_mode_holds_the_formation PROPERTIES LABELS wall_clock)
 
 echelon_dds_test(integration.killed_robot_does_not_stop_the_run robot_failure.sh 44)
+echelon_dds_test(integration.killed_simulator_resumes_from_its_checkpoint sim_restart.sh 57)
 echelon_dds_test(integration.transport_impairs_as_configured transport.sh 46)
 echelon_dds_test(integration.net_set_changes_a_running_network net_set.sh 47)
 echelon_dds_test(integration.sweep_runs_cells_over_dds sweep_transport.sh 50)
@@ -116,6 +131,10 @@ echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_f
 echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52)
 echelon_dds_test(integration.second_run_on_a_domain_is_refused shared_domain.sh 54)
 echelon_dds_test(integration.killed_manager_is_restarted_and_serves manager_failure.sh 55)
+echelon_dds_test(integration.killed_manager_is_restarted_and_serves_in_real_time manager_failure.sh 58
+                 switch-realtime.yaml)
+set_tests_properties(integration.killed_manager_is_restarted_and_serves_in_real_time
+                     PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.killed_robot_is_restarted_and_rejoins robot_restart.sh 56)
 
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column

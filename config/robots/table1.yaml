@@ -1,5 +1,5 @@
-# The paper's Table 1 platform, with the wheel radius it leaves out (NOTES erratum 1) and the
-# actuator limit chosen in docs/dynamics.md.
+# The paper's Table 1 platform, with the wheel radius it leaves out (docs/errata.md, erratum 1)
+# and the actuator limit chosen in docs/dynamics.md.
 half_track_m: 0.75          # b
 com_offset_m: 0.30          # d
 platform_mass_kg: 30.0      # m_c

@@ -421,7 +421,7 @@ class FllParser {
       if (i > 0) {
         if (lhs[i] == "or") return problem("'or' is not supported (disjunction: none)");
         if (lhs[i] != "and") return problem("expected 'and', found '" + lhs[i] + "'");
-        ++i;
+        if (++i == lhs.size()) return problem("expected a proposition after 'and'");
       }
       const std::string& var = lhs[i];
       if (i + 1 >= lhs.size() || lhs[i + 1] != "is")
@@ -463,6 +463,9 @@ class FllParser {
       i += 3;
     }
     if (cons.empty()) return problem("a rule needs a consequent after 'then'");
+    // Rules index their propositions with 16 bits.
+    if (sys_.antecedents_.size() + ants.size() > UINT16_MAX || sys_.consequents_.size() + cons.size() > UINT16_MAX)
+      return problem("too many rules (at most 65535 propositions and as many consequents in all)");
     rule.antecedent_count = static_cast<std::uint16_t>(ants.size());
     rule.consequent_count = static_cast<std::uint16_t>(cons.size());
     sys_.antecedents_.insert(sys_.antecedents_.end(), ants.begin(), ants.end());

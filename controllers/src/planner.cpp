@@ -91,7 +91,7 @@ Plan HeadingPlanner::plan_toward(const RobotMeasurement& own, const VirtualFollo
   g.theta_ref = vf.heading_rad;
   g.v_ref = vf.speed_mps;
 
-  // Geometry, Eqs. (11)-(13) (alpha with atan2(y, x), NOTES erratum 5).
+  // Geometry, Eqs. (11)-(13) (alpha with atan2(y, x), docs/errata.md, erratum 5).
   const double dx = vf.x_m - own.x_m;
   const double dy = vf.y_m - own.y_m;
   g.K = std::sqrt(dx * dx + dy * dy);
@@ -101,7 +101,7 @@ Plan HeadingPlanner::plan_toward(const RobotMeasurement& own, const VirtualFollo
   double bearing = std::atan2(vf.cos_heading * dy - vf.sin_heading * dx, along_track);
   g.alpha = wrap_angle(vf.heading_rad + bearing);
 
-  // Two-stage heading planner, Eqs. (14)-(16), blended on the circle (NOTES erratum 6).
+  // Two-stage heading planner, Eqs. (14)-(16), blended on the circle (docs/errata.md, erratum 6).
   const double v_r[] = {std::abs(vf.speed_mps)};
   g.co_md = co_md_.evaluate(v_r);
   if (params_.approach_backward) {

@@ -79,6 +79,11 @@ std::vector<std::uint32_t> RobotAgent::listens_to(const Plan* plan) const {
   } else if (const Assignment* a = plan->find(spec_.id); a && plan->leader_id != spec_.id) {
     ids.push_back(a->reference_id);
   }
+  // The safety filter reads every robot's pose: a lockstep agent must have the same ones as in
+  // process, so it waits for them all.
+  if (spec_.safety)
+    for (std::uint32_t id : spec_.fleet)
+      if (id != spec_.id && std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
   return ids;
 }
 
@@ -206,6 +211,35 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
   last_replan_s_ = t;
 }
 
+void RobotAgent::apply_safety(std::uint64_t tick, double t, double dt,
+                              const control::RobotMeasurement& own, const PeerView& peers,
+                              Decision& d) {
+  if (!safety_) safety_.emplace(*spec_.safety, spec_.loop, spec_.footprint, dt);
+  safety_peers_.clear();
+  for (std::uint32_t id : spec_.fleet) {
+    if (id == spec_.id) continue;
+    if (const PoseSample* s = peers.latest(id))
+      safety_peers_.push_back(
+          {id, s->state, static_cast<double>(tick - std::min(tick, s->tick)) * dt});
+  }
+  const SafetyParams& p = safety_->params();
+  // Giving way: straight back, whatever the controller asked (see SafetyParams).
+  if (t < yielding_until_)
+    d.torque = control::velocity_loop(spec_.loop, own, {-p.yield_speed_mps, 0.0, 0.0, 0.0});
+  const SafetyResult r = safety_->filter(own, d.torque, safety_peers_);
+  const bool held = r.filtered && std::abs(own.speed_mps) < 0.1;
+  held_s_ = held ? held_s_ + dt : 0.0;
+  if (p.yield_after_s > 0.0 && held_s_ >= p.yield_after_s && r.nearest_peer < spec_.id &&
+      t >= yielding_until_) {
+    yielding_until_ = t + p.yield_for_s;
+    held_s_ = 0.0;
+  }
+  if (!r.filtered) return;
+  d.torque = r.torque;
+  d.safety = r.fallback ? Safety::kBraking : Safety::kFiltered;
+  d.safety_change_nm = r.change_nm;
+}
+
 Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
                             const control::RobotMeasurement& own, const PeerView& peers,
                             const Plan* plan) {
@@ -214,18 +248,27 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   d.pose.tick = tick;
   d.pose.state = own;
   const auto finish = [&]() -> Decision& {
+    // The last net: no command that is not a number leaves the agent, whatever a controller
+    // made of its inputs (the simulator would refuse it; the robot's drivers would brake).
+    if (!std::isfinite(d.torque.left_nm) || !std::isfinite(d.torque.right_nm)) {
+      d.torque = {};
+      d.status = control::CommandStatus::kBrakingInvalidInput;
+    }
+    if (spec_.safety && control::finite(own)) apply_safety(tick, t, dt, own, peers, d);
     d.pose.epoch = plan ? plan->epoch : 0;
     d.pose.input_tick = input_tick_;
     d.pose.input_state = input_state_;
     d.pose.switch_state = switch_state_;
     return d;
   };
-  const control::RobotMeasurement brake_state = own;
   auto brake = [&](control::CommandStatus status) -> Decision& {
     d.status = status;
-    d.torque = control::velocity_loop(spec_.loop, brake_state, {});
+    d.torque = control::velocity_loop(spec_.loop, control::finite(own) ? own : control::RobotMeasurement{}, {});
     return finish();
   };
+  // Its own sensing is not a number (found by tests/fuzz/fuzz_samples.cpp: a NaN speed reached
+  // the velocity loop of "hold still" and came out as a NaN torque with status ok).
+  if (!control::finite(own)) return brake(control::CommandStatus::kBrakingInvalidInput);
   if (!plan) return brake(control::CommandStatus::kBrakingStaleInput);
   if (spec_.transition) update_transition(tick, t, dt, own, peers, *plan, d);
   if (plan->leader_id == spec_.id) {

@@ -1,6 +1,8 @@
 #include "echelon/formation/fleet.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace echelon::formation {
 
@@ -34,15 +36,31 @@ Fleet::Fleet(const RunSpec& spec)
   }
 }
 
-std::optional<Plan> Fleet::supervise(std::uint64_t k) {
+std::optional<Plan> Fleet::supervise(std::uint64_t k, const std::vector<double>* silent_s) {
   // Members, refilled in place: no allocation per tick after the first.
   for (std::size_t i = 0; i < size(); ++i) {
-    silent_[ids_[i]] = drivers_[i].silent_s();
+    silent_[ids_[i]] = silent_s ? (*silent_s)[i] : drivers_[i].silent_s();
     position_[ids_[i]] = {world_.state(i).x0_m, world_.state(i).y0_m};
   }
   auto plan = supervisor_.observe(time(k), silent_, position_, plans_);
   if (plan) plans_.push_back(*plan);
   return plan;
+}
+
+Fleet::Checkpoint Fleet::checkpoint(std::uint64_t tick) const {
+  Checkpoint c{tick, world_.snapshot(), {}, supervisor_.state(), plans_};
+  for (const auto& d : drivers_) c.drivers.push_back(d.state());
+  return c;
+}
+
+void Fleet::restore(const Checkpoint& c) {
+  if (c.drivers.size() != drivers_.size())
+    throw std::invalid_argument("fleet: a checkpoint of " + std::to_string(c.drivers.size()) +
+                                " robots for a fleet of " + std::to_string(drivers_.size()));
+  world_.restore(c.world);
+  for (std::size_t i = 0; i < drivers_.size(); ++i) drivers_[i].restore(c.drivers[i]);
+  supervisor_.restore(c.supervisor);
+  plans_ = c.plans;
 }
 
 void Fleet::step() {

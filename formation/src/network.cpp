@@ -67,8 +67,7 @@ Delivery LinkModel::next(std::uint64_t tick) {
 }
 
 PeerView::PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots,
-                   const NetworkSpec& net, double period_s)
-    : self_(self) {
+                   const NetworkSpec& net, double period_s) {
   for (std::uint32_t id : robots)
     if (id != self)
       peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s)));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace echelon::formation {
@@ -36,6 +37,46 @@ Resolved resolve(const Shape& shape, std::uint32_t leader_id,
   }
   out.plan = std::move(plan);
   return out;
+}
+
+std::optional<std::string> check_plan(const Plan& plan, const std::vector<std::uint32_t>& robot_ids) {
+  const std::set<std::uint32_t> robots(robot_ids.begin(), robot_ids.end());
+  auto known = [&](std::uint32_t id) { return robots.count(id) > 0; };
+  if (!std::isfinite(plan.switch_time_s) || plan.switch_time_s < 0.0)
+    return "switch time " + std::to_string(plan.switch_time_s) + " s is not a time of the run";
+  // A promoted leader's delay may be negative (the path point nearest to it lies ahead).
+  if (!std::isfinite(plan.path_delay_s) || std::abs(plan.path_delay_s) > kMaxDelayS)
+    return "path delay " + std::to_string(plan.path_delay_s) + " s is not a finite delay";
+  if (!std::isfinite(plan.path_offset_m) || std::abs(plan.path_offset_m) > kMaxOffsetM)
+    return "path offset " + std::to_string(plan.path_offset_m) + " m is not a finite offset";
+  if (!known(plan.leader_id)) return "leader " + std::to_string(plan.leader_id) + " is not a robot of this run";
+  std::map<std::uint32_t, std::uint32_t> reference_of;
+  for (const Assignment& a : plan.assignments) {
+    const std::string who = "follower " + std::to_string(a.follower_id);
+    if (!known(a.follower_id)) return who + " is not a robot of this run";
+    if (!known(a.reference_id)) return who + ": reference " + std::to_string(a.reference_id) + " is not a robot of this run";
+    if (a.follower_id == plan.leader_id) return who + " is the leader";
+    if (a.follower_id == a.reference_id) return who + " follows itself";
+    if (!std::isfinite(a.offset.distance_m) || std::abs(a.offset.distance_m) > kMaxOffsetM ||
+        !std::isfinite(a.offset.angle_rad) || std::abs(a.offset.angle_rad) > 8.0)
+      return who + ": offset (" + std::to_string(a.offset.distance_m) + " m, " +
+             std::to_string(a.offset.angle_rad) + " rad) is not a finite offset";
+    if (!reference_of.emplace(a.follower_id, a.reference_id).second) return who + " is listed twice";
+  }
+  // Every chain must end at the leader (a reference that is no follower of the plan and not the
+  // leader has no station to keep: the agent would wait for it forever).
+  for (const auto& [follower, first] : reference_of) {
+    std::uint32_t at = first;
+    for (std::size_t hops = 0; at != plan.leader_id; ++hops) {
+      const auto next = reference_of.find(at);
+      if (next == reference_of.end())
+        return "follower " + std::to_string(follower) + ": robot " + std::to_string(at) +
+               " is neither the leader nor a follower of the plan";
+      if (hops > reference_of.size()) return "follower " + std::to_string(follower) + ": its references go round in a loop";
+      at = next->second;
+    }
+  }
+  return std::nullopt;
 }
 
 control::PathSample leader_reference(const control::ReferencePath& path, const Plan* plan, double t) {

@@ -100,7 +100,8 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
       TrajectoryRow row{k, t, ids[i], s.x0_m, s.y0_m, s.phi_rad,
                         measured[i].speed_mps, measured[i].yaw_rate_radps, s.wl_radps,
                         s.wr_radps, 0, 0, 0, d.torque.left_nm, d.torque.right_nm,
-                        static_cast<std::uint8_t>(d.status)};
+                        static_cast<std::uint8_t>(d.status), static_cast<std::uint8_t>(d.safety),
+                        d.safety_change_nm};
       if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), truth, row.x_d_m,
                            row.y_d_m))
         row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
@@ -112,81 +113,6 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
     if (progress && k % 500 == 0) progress(t);
   }
   return rows;
-}
-
-std::vector<RobotMetrics> compute_metrics(const std::vector<TrajectoryRow>& rows,
-                                          std::uint32_t leader_id, const MetricsOptions& o) {
-  std::map<std::uint32_t, RobotMetrics> m;
-  std::map<std::uint32_t, std::pair<double, int>> all, after;
-  for (const TrajectoryRow& r : rows) {
-    RobotMetrics& x = m[r.robot];
-    x.robot = r.robot;
-    x.leader = r.robot == leader_id;
-    all[r.robot].first += r.error_m * r.error_m;
-    ++all[r.robot].second;
-    if (r.t_s >= o.window_start_s) {
-      after[r.robot].first += r.error_m * r.error_m;
-      ++after[r.robot].second;
-      x.max_error_after_m = std::max(x.max_error_after_m, r.error_m);
-    }
-    if (r.error_m > o.settling_threshold_m) x.settling_time_s = r.t_s;
-    x.final_error_m = r.error_m;
-    // Rectangle rule over the control period: the commanded torque holds over [t_k, t_k+1].
-    x.control_effort += (r.tau_l_nm * r.tau_l_nm + r.tau_r_nm * r.tau_r_nm) * o.control_period_s;
-    x.energy_j += (std::abs(r.tau_l_nm * r.wl_radps) + std::abs(r.tau_r_nm * r.wr_radps)) *
-                  o.control_period_s;
-    // Status 255 is a row the recorder filled in for a robot whose torque never came: silent,
-    // not braking.
-    if (r.status == kNoCommandStatus) ++x.silent_ticks;
-    else if (r.status != 0) ++x.braking_ticks;
-    x.max_torque_nm = std::max({x.max_torque_nm, std::abs(r.tau_l_nm), std::abs(r.tau_r_nm)});
-  }
-  std::vector<RobotMetrics> out;
-  for (auto& [id, x] : m) {
-    x.rms_error_m = std::sqrt(all[id].first / std::max(1, all[id].second));
-    // A run that ended before the window has no error after it: NaN (null in metrics.json).
-    x.rms_error_after_m = after[id].second ? std::sqrt(after[id].first / after[id].second)
-                                           : std::numeric_limits<double>::quiet_NaN();
-    if (!after[id].second) x.max_error_after_m = std::numeric_limits<double>::quiet_NaN();
-    out.push_back(x);
-  }
-  return out;
-}
-
-namespace {
-
-// The smallest `distance` between two robots' rows of the same tick.
-template <class Distance>
-Closest smallest(const std::vector<TrajectoryRow>& rows, double from_s, Distance distance) {
-  Closest best{std::numeric_limits<double>::infinity(), 0.0, 0, 0};
-  std::size_t i = 0;
-  while (i < rows.size()) {
-    std::size_t j = i;
-    while (j < rows.size() && rows[j].tick == rows[i].tick) ++j;
-    if (rows[i].t_s >= from_s)
-      for (std::size_t a = i; a < j; ++a)
-        for (std::size_t b = a + 1; b < j; ++b) {
-          const double d = distance(rows[a], rows[b]);
-          if (d < best.distance_m) best = {d, rows[a].t_s, rows[a].robot, rows[b].robot};
-        }
-    i = j;
-  }
-  return best;
-}
-
-}  // namespace
-
-Closest closest_approach(const std::vector<TrajectoryRow>& rows, double from_s) {
-  return smallest(rows, from_s, [](const TrajectoryRow& a, const TrajectoryRow& b) {
-    return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m);
-  });
-}
-
-Closest smallest_clearance(const std::vector<TrajectoryRow>& rows, const Footprint& footprint,
-                           double from_s) {
-  return smallest(rows, from_s, [&](const TrajectoryRow& a, const TrajectoryRow& b) {
-    return footprint_clearance(footprint, a.x_m, a.y_m, a.phi_rad, b.x_m, b.y_m, b.phi_rad);
-  });
 }
 
 }  // namespace echelon::formation

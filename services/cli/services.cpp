@@ -25,6 +25,9 @@ void common_options(CLI::App* cmd, service::Options& o) {
   cmd->add_option("--qos", o.qos, "QoS profiles file (default: $ECHELON_QOS or deploy/qos/loopback.xml)");
   cmd->add_option("--startup-timeout", o.startup_timeout_s, "s to wait for the other services")
       ->capture_default_str();
+  cmd->add_option("--sim-grace", o.sim_grace_s,
+                  "s to wait for a simulator that went away mid-run to come back (restarted)")
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -39,6 +42,10 @@ void add_services(CLI::App& app) {
   sim->add_option("--dead-after", o->dead_robot_timeout_s,
                   "lockstep: s without a torque before a robot is declared dead")
       ->capture_default_str();
+  sim->add_option("--checkpoint", o->checkpoint_dir,
+                  "folder to checkpoint the world into every tick (echelon run: the results folder)");
+  sim->add_flag("--resume", o->resume,
+                "a restarted simulator: go on from the newest checkpoint in --checkpoint");
   sim->callback([o] {
     dds::install_stop_handlers();
     set_exit_status(service::run_sim(*o));

@@ -4,8 +4,6 @@
 // reason.
 #include <chrono>
 #include <cmath>
-#include <map>
-#include <set>
 #include <thread>
 
 #include "echelon.h"
@@ -17,6 +15,7 @@
 #include "echelon/common/ready.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
+#include "request_desk.hpp"
 
 namespace echelon::service {
 
@@ -36,6 +35,8 @@ int run_manager(const Options& o) {
   auto* world_reader = p.reader(topics.world, "echelon.world.realtime", &states);
   if (o.resume) p.reader(topics.plan, "echelon.plan", &plan_inbox);
 
+  const inbound::Bounds bounds = inbound::Bounds::of(sc);
+  inbound::Refusals refusals("manager");
   std::uint32_t epoch = 0;
   for (const auto& plan : sc.run.plans) {
     msg::FormationPlan m = convert::to_msg(plan);
@@ -56,7 +57,7 @@ int run_manager(const Options& o) {
     std::vector<formation::Plan> in_force;
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
     while (std::chrono::steady_clock::now() < until && !dds::g_stop) {
-      plans::take(plan_inbox, in_force);
+      plans::take(plan_inbox, in_force, bounds, refusals);
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     for (const auto& plan : in_force)
@@ -69,82 +70,46 @@ int run_manager(const Options& o) {
   double now = 0.0;
   std::vector<dds::Inbox<msg::FormationRequest>::Item> items;
   std::vector<dds::Inbox<msg::WorldState>::Item> seen;
-  // Operators resend until answered: a repeated request gets the same answer, applied once.
-  std::map<std::pair<std::string, std::uint32_t>, msg::FormationStatus> answered;
-  auto answer = [&](const msg::FormationRequest& r, bool ok, const std::string& reason) {
-    msg::FormationStatus s;
-    s.request_id(r.request_id());
-    s.client(r.client());
-    s.accepted(ok);
-    s.reason(reason.substr(0, 500));
-    s.epoch(epoch);
-    status->write(&s);
-    answered[{r.client().to_string(), r.request_id()}] = s;
-    if (ok) log::info("request {} from {}: {}", r.request_id(), r.client().to_string(), reason);
-    else log::warn("request {} from {}: refused: {}", r.request_id(), r.client().to_string(), reason);
-  };
+  manager::RequestDesk desk(sc, epoch);
   bool sim_seen = false;
+  bool gone = false;  // the simulator's writer unmatched, since gone_since
+  std::chrono::steady_clock::time_point gone_since{};
   while (!dds::g_stop && now + period < end_time) {
-    if (states.matched() > 0) sim_seen = true;
-    if (sim_seen && states.matched() == 0) break;  // the simulator has finished
+    if (states.matched() > 0) {
+      sim_seen = true;
+      gone = false;
+    } else if (sim_seen) {
+      // Finished, or gone mid-run: a restarted simulator resumes within --sim-grace.
+      if (!gone) gone_since = std::chrono::steady_clock::now();
+      gone = true;
+      if (now + 1.0 >= end_time ||
+          std::chrono::steady_clock::now() - gone_since > std::chrono::duration<double>(o.sim_grace_s))
+        break;
+    }
     states.drain(seen, std::chrono::microseconds(0));
-    for (const auto& s : seen) now = std::max(now, s.data.t());
+    for (const auto& s : seen)
+      if (std::isfinite(s.data.t())) now = std::max(now, s.data.t());
     seen.clear();
     requests.drain(items, std::chrono::milliseconds(50));
     for (const auto& item : items) {
       const msg::FormationRequest& r = item.data;
-      if (auto done = answered.find({r.client().to_string(), r.request_id()}); done != answered.end()) {
-        status->write(&done->second);
-        continue;
+      const manager::Answer a = desk.handle({r.client().to_string(), r.request_id(), r.command().to_string(),
+                                             r.shape().to_string(), r.at_time()},
+                                            now);
+      if (a.plan) {
+        msg::FormationPlan m = convert::to_msg(*a.plan);
+        plans->write(&m);
       }
-      const std::string command = r.command().to_string();
-      if (command == "list") {
-        std::string names;
-        for (const auto& [name, shape] : sc.shapes)
-          names += (names.empty() ? "" : "; ") + name + " (" +
-                   std::to_string(shape.slots.size()) + " slots)";
-        answer(r, true, names);
-        continue;
-      }
-      if (command != "set") {
-        answer(r, false, "unknown command '" + command + "' (set or list)");
-        continue;
-      }
-      const std::string shape = r.shape().to_string();
-      const auto it = sc.shapes.find(shape);
-      if (it == sc.shapes.end()) {
-        std::string known;
-        for (const auto& [name, s] : sc.shapes) known += (known.empty() ? "" : ", ") + name;
-        answer(r, false, "unknown formation '" + shape + "' (known: " + known + ")");
-        continue;
-      }
-      if (!std::isfinite(r.at_time())) {
-        answer(r, false, "switch time " + std::to_string(r.at_time()) + " is not a number of seconds");
-        continue;
-      }
-      // "As soon as possible" is half a second of sim time ahead, on a tick.
-      double at = r.at_time() < 0.0 ? now + 0.5 : r.at_time();
-      at = std::ceil(at / period - 1e-9) * period;
-      if (at > sc.run.duration_s) {
-        answer(r, false, "time " + std::to_string(r.at_time()) + " s is after the run's end (" +
-                             std::to_string(sc.run.duration_s) + " s)");
-        continue;
-      }
-      if (at < now) {
-        answer(r, false, "time " + std::to_string(r.at_time()) + " s has passed (sim time " +
-                             std::to_string(now) + " s)");
-        continue;
-      }
-      auto resolved = formation::resolve(it->second, sc.run.leader_id, sc.follower_ids, epoch + 1, at);
-      if (!resolved.plan) {
-        answer(r, false, resolved.error);
-        continue;
-      }
-      epoch = resolved.plan->epoch;
-      msg::FormationPlan m = convert::to_msg(*resolved.plan);
-      plans->write(&m);
-      answer(r, true, "formation '" + shape + "' from t = " + std::to_string(at) + " s (epoch " +
-                          std::to_string(epoch) + ")");
+      msg::FormationStatus s;
+      s.request_id(r.request_id());
+      s.client(r.client());
+      s.accepted(a.accepted);
+      s.reason(a.reason.substr(0, 500));
+      s.epoch(a.epoch);
+      status->write(&s);
+      if (a.repeated) continue;
+      if (a.accepted) log::info("request {} from {}: {}", r.request_id(), r.client().to_string(), a.reason);
+      else log::warn("request {} from {}: refused: {}", r.request_id(), r.client().to_string(), a.reason);
     }
     items.clear();
   }

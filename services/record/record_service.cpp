@@ -9,7 +9,9 @@
 #include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/inbound.hpp"
 #include "echelon/common/log.hpp"
+#include "echelon/common/plans.hpp"
 #include "echelon/common/ready.hpp"
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
@@ -34,11 +36,15 @@ int run_record(const Options& o) {
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   p.reader(topics.links, "echelon.link", &link_inbox);
+  const inbound::Bounds bounds = inbound::Bounds::of(sc);
+  inbound::Refusals refusals("recorder");
   std::map<std::pair<std::uint32_t, std::uint32_t>, results::LinkReport> links;  // newest per link
   std::vector<dds::Inbox<msg::LinkStatus>::Item> l_items;
   const auto take_links = [&] {
     link_inbox.drain(l_items, std::chrono::microseconds(0));
-    for (const auto& it : l_items) links[{it.data.from_id(), it.data.to_id()}] = convert::from_msg(it.data);
+    for (const auto& it : l_items)
+      if (const auto problem = inbound::check(it.data, bounds)) refusals.add("echelon/link_status", *problem);
+      else links[{it.data.from_id(), it.data.to_id()}] = convert::from_msg(it.data);
     l_items.clear();
   };
 
@@ -53,17 +59,18 @@ int run_record(const Options& o) {
   // Written as it goes (a killed recorder leaves every tick it had flushed); a restarted one
   // resumes the file.
   std::filesystem::create_directories(o.out);
+  // The metrics are tallied as rows are written: a long run's rows are not kept in memory.
+  formation::RunTally tally = results::tally_for(sc);
   results::TrajectoryAppender trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(),
-                                         n, o.resume);
-  const std::vector<formation::TrajectoryRow>& rows = trajectory.rows();
+                                         n, o.resume,
+                                         [&](const formation::TrajectoryRow& r) { tally.add(r); });
   // The first tick not written yet.
-  std::uint64_t next = rows.empty() ? 0 : rows.back().tick + 1;
+  std::uint64_t next = trajectory.next_tick();
   if (o.resume)
-    log::info("recorder: resuming {} from tick {} ({} rows kept)", o.out, next, rows.size());
+    log::info("recorder: resuming {} from tick {} ({} rows kept)", o.out, next, trajectory.rows());
   std::uint64_t skipped = 0;  // ticks whose world sample never came
   std::vector<dds::Inbox<msg::WorldState>::Item> s_items;
   std::vector<dds::Inbox<msg::WheelTorque>::Item> t_items;
-  std::vector<dds::Inbox<msg::FormationPlan>::Item> p_items;
 
   // A tick is written once all its states and torques are in. States and torques come by
   // different readers, so a torque of tick k may arrive after states of later ticks; only when
@@ -110,6 +117,8 @@ int run_record(const Options& o) {
           row.tau_l_nm = q->second.tau_l();
           row.tau_r_nm = q->second.tau_r();
           row.status = q->second.status();
+          row.safety = q->second.safety();
+          row.safety_change_nm = q->second.safety_change();
         }
         if (formation::desired_position(r.id, t, plan, sc.run.leader_id, sc.run.path.get(), lookup,
                                         row.x_d_m, row.y_d_m))
@@ -133,6 +142,10 @@ int run_record(const Options& o) {
     log::error("recorder: the simulator's world writer did not appear within {} s",
                o.startup_timeout_s);
   bool sim_seen = false, sim_lost = false;
+  // Since when the simulator's writer is unmatched (none: it is there).
+  bool gone = false;
+  std::chrono::steady_clock::time_point gone_since{};
+  const std::uint64_t end_slack = lockstep ? 0 : static_cast<std::uint64_t>(std::llround(1.0 / period));
   while (heard && !dds::g_stop && next <= final_tick) {
     // The simulator's state writer went away: nothing more will come (in real time, states
     // may have been dropped on the way, so the last ticks can stay incomplete).
@@ -143,18 +156,22 @@ int run_record(const Options& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     states.drain(s_items, std::chrono::microseconds(0));
     for (auto& it : s_items)
-      if (it.data.tick() >= next) {
+      if (const auto problem = inbound::check(it.data, bounds)) {
+        refusals.add("echelon/world", "tick " + std::to_string(it.data.tick()) + ": " + *problem);
+      } else if (it.data.tick() >= next) {
         for (const auto& m : it.data.robots()) state_at[it.data.tick()][m.robot_id()] = m;
         epoch_at[it.data.tick()] = it.data.plan_epoch();
       }
     s_items.clear();
     torques.drain(t_items, std::chrono::microseconds(0));
     for (auto& it : t_items)
-      if (it.data.tick() >= next) torque_at[it.data.tick()][it.data.robot_id()] = it.data;
+      // A refused torque is recorded as the simulator applied it: no command.
+      if (const auto problem = inbound::check(it.data, bounds))
+        refusals.add("echelon/torque", "robot " + std::to_string(it.data.robot_id()) + ": " + *problem);
+      else if (it.data.tick() >= next)
+        torque_at[it.data.tick()][it.data.robot_id()] = it.data;
     t_items.clear();
-    plan_inbox.drain(p_items, std::chrono::microseconds(0));
-    for (auto& it : p_items) plans.push_back(convert::from_msg(it.data));
-    p_items.clear();
+    plans::take(plan_inbox, plans, bounds, refusals);
     take_links();
     // The schedule's plans must be in before the first row uses them.
     if (plans.size() < sc.run.plans.size()) {
@@ -166,8 +183,18 @@ int run_record(const Options& o) {
     }
     flush(false);
     trajectory.flush();  // every 10 ms: a SIGKILL loses nothing written before it
-    if (sim_gone) {  // what was queued when it left has just been taken in: write it all
-      flush(true);
+    if (sim_gone && !gone) {
+      gone = true;
+      gone_since = std::chrono::steady_clock::now();
+      if (next + end_slack <= final_tick)
+        log::warn("recorder: the simulator went away at tick {} of {}: waiting up to {} s for it to "
+                  "come back", next, final_tick, o.sim_grace_s);
+    }
+    if (!sim_gone) gone = false;
+    // Gone at the end (in real time the last states may have been dropped), or not back in time.
+    if (sim_gone && (next + end_slack > final_tick ||
+                     std::chrono::steady_clock::now() - gone_since > std::chrono::duration<double>(o.sim_grace_s))) {
+      flush(true);  // what was queued when it left has just been taken in: write it all
       sim_lost = next <= final_tick;
       if (sim_lost) log::error("recorder: the simulator went away at tick {} of {}", next, final_tick);
       break;
@@ -181,12 +208,13 @@ int run_record(const Options& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     take_links();
   }
+  refusals.log_totals();
   std::vector<results::LinkReport> link_list;
   for (const auto& [key, l] : links) link_list.push_back(l);
-  results::write_metrics((std::filesystem::path(o.out) / "metrics.json").string(), sc, rows,
+  results::write_metrics((std::filesystem::path(o.out) / "metrics.json").string(), sc, tally,
                          lockstep ? "dds-lockstep" : "dds-realtime", link_list,
                          dds::g_stop ? dds::stop_reason() : sim_lost ? "simulator lost" : "finished");
-  if (rows.empty()) {
+  if (trajectory.rows() == 0) {
     // A lost experiment must not pass for a short one.
     log::error("recorder: recorded NOTHING: no world sample reached the recorder ({} world "
                "writer(s) and {} torque writer(s) matched at the end); empty files in {}",
@@ -196,7 +224,7 @@ int run_record(const Options& o) {
   if (skipped > 0)
     log::warn("recorder: {} of {} ticks had no world sample (dropped on the way)", skipped,
               next);
-  log::info("recorded {} rows ({} ticks) in {}", rows.size(), next - skipped, o.out);
+  log::info("recorded {} rows ({} ticks) in {}", trajectory.rows(), next - skipped, o.out);
   return dds::g_stop ? 130 : (heard ? 0 : 1);
 }
 

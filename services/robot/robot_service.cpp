@@ -19,6 +19,7 @@
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/impaired_transport.hpp"
+#include "echelon/common/inbound.hpp"
 #include "echelon/common/link_stats.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
@@ -57,6 +58,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
         plan_inbox_(plan_inbox),
         lockstep_(sc.mode == TimingMode::kLockstep),
         period_(sc.run.control_period_s),
+        bounds_(inbound::Bounds::of(sc)),
+        refusals_("robot " + std::to_string(o.robot_id)),
         final_tick_(static_cast<std::int64_t>(std::llround(sc.run.duration_s / period_))) {
     for (const auto& s : sc.run.silent)
       if (s.robot == o.robot_id) silent_.push_back(s);
@@ -67,6 +70,10 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     dds::fdds::SampleInfo info;
     while (reader->take_next_sample(&world_, &info) == dds::ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (const auto problem = inbound::check(world_, bounds_)) {
+        refusals_.add("echelon/world", "tick " + std::to_string(world_.tick()) + ": " + *problem);
+        continue;
+      }
       if (!pending_) pending_since_ = Clock::now();  // since when this robot waits
       if (!pending_ || world_.tick() > pending_->tick()) pending_ = world_;
     }
@@ -74,8 +81,10 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   }
   void on_subscription_matched(dds::fdds::DataReader*,
                                const dds::fdds::SubscriptionMatchedStatus& status) override {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
     matched_ = status.current_count;
     if (status.current_count > 0) sim_seen_ = true;
+    if (status.current_count == 0) sim_gone_since_ = Clock::now();
   }
 
   // The robot-to-robot poses (a second listener on the same loop).
@@ -92,8 +101,12 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       const std::int64_t now = wall_ns();
       while (reader->take_next_sample(&m, &info) == dds::ReturnCode::RETCODE_OK)
         if (info.valid_data && m.robot_id() != loop_.o_.robot_id) {
+          if (const auto problem = inbound::check(m, loop_.bounds_)) {
+            loop_.refusals_.add("echelon/robot_pose", "from robot " + std::to_string(m.robot_id()) + ": " + *problem);
+            continue;
+          }
           got.emplace_back(info.publication_handle, convert::from_msg(m));
-          stamps.emplace_back(m.seq(), static_cast<double>(now - m.sent_ns()) * 1e-6);
+          stamps.emplace_back(m.seq(), inbound::latency_ms(now, m.sent_ns()));
           dds::GuidPrefix prefix;
           std::memcpy(prefix.data(), info.sample_identity.writer_guid().guidPrefix.value, prefix.size());
           prefixes.push_back(prefix);
@@ -227,10 +240,26 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     return out;
   }
 
-  // Done: the last tick answered, a fatal problem, or the simulator gone (in real time its
-  // last samples may have been dropped).
-  bool finished() const { return done_ >= final_tick_ || failed_ || (sim_seen_ && matched_ == 0); }
+  // Done: the last tick answered, a fatal problem, or the simulator gone: at the end (in real
+  // time its last samples may have been dropped: within a second of it), or mid-run and not
+  // back within --sim-grace (a restarted simulator resumes: checkpoint.hpp).
+  bool finished() {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    if (done_ >= final_tick_ || failed_) return true;
+    if (!sim_seen_ || matched_ > 0) return false;
+    const std::int64_t slack = lockstep_ ? 0 : static_cast<std::int64_t>(std::llround(1.0 / period_));
+    if (done_ + slack >= final_tick_) return true;
+    if (!gone_logged_)
+      log::warn("robot {}: the simulator went away at tick {}: waiting up to {} s for it to come back",
+                o_.robot_id, done_.load(), o_.sim_grace_s);
+    gone_logged_ = true;
+    if (Clock::now() - sim_gone_since_ < std::chrono::duration<double>(o_.sim_grace_s)) return false;
+    log::error("robot {}: the simulator did not come back within {} s", o_.robot_id, o_.sim_grace_s);
+    return true;
+  }
   bool failed() const { return failed_; }
+  const inbound::Bounds& bounds() const { return bounds_; }
+  inbound::Refusals& refusals() { return refusals_; }
 
  private:
   // The impairment in force on the link from `peer` (the scenario's, or what net set made it).
@@ -270,8 +299,21 @@ class ControlLoop : public dds::fdds::DataReaderListener {
 
   // false: the sample must wait (its plan or a peer's pose is not in yet).
   bool step(const msg::WorldState& world) {
+    // A restarted simulator publishes again the tick it was killed in (its checkpoint's): this
+    // robot may have answered it already, to the dead one. The same answer again (it is what
+    // the decision was; deciding twice would step the controllers twice).
+    if (static_cast<std::int64_t>(world.tick()) == done_ && answered_ && !failed_) {
+      if (!resent_logged_) log::warn("robot {}: tick {} again (a restarted simulator): the same answer",
+                                     o_.robot_id, world.tick());
+      resent_logged_ = true;
+      if (!last_silent_) pose_writer_->write(&last_pose_);
+      torque_writer_->write(&last_torque_);
+      return true;
+    }
     if (static_cast<std::int64_t>(world.tick()) <= done_ || failed_) return true;
-    plans::take(plan_inbox_, plans_);
+    resent_logged_ = false;
+    gone_logged_ = false;
+    plans::take(plan_inbox_, plans_, bounds_, refusals_);
     const formation::Plan* plan = formation::plan_with_epoch(plans_, world.plan_epoch());
     if (!plan && world.plan_epoch() != 0) {
       if (!waiting_logged_)
@@ -307,6 +349,9 @@ class ControlLoop : public dds::fdds::DataReaderListener {
         none.status(formation::kNoCommandStatus);
         none.role(static_cast<std::uint8_t>(formation::Role::kUnassigned));
         torque_writer_->write(&none);
+        last_torque_ = none;
+        last_silent_ = true;  // its peers get nothing, again
+        answered_ = true;
         done_ = static_cast<std::int64_t>(world.tick());
         return true;
       }
@@ -330,7 +375,18 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     out.reference_id(d.reference_id);
     out.plan_epoch(plan ? plan->epoch : 0);
     out.error(d.error_m);
+    out.safety(static_cast<std::uint8_t>(d.safety));
+    out.safety_change(d.safety_change_nm);
     torque_writer_->write(&out);
+    last_pose_ = pose;
+    last_torque_ = out;
+    last_silent_ = false;
+    answered_ = true;
+    if (d.safety != formation::Safety::kPassed) {
+      ++safety_changed_;
+      safety_braked_ += d.safety == formation::Safety::kBraking;
+      safety_largest_nm_ = std::max(safety_largest_nm_, d.safety_change_nm);
+    }
     if (d.status != control::CommandStatus::kOk && braking_++ % 250 == 0)
       log::warn("robot {}: {} at t = {:.2f} s", o_.robot_id, control::to_string(d.status), t);
     done_ = static_cast<std::int64_t>(world.tick());
@@ -348,6 +404,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   dds::Inbox<msg::FormationPlan>& plan_inbox_;
   const bool lockstep_;
   const double period_;
+  const inbound::Bounds bounds_;
+  inbound::Refusals refusals_;  // samples dropped (inbound.hpp)
   const std::int64_t final_tick_;
   std::vector<formation::SilentAgent> silent_;  // faults.silent: spans it sends nothing
   bool silent_logged_ = false;
@@ -364,10 +422,30 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   std::optional<msg::WorldState> pending_;
   Clock::time_point pending_since_{};
   std::uint64_t braking_ = 0;
+  std::uint64_t safety_changed_ = 0, safety_braked_ = 0;
+  double safety_largest_nm_ = 0.0;
+
+ public:
+  void log_safety() const {
+    if (safety_changed_ > 0)
+      log::info("robot {}: the safety filter changed {} commands (the largest change {:.2f} N m); "
+                "{} of them braking, no torque pair being safe",
+                o_.robot_id, safety_changed_, safety_largest_nm_, safety_braked_);
+  }
+
+ private:
   std::atomic<std::int64_t> done_{-1};
   std::atomic<bool> failed_{false};
   std::atomic<int> matched_{0};
   std::atomic<bool> sim_seen_{false};
+  Clock::time_point sim_gone_since_{};
+  bool gone_logged_ = false;
+  // The last tick's answer, sent again to a restarted simulator.
+  msg::RobotPose last_pose_;
+  msg::WheelTorque last_torque_;
+  bool answered_ = false;
+  bool last_silent_ = false;
+  bool resent_logged_ = false;
 };
 
 }  // namespace
@@ -417,7 +495,7 @@ int run_robot(const Options& o) {
                o.robot_id, o.torque_readers, o.startup_timeout_s);
     return 1;
   }
-  if (!plans::wait_for(plan_inbox, plans, sc.run.plans.size(), timeout)) {
+  if (!plans::wait_for(plan_inbox, plans, sc.run.plans.size(), timeout, loop.bounds(), loop.refusals())) {
     log::error("robot {}: the formation plans did not arrive within {} s (is the manager up?)",
                o.robot_id, o.startup_timeout_s);
     return 1;
@@ -429,8 +507,12 @@ int run_robot(const Options& o) {
   }
   // Poses are volatile too: every peer must hear ours, and we theirs, before tick 0 (a robot
   // that starts late is waited for by nobody: it goes on without the ones that are missing).
-  const bool late = !dds::Participant::wait_for_readers(pose_writer, peers, timeout) ||
-                    !ready::wait_for_writers(pose_reader, peers, timeout);
+  // Its own reader and writer match each other as well: peers + 1 (counting `peers` let one
+  // peer be missing, and in CI a robot lost a peer's first two poses that way). A restarted
+  // robot does not wait long: a peer may be dead.
+  const auto match_timeout = o.resume ? std::min(timeout, std::chrono::milliseconds(2000)) : timeout;
+  const bool late = !dds::Participant::wait_for_readers(pose_writer, peers + 1, match_timeout) ||
+                    !ready::wait_for_writers(pose_reader, peers + 1, match_timeout);
   if (late && !dds::g_stop)
     log::warn("robot {}: not every peer's pose reader and writer matched within {} s", o.robot_id,
               o.startup_timeout_s);
@@ -479,6 +561,8 @@ int run_robot(const Options& o) {
                 "p99 {:.2f} ms",
                 o.robot_id, m.from_id(), m.to_id(), m.received(), m.expected(), 100.0 * m.loss(),
                 m.median_latency_ms(), m.p99_latency_ms());
+  loop.refusals().log_totals();
+  loop.log_safety();
   if (loop.failed()) return 1;
   // Let the last torques and poses be acknowledged before the writers go away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));

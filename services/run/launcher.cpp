@@ -152,7 +152,9 @@ int run(const Options& o) {
     args.insert(args.end(), {"--id", std::to_string(r.id)});
     start("robot " + std::to_string(r.id), args);
   }
-  start("sim", common("sim"));
+  auto sim = common("sim");
+  sim.insert(sim.end(), {"--checkpoint", o.out});
+  start("sim", sim);
 
   // The run ends when the simulator and the recorder have exited; the others follow.
   const double limit = o.timeout_s > 0 ? o.timeout_s : 120.0 + 10.0 * sc.run.duration_s;
@@ -166,15 +168,19 @@ int run(const Options& o) {
     // trajectory (the ticks it missed are a gap in the recording), the manager takes the plans
     // in force from the simulator, a robot's agent joins the running fleet (the supervisor
     // gives it its slot back once it commands again).
-    for (std::size_t c = 0; c + 1 < children.size(); ++c) {
-      Child& service = children[c];  // record, manager, the robots (not the simulator)
-      if (!service.done || service.status == 0 || children.back().done || dds::g_stop ||
+    // The simulator, killed by a signal, goes on from its checkpoint (one that exits with a
+    // status has decided to: a start-up that failed, say, would only fail again).
+    for (std::size_t c = 0; c < children.size(); ++c) {
+      Child& service = children[c];  // record, manager, the robots, the simulator
+      const bool is_sim = c + 1 == children.size();
+      const bool died = is_sim ? service.status > 128 && service.status != 130 : service.status != 0;
+      if (!service.done || !died || (!is_sim && children.back().done) || dds::g_stop ||
           service.restarts >= kRestarts)
         continue;
       ++service.restarts;
       log::warn("the {} died (status {}): starting it again ({} of {} restarts)",
-                service.name == "record" ? "recorder" : service.name, service.status,
-                service.restarts, kRestarts);
+                service.name == "record" ? "recorder" : service.name == "sim" ? "simulator" : service.name,
+                service.status, service.restarts, kRestarts);
       // The dead one's shared-memory segments go; the new one takes ports of its own
       // (--resume, dds.hpp).
       std::system("fastdds shm clean >/dev/null 2>&1");

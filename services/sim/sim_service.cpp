@@ -14,8 +14,10 @@
 
 #include "echelon.h"
 #include "echelonPubSubTypes.h"
+#include "echelon/common/checkpoint.hpp"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/inbound.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
 #include "echelon/common/ready.hpp"
@@ -43,8 +45,10 @@ struct Command {
 class TorqueBoard : public dds::fdds::DataReaderListener {
  public:
   // final_tick: the run's last tick; a robot that has answered it and goes is done, not lost.
-  TorqueBoard(const std::vector<formation::RobotSetup>& robots, std::uint64_t final_tick)
-      : robots_(robots), final_tick_(final_tick), latest_(robots.size()), live_(robots.size(), true),
+  TorqueBoard(const std::vector<formation::RobotSetup>& robots, std::uint64_t final_tick,
+              const inbound::Bounds& bounds)
+      : robots_(robots), final_tick_(final_tick), bounds_(bounds), latest_(robots.size()),
+        last_usable_(robots.size()), live_(robots.size(), true),
         refused_(robots.size(), 0) {
     for (std::size_t i = 0; i < robots.size(); ++i) index_[robots[i].id] = i;
   }
@@ -59,18 +63,16 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       if (it == index_.end()) continue;  // a stranger on our domain
       const std::size_t i = it->second;
       publisher_of_[info.publication_handle] = i;
-      // Never applied: a torque that is not a number or beyond the motors' limit. The robot
-      // gets what its drivers do without a command (zero, then the brake).
-      const double limit = robots_[i].model.params().max_torque_nm * (1.0 + 1e-9);
+      // Never applied: a torque that is not a number or beyond the motors' limit (inbound.hpp).
+      // The robot gets what its drivers do without a command (zero, then the brake).
       // Status 255: an agent that says it has no command (faults.silent): it answers the tick,
       // its drivers get nothing.
       const bool none = t.status() == formation::kNoCommandStatus;
-      const bool usable = !none && std::isfinite(t.tau_l()) && std::isfinite(t.tau_r()) &&
-                          std::abs(t.tau_l()) <= limit && std::abs(t.tau_r()) <= limit;
-      if (!usable && !none && refused_[i]++ == 0)
-        log::warn("robot {}: refused its torque ({}, {}) N m for tick {}: not finite or beyond "
-                  "the {} N m limit (counted; the first is logged)",
-                  t.robot_id(), t.tau_l(), t.tau_r(), t.tick(), robots_[i].model.params().max_torque_nm);
+      const auto problem = inbound::check(t, bounds_);
+      const bool usable = !none && !problem;
+      if (problem && refused_[i]++ == 0)
+        log::warn("robot {}: refused its torque ({}, {}) N m for tick {}: {} (counted; the first "
+                  "is logged)", t.robot_id(), t.tau_l(), t.tau_r(), t.tick(), *problem);
       if (!live_[i]) {
         live_[i] = true;
         log::info("robot {} is back", t.robot_id());
@@ -80,6 +82,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       Command& c = latest_[i];
       if (t.tick() <= awaited_ && (!c.valid || t.tick() >= c.tick))
         c = {t.tick(), t.tau_l(), t.tau_r(), true, usable};
+      if (usable) last_usable_[i] = Clock::now();
     }
     if (complete()) cv_.notify_all();
   }
@@ -139,6 +142,20 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
     return sim::WheelTorque{c.tau_l, c.tau_r};
   }
 
+  // Real time: each robot's silence on the wall clock, seconds since its last usable command
+  // came (since `start` for one that has sent none yet), into `out` (robot order). A robot
+  // heard from within the last two ticks' wall time is commanding: 0, as the drivers say of a
+  // robot whose command is applied (the supervisor's "back").
+  void wall_silence(Clock::time_point start, double tick_wall_s, std::vector<double>& out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = Clock::now();
+    out.resize(latest_.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const double s = std::chrono::duration<double>(now - std::max(start, last_usable_[i])).count();
+      out[i] = s <= 2.0 * tick_wall_s ? 0.0 : s;
+    }
+  }
+
   std::uint64_t refused(std::size_t i) {
     std::lock_guard<std::mutex> lock(mutex_);
     return refused_[i];
@@ -154,10 +171,12 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
 
   const std::vector<formation::RobotSetup>& robots_;
   const std::uint64_t final_tick_;
+  const inbound::Bounds& bounds_;
   std::map<std::uint32_t, std::size_t> index_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<Command> latest_;
+  std::vector<Clock::time_point> last_usable_;
   std::vector<bool> live_;
   std::vector<std::uint64_t> refused_;  // torques not applied (not finite, beyond the limit)
   std::map<dds::fdds::InstanceHandle_t, std::size_t> publisher_of_;
@@ -174,14 +193,34 @@ int run_sim(const Options& o) {
   // The same tick object as the in-process runner: world, plan schedule, tick arithmetic.
   formation::Fleet fleet(sc.run);
   fleet.plans().clear();  // the schedule comes from the manager, with the runtime plans
+  // A restarted simulator (--resume): the tick object as it was at the start of the newest
+  // checkpointed tick, its plans with it; the agents are waiting for that tick (checkpoint.hpp).
+  std::uint64_t first_tick = 0;
+  if (o.resume) {
+    const auto cp = checkpoint::read_newest(o.checkpoint_dir);
+    if (!cp) {
+      log::error("--resume: no whole checkpoint in {}", o.checkpoint_dir);
+      return 1;
+    }
+    fleet.restore(*cp);
+    first_tick = cp->tick;
+    log::warn("simulator restarted: resuming from its checkpoint of tick {} (t = {:.2f} s), {} plan(s)",
+              first_tick, fleet.time(first_tick), fleet.plans().size());
+  }
+  std::optional<checkpoint::Writer> checkpoints;
+  if (!o.checkpoint_dir.empty()) checkpoints.emplace(o.checkpoint_dir);
 
   const bool lockstep = sc.mode == TimingMode::kLockstep;
   // Listeners outlive the participant: they may run until it is deleted.
   const std::uint64_t ticks = fleet.final_tick();
-  TorqueBoard torques(robots, ticks);
+  const inbound::Bounds bounds = inbound::Bounds::of(sc);
+  inbound::Refusals refusals("simulator");
+  TorqueBoard torques(robots, ticks, bounds);
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Inbox<msg::ServiceReady> ready_inbox;
-  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim");
+  // Restarted: ports of its own, not the dead simulator's (dds.hpp).
+  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim", nullptr,
+                     o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
   auto* writer = p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
   p.reader(topics.torque, "echelon.torque", &torques);
@@ -194,8 +233,10 @@ int run_sim(const Options& o) {
   // Start when every robot, the recorder and the manager listen (states are volatile: a reader
   // that matches late misses tick 0), and every robot's torque writer is up.
   const int readers = static_cast<int>(n) + o.extra_state_readers;
-  const auto timeout = std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000));
-  if (!dds::Participant::wait_for_readers(writer, readers, timeout)) {
+  // Resumed: the services are up already (a robot that died meanwhile may not be: it is waited
+  // for as at any tick, then taken for dead).
+  const auto timeout = std::chrono::milliseconds(static_cast<int>((o.resume ? 5.0 : o.startup_timeout_s) * 1000));
+  if (!dds::Participant::wait_for_readers(writer, readers, timeout) && !o.resume) {
     log::error("only some of the {} expected state readers appeared within {} s", readers,
                o.startup_timeout_s);
     return 1;
@@ -204,13 +245,15 @@ int run_sim(const Options& o) {
   while (torques.matched() < static_cast<int>(n) && Clock::now() < start_deadline &&
          !dds::g_stop)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  if (torques.matched() < static_cast<int>(n)) {
+  if (torques.matched() < static_cast<int>(n) && o.resume) {
+    log::warn("resumed with {} of {} robot agents", torques.matched(), n);
+  } else if (torques.matched() < static_cast<int>(n)) {
     log::error("only {} of {} robot agents appeared within {} s", torques.matched(), n,
                o.startup_timeout_s);
     return 1;
   }
   // The simulator names the plan in force in every world sample: it needs the schedule first.
-  if (!plans::wait_for(plan_inbox, fleet.plans(), sc.run.plans.size(), timeout)) {
+  if (!o.resume && !plans::wait_for(plan_inbox, fleet.plans(), sc.run.plans.size(), timeout, bounds, refusals)) {
     log::error("the formation plans did not arrive within {} s (is the manager up?)",
                o.startup_timeout_s);
     return 1;
@@ -223,8 +266,12 @@ int run_sim(const Options& o) {
   // ... and when each of them hears the world writer (ServiceReady): a best-effort reader that
   // does not know the writer yet drops tick 0 and what follows (the real-time run's empty
   // recording, issue 19).
+  // (Resumed: what the services said of the dead simulator's writer is still on the topic and
+  // tells nothing of this one's; it gives their readers a moment instead, and in lockstep the
+  // reliable world writer resends what a reader that did not know it yet dropped.)
   std::set<std::string> ready_names;
-  if (!ready::wait_for(ready_inbox, static_cast<std::size_t>(readers), timeout, ready_names)) {
+  if (o.resume) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  else if (!ready::wait_for(ready_inbox, static_cast<std::size_t>(readers), timeout, ready_names)) {
     std::string who;
     for (const auto& s : ready_names) who += (who.empty() ? "" : ", ") + s;
     log::error("only {} of the {} expected services said they hear the simulator within {} s ({})",
@@ -236,25 +283,37 @@ int run_sim(const Options& o) {
 
   const double period = fleet.period_s();
   const auto lifespan_ticks = static_cast<std::uint64_t>(std::ceil(sc.torque_lifespan_s / period));
-  const auto wall_start = Clock::now();
+  // The wall clock of sim time 0 (resumed: as far back as the checkpoint's tick at the run's
+  // pace, so that a paced run keeps its pace).
+  const double pace = sc.realtime_factor > 0.0 ? sc.realtime_factor : 1.0;
+  const auto wall_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(fleet.time(first_tick) / pace));
   auto last_report = wall_start;
 
   msg::WorldState world_msg;
   world_msg.robots().resize(n);
+  std::vector<double> wall_silent;  // real time: the supervisor's inputs
   std::vector<double> loop_us;  // lockstep: publishing tick k -> holding every torque of tick k
   loop_us.reserve(ticks + 1);
-  for (std::uint64_t k = 0; k <= ticks && !dds::g_stop; ++k) {
+  for (std::uint64_t k = first_tick; k <= ticks && !dds::g_stop; ++k) {
     const double t = fleet.time(k);
+    // Before anything of tick k goes out: a simulator killed from here on is resumed at k.
+    if (checkpoints) checkpoints->write(fleet.checkpoint(k));
     const auto published = Clock::now();
     torques.expect(k);
     // Every plan it holds, it publishes too (transient local): they outlive the manager, and a
     // restarted manager counts its epochs on from them.
-    const std::size_t added = plans::take(plan_inbox, fleet.plans());
+    const std::size_t added = plans::take(plan_inbox, fleet.plans(), bounds, refusals);
     for (std::size_t j = fleet.plans().size() - added; j < fleet.plans().size(); ++j) {
       msg::FormationPlan m = convert::to_msg(fleet.plans()[j]);
       plan_writer->write(&m);
     }
-    if (const auto replanned = fleet.supervise(k)) {
+    // Real time: silence on the wall clock, not in sim time. A stall of the host (every process
+    // off the CPU a moment) moves the simulator's clock on by as many ticks as it lasted while
+    // no agent could answer; in sim time that took every robot for lost at once (5x real time:
+    // 100 ms of wall clock is 0.5 s of sim time).
+    if (!lockstep) torques.wall_silence(wall_start, period / sc.realtime_factor, wall_silent);
+    if (const auto replanned = fleet.supervise(k, lockstep ? nullptr : &wall_silent)) {
       msg::FormationPlan m = convert::to_msg(*replanned);
       plan_writer->write(&m);
     }
@@ -309,6 +368,7 @@ int run_sim(const Options& o) {
   for (std::size_t i = 0; i < n; ++i)
     if (const auto r = torques.refused(i))
       log::warn("robot {}: {} torque command(s) refused over the run", robots[i].id, r);
+  refusals.log_totals();
   if (loop_us.size() > 10) {
     std::sort(loop_us.begin(), loop_us.end());
     const auto at = [&](double q) { return loop_us[static_cast<std::size_t>(q * (loop_us.size() - 1))]; };

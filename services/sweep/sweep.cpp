@@ -138,7 +138,9 @@ std::string transport_cell(const Job& job, const Scenario& sc) {
 }
 
 Result measure(const Job& job, const Scenario& sc, const std::vector<formation::TrajectoryRow>& rows) {
-  const auto metrics = formation::compute_metrics(rows, sc.run.leader_id, sc.metrics);
+  formation::RunTally tally(sc.run.leader_id, sc.metrics);
+  for (const auto& row : rows) tally.add(row);
+  const auto metrics = tally.robots();
   Result r{job, {}};
   double sum = 0;
   int followers = 0;
@@ -151,9 +153,8 @@ Result measure(const Job& job, const Scenario& sc, const std::vector<formation::
     r.worst_settling = std::max(r.worst_settling, m.settling_time_s);
   }
   r.formation_rms = followers ? std::sqrt(sum / followers) : 0.0;
-  r.clearance = formation::smallest_clearance(rows, sc.metrics.footprint, sc.metrics.clearance_from_s)
-                    .distance_m;
-  r.contact = formation::smallest_clearance(rows, sc.metrics.footprint).distance_m <= 0.0;
+  r.clearance = tally.clearance().distance_m;
+  r.contact = tally.contact().distance_m <= 0.0;
   // The last scheduled switch: how long after it every follower was within the settling
   // threshold for good (NaN without a switch).
   double last_switch = 0;

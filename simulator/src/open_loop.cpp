@@ -69,6 +69,12 @@ OpenLoopResult run_open_loop(const RobotModel& model, const OpenLoopInput& input
   OpenLoopResult result;
   result.samples.reserve(static_cast<std::size_t>(steps / every + 1));
   RobotState s = initial;
+  // Prescribed wheel rates hold from t = 0: the first sample has them too (it had the initial
+  // state's, zero, although the robot was already moving at them).
+  if (input.mode == InputMode::kWheelSpeed) {
+    s.wl_radps = input.wheel_rates.left_radps;
+    s.wr_radps = input.wheel_rates.right_radps;
+  }
   result.samples.push_back(sample_of(model, s, 0.0));
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt_s;

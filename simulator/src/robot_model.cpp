@@ -77,7 +77,7 @@ RobotModel::RobotModel(const RobotParams& params, ModelVariant variant)
   // (2 m_w |v_p0|^2 / 2) is taken out (docs/dynamics.md):
   //   first principles: I_c + 2 I_m + 2 m_w b^2  (two wheels, each at b from the axis)
   //   Eq. (5) as printed: I_c + I_m + 2 m_w (d^2 + b^2)
-  // They differ by (2 m_w d^2 - I_m), NOTES erratum 3.
+  // They differ by (2 m_w d^2 - I_m), docs/errata.md, erratum 3.
   lagrangian_yaw_inertia_ = variant == ModelVariant::kFirstPrinciples
                                 ? ic + 2.0 * im + 2.0 * mw * b * b
                                 : ic + im + 2.0 * mw * (d * d + b * b);

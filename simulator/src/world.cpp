@@ -88,4 +88,22 @@ void World::step(double dt) {
   time_s_ += dt;
 }
 
+World::Snapshot World::snapshot() const {
+  return {states_, commands_, previous_, rates_, counters_, time_s_};
+}
+
+void World::restore(const Snapshot& s) {
+  const std::size_t n = states_.size();
+  if (s.states.size() != n || s.commands.size() != n || s.previous.size() != n ||
+      s.rates.size() != n || s.counters.size() != n)
+    throw std::invalid_argument("world: a snapshot of " + std::to_string(s.states.size()) +
+                                " robots for a world of " + std::to_string(n));
+  states_ = s.states;
+  commands_ = s.commands;
+  previous_ = s.previous;
+  rates_ = s.rates;
+  counters_ = s.counters;
+  time_s_ = s.time_s;
+}
+
 }  // namespace echelon::sim

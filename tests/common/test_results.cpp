@@ -67,13 +67,42 @@ TEST_F(ShortRun, AResumedTrajectoryDropsATornLineAndAnIncompleteTick) {
   const std::size_t cut = t.rfind('\n', t.size() - 2);
   const std::size_t torn = t.rfind('\n', cut - 1) + 20;  // 20 bytes into the last-but-one line
   std::ofstream(path, std::ios::trunc) << t.substr(0, torn);
-  results::TrajectoryAppender resumed(path.string(), 4, true);
+  std::vector<formation::TrajectoryRow> kept;
+  results::TrajectoryAppender resumed(path.string(), 4, true,
+                                      [&](const formation::TrajectoryRow& r) { kept.push_back(r); });
   // Ticks are 4 rows each: the torn line's tick had 2 whole rows left, so it goes.
-  ASSERT_EQ(resumed.rows().size(), rows.size() - 4);
-  EXPECT_EQ(resumed.rows().back().tick, rows.back().tick - 1);
+  ASSERT_EQ(kept.size(), rows.size() - 4);
+  EXPECT_EQ(resumed.rows(), kept.size());
+  EXPECT_EQ(kept.back().tick, rows.back().tick - 1);
+  EXPECT_EQ(resumed.next_tick(), rows.back().tick);
   resumed.append(rows.back());
   resumed.flush();
+  EXPECT_EQ(kept.size(), rows.size() - 3);
   EXPECT_EQ(results::read_trajectory(path.string()).size(), rows.size() - 3);
+}
+
+// The recorder keeps no rows: what it tallies while writing, across a restart (the resumed
+// file's rows first, then the new ones), gives the metrics of the rows held in memory.
+TEST_F(ShortRun, MetricsTalliedAcrossAResumeEqualThoseOfTheRows) {
+  const fs::path path = dir / "trajectory.csv";
+  const std::size_t half = rows.size() / 2 / 4 * 4;  // whole ticks
+  {
+    results::TrajectoryAppender first(path.string(), 4, false);
+    for (std::size_t i = 0; i < half; ++i) first.append(rows[i]);
+    first.flush();
+  }
+  formation::RunTally tally = results::tally_for(sc);
+  {
+    results::TrajectoryAppender resumed(path.string(), 4, true,
+                                        [&](const formation::TrajectoryRow& r) { tally.add(r); });
+    ASSERT_EQ(resumed.next_tick(), rows[half].tick);
+    for (std::size_t i = half; i < rows.size(); ++i) resumed.append(rows[i]);
+    resumed.flush();
+  }
+  results::write_metrics((dir / "tallied.json").string(), sc, tally, "in-process");
+  results::write_metrics((dir / "from_rows.json").string(), sc, rows, "in-process");
+  EXPECT_EQ(text(dir / "tallied.json"), text(dir / "from_rows.json"));
+  EXPECT_EQ(tally.rows(), rows.size());
 }
 
 TEST_F(ShortRun, AFinishedRunIsComplete) {

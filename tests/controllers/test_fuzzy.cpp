@@ -152,6 +152,19 @@ RuleBlock: r
   }
 }
 
+TEST(Fuzzy, ARuleThatEndsInAndIsRefusedNotReadPastItsEnd) {
+  // Found by tests/fuzz/fuzz_fll.cpp: the parser read the word after a final 'and'.
+  std::string text = kTwoRamps;
+  text.replace(text.find("if x is lo then"), 15, "if x is lo and then");
+  try {
+    SugenoSystem::parse(text, "and.fll");
+    FAIL() << "loaded a rule ending in 'and'";
+  } catch (const LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("and.fll:12: expected a proposition after 'and'"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Fuzzy, EvaluationNeverAllocates) {
   const auto fis = SugenoSystem::load(std::string(ECHELON_CONFIG_DIR) + "/rules/tau_mag.fll");
   double in[] = {0.4, -0.2};

@@ -1,11 +1,11 @@
-# The circle column in real time (5x the wall clock): ticks follow the clock, a torque that
+# The circle column in real time (2x the wall clock): ticks follow the clock, a torque that
 # comes late is applied late or not at all (lifespan 0.1 s of sim time), and a pose that comes
 # late is read late: the followers compensate the age of what they read.
 name: realtime-circle
-description: leader on an 8 m circle, three fuzzy followers in a column, real time at 5x
+description: leader on an 8 m circle, three fuzzy followers in a column, real time at 2x
 duration_s: 30
 seed: 5
-timing: {mode: realtime, realtime_factor: 5, control_period_s: 0.02, physics_substeps: 20, torque_lifespan_s: 0.1}
+timing: {mode: realtime, realtime_factor: 2, control_period_s: 0.02, physics_substeps: 20, torque_lifespan_s: 0.1}
 robot_model: ../../config/robots/table1.yaml
 controllers: ../../config/controllers.yaml
 formation: {shapes_dir: ../../config/formations, initial: column}

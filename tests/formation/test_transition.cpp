@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "../controllers/closed_loop.hpp"
 #include "echelon/formation/agent.hpp"
 #include "echelon/formation/transition.hpp"
 
@@ -250,6 +251,9 @@ RobotAgent planning_agent(std::uint32_t id) {
   spec.follower_rules = std::make_shared<control::FollowerRules>(
       control::FollowerRules::load(std::string(ECHELON_CONFIG_DIR) + "/rules"));
   spec.transition = kParams;
+  // The robot's own velocity loop (its brake): left zero, it made NaN torques, which the agent
+  // now refuses to send.
+  spec.loop = test::velocity_loop_params();
   return RobotAgent(spec);
 }
 

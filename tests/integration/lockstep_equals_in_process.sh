@@ -40,3 +40,18 @@ same_run impaired "$root/tests/data/impaired-switch.yaml" "over an impaired netw
 # simulator's supervisor promotes robot 1 and re-plans at the same tick as in process; the
 # trajectories (the dead and the hung robot braked by their drivers) stay the same bytes.
 same_run failover "$root/tests/data/failover.yaml" "through a failover and a rejoin"
+# And with the safety filter changing commands (the paper's pursuit from random starts, seed
+# 201, whose outlines touch without it): every agent filters against every robot's pose, and a
+# lockstep agent waits for exactly the poses the in-process one reads.
+"$echelon" --log-level warn run "$root/scenarios/circle-column.yaml" --out "$out/pursuit" \
+  --in-process --seed 201
+/usr/bin/python3 - "$out/pursuit/scenario.yaml" "$out/pursuit-safe.yaml" <<'PY'
+import sys, yaml
+s = yaml.safe_load(open(sys.argv[1]))
+s["safety"] = {"enabled": True}
+s["duration_s"] = 20
+yaml.safe_dump(s, open(sys.argv[2], "w"))
+PY
+same_run safety "$out/pursuit-safe.yaml" "with the safety filter"
+awk -F, 'NR > 1 && $17 != 0 { n++ } END { print n " rows with a command the filter changed"; exit !n }' \
+  "$out/safety-dds/trajectory.csv"

@@ -2,14 +2,15 @@
 # The formation manager SIGKILLed mid-run: `echelon run` starts it again, it takes the plans in
 # force from the simulator (which keeps them all) and counts its epochs on from them, and it
 # serves the operator: a formation switch requested after the restart is accepted and carried
-# out; the run ends normally.
+# out; the run ends normally. SCENARIO (tests/data/, default switch.yaml: paced lockstep) may be
+# the real-time one: there the fleet runs on the wall clock while the manager is away.
 set -euo pipefail
-echelon=$1 root=$2 out=$3 domain=$4
+echelon=$1 root=$2 out=$3 domain=$4 scenario=${5:-switch.yaml}
 rm -rf "$out" && mkdir -p "$out"
-ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
+ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain SCENARIO=$scenario "$root/scripts/netns-run" bash -c '
   set -uo pipefail
   source "$ROOT/tests/integration/fleet.sh"
-  "$ECHELON" --log-level info run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" \
+  "$ECHELON" --log-level info run "$ROOT/tests/data/$SCENARIO" --out "$OUT/run" --domain "$DOMAIN" \
     2> "$OUT/run.log" &
   run=$!
   wait_for_line "x real time" "$OUT/run.log" || true

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Real-time mode end to end: the simulator paces the ticks by the wall clock (5x) and applies
+# Real-time mode end to end: the simulator paces the ticks by the wall clock (2x) and applies
 # the newest torque within its lifespan. The run must record nearly every tick with the torque
 # its robot sent for it, and the followers must hold the column as they do in lockstep: every
 # follower within 0.1 m of its slot at the end, RMS from 20 s below 0.05 m.

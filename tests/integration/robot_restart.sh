@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A follower's process SIGKILLed under `echelon run` (real time, the circle column at 2 x): the
+# A follower's process hung and then SIGKILLed under `echelon run` (real time, the circle column at 2 x): the
 # simulator brakes it, the supervisor plans around it, the launcher starts its agent again, and
 # once it commands again it gets its slot back and settles on it. The run ends normally. The
 # smallest gap between outlines is printed, not asserted (see leader_failure.sh). (In
@@ -25,7 +25,13 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
   run=$!
   wait_for_line "x real time" "$OUT/run.log" || true
   sleep 2
-  pkill -9 -f "echelon .* robot .* --domain $DOMAIN .*--id 3( |$)" || { echo "no robot 3 to kill"; exit 1; }
+  # Hung for 1 s, then killed: a process restarted within the loss limit is a pause, not a
+  # loss (CI once saw robot 3 command again 0.36 s after the kill), so the hang makes sure the
+  # supervisor sees it lost before the launcher starts it again.
+  pid=$(pgrep -f "echelon .* robot .* --domain $DOMAIN .*--id 3( |$)") || { echo "no robot 3 to kill"; exit 1; }
+  kill -STOP $pid
+  sleep 1
+  kill -9 $pid
   wait $run; rc=$?
   fastdds shm clean > /dev/null 2>&1 || true
   [ $rc = 0 ] || { echo "echelon run exited $rc"; grep -E "warn|error" "$OUT/run.log" | tail; exit 1; }

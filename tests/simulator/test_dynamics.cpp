@@ -238,7 +238,8 @@ TEST(Dynamics, VelocityForcesAreTheChristoffelTermsOfTheMassMatrix) {
 TEST(Dynamics, PaperVariantDiffersOnlyInYawInertiaByTwoMwD2MinusIm) {
   const RobotModel fp(RobotParams::table1(), ModelVariant::kFirstPrinciples);
   const RobotModel paper(RobotParams::table1(), ModelVariant::kPaperEq5);
-  // NOTES erratum 3: Eq. (5) adds 2 m_w d^2 and counts I_m once: 2 * 1 * 0.09 - 0.0025 = 0.1775.
+  // docs/errata.md, erratum 3: Eq. (5) adds 2 m_w d^2 and counts I_m once:
+  // 2 * 1 * 0.09 - 0.0025 = 0.1775.
   EXPECT_NEAR(paper.reduced().inertia_w - fp.reduced().inertia_w, 0.1775, 1e-12);
   EXPECT_EQ(paper.reduced().mass_u, fp.reduced().mass_u);
   EXPECT_EQ(paper.reduced().mcd, fp.reduced().mcd);

@@ -118,5 +118,17 @@ TEST(OpenLoop, SamplesStartAtZeroAndComeEverySamplePeriod) {
   EXPECT_NEAR(run.samples[37].t_s, 0.37, 1e-12);
 }
 
+TEST(OpenLoop, PrescribedWheelRatesHoldFromTheFirstSample) {
+  const RobotModel m(RobotParams::table1());
+  OpenLoopInput in;
+  in.mode = InputMode::kWheelSpeed;
+  in.wheel_rates = {2.0, 5.0};
+  const auto run = run_open_loop(m, in, 1.0, 0.001, 0.01);
+  for (const auto& s : {run.samples.front(), run.samples.back()}) {
+    EXPECT_EQ(s.wl_radps, 2.0) << "t = " << s.t_s;
+    EXPECT_EQ(s.wr_radps, 5.0) << "t = " << s.t_s;
+  }
+}
+
 }  // namespace
 }  // namespace echelon::sim

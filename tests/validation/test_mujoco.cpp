@@ -36,8 +36,9 @@ INSTANTIATE_TEST_SUITE_P(Approaches, MujocoAgreement,
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
 TEST(MujocoAgreement, PaperLagrangianDeviatesMoreThanFirstPrinciples) {
-  // NOTES erratum 3: an independent multi-body simulation sides with first principles. On the
-  // unequal-torque case Eq. (5)'s extra yaw inertia leaves ~6 cm after 10 s, first principles ~2 mm.
+  // docs/errata.md, erratum 3: an independent multi-body simulation sides with first
+  // principles. On the unequal-torque case Eq. (5)'s extra yaw inertia leaves ~6 cm after
+  // 10 s, first principles ~2 mm.
   const sim::RobotParams params = sim::RobotParams::table1();
   const auto options = MujocoOptions::defaults(ContactApproach::kIndirect);
   const ValidationCase c = paper_cases().back();

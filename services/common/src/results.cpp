@@ -27,7 +27,8 @@ std::string J(double v) {
 }
 const std::vector<std::string> kHeader = {"tick", "t",       "robot", "x",     "y",   "phi",
                                           "speed", "yaw_rate", "wl",    "wr",    "x_d", "y_d",
-                                          "error", "tau_l",   "tau_r", "status"};
+                                          "error", "tau_l",   "tau_r", "status", "safety",
+                                          "safety_change"};
 
 struct File {
   std::FILE* f;
@@ -46,10 +47,10 @@ void write_header(std::FILE* f) {
 void write_row(std::FILE* f, const formation::TrajectoryRow& r) {
   std::fprintf(f,
                "%" PRIu64 ",%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-               "%.17g,%.17g,%.17g,%u\n",
+               "%.17g,%.17g,%.17g,%u,%u,%.17g\n",
                r.tick, r.t_s, r.robot, r.x_m, r.y_m, r.phi_rad, r.speed_mps, r.yaw_rate_radps,
                r.wl_radps, r.wr_radps, r.x_d_m, r.y_d_m, r.error_m, r.tau_l_nm, r.tau_r_nm,
-               static_cast<unsigned>(r.status));
+               static_cast<unsigned>(r.status), static_cast<unsigned>(r.safety), r.safety_change_nm);
 }
 
 }  // namespace
@@ -62,8 +63,10 @@ void write_trajectory(const std::string& path, const std::vector<formation::Traj
   if (std::ferror(out.f)) throw InputError(path + ": write failed");
 }
 
-TrajectoryAppender::TrajectoryAppender(const std::string& path, std::size_t robots, bool resume)
-    : path_(path) {
+TrajectoryAppender::TrajectoryAppender(const std::string& path, std::size_t robots, bool resume,
+                                       RowObserver kept)
+    : path_(path), kept_(std::move(kept)) {
+  std::vector<formation::TrajectoryRow> resumed;
   std::error_code ec;
   if (resume && std::filesystem::exists(path, ec)) {
     // Cut a torn last line, read what is whole, drop an incomplete last tick, write it back.
@@ -71,18 +74,18 @@ TrajectoryAppender::TrajectoryAppender(const std::string& path, std::size_t robo
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     in.close();
     std::filesystem::resize_file(path, text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
-    if (std::filesystem::file_size(path) > 0) rows_ = read_trajectory(path);
-    if (!rows_.empty()) {
-      const std::uint64_t last = rows_.back().tick;
+    if (std::filesystem::file_size(path) > 0) resumed = read_trajectory(path);
+    if (!resumed.empty()) {
+      const std::uint64_t last = resumed.back().tick;
       std::size_t in_last = 0;
-      for (auto it = rows_.rbegin(); it != rows_.rend() && it->tick == last; ++it) ++in_last;
-      if (in_last < robots) rows_.resize(rows_.size() - in_last);
+      for (auto it = resumed.rbegin(); it != resumed.rend() && it->tick == last; ++it) ++in_last;
+      if (in_last < robots) resumed.resize(resumed.size() - in_last);
     }
   }
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw InputError(path + ": cannot write file");
   write_header(file_);
-  for (const auto& r : rows_) write_row(file_, r);
+  for (const auto& r : resumed) append(r);
   flush();
 }
 
@@ -92,7 +95,9 @@ TrajectoryAppender::~TrajectoryAppender() {
 
 void TrajectoryAppender::append(const formation::TrajectoryRow& row) {
   write_row(file_, row);
-  rows_.push_back(row);
+  ++rows_;
+  next_tick_ = row.tick + 1;
+  if (kept_) kept_(row);
 }
 
 void TrajectoryAppender::flush() {
@@ -112,34 +117,39 @@ std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path) {
     r.wl_radps = v[8], r.wr_radps = v[9], r.x_d_m = v[10], r.y_d_m = v[11], r.error_m = v[12];
     r.tau_l_nm = v[13], r.tau_r_nm = v[14];
     r.status = static_cast<std::uint8_t>(v[15]);
+    r.safety = static_cast<std::uint8_t>(v[16]);
+    r.safety_change_nm = v[17];
     rows.push_back(r);
   }
   return rows;
 }
 
+formation::RunTally tally_for(const Scenario& sc) {
+  return formation::RunTally(sc.run.leader_id, sc.metrics);
+}
+
 void write_metrics(const std::string& path, const Scenario& sc,
                    const std::vector<formation::TrajectoryRow>& rows, const std::string& mode,
                    const std::vector<LinkReport>& links, const std::string& ended) {
-  const auto metrics = formation::compute_metrics(rows, sc.run.leader_id, sc.metrics);
-  const auto closest = formation::closest_approach(rows);
-  const auto contact = formation::smallest_clearance(rows, sc.metrics.footprint);
-  const auto clearance = formation::smallest_clearance(rows, sc.metrics.footprint,
-                                                       sc.metrics.clearance_from_s);
-  // Rows come tick by tick: count the ticks that have any, against the run's, and list the
-  // gaps between them (a recorder restarted, world samples lost on the way).
-  std::uint64_t ticks = 0;
-  std::vector<std::pair<std::uint64_t, std::uint64_t>> gaps;  // first and last missing tick
-  std::uint64_t expect_tick = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    if (i == 0 || rows[i].tick != rows[i - 1].tick) {
-      ++ticks;
-      if (rows[i].tick > expect_tick) gaps.emplace_back(expect_tick, rows[i].tick - 1);
-      expect_tick = rows[i].tick + 1;
-    }
-  constexpr std::size_t kGapsListed = 50;
+  formation::RunTally tally = tally_for(sc);
+  for (const auto& r : rows) tally.add(r);
+  write_metrics(path, sc, tally, mode, links, ended);
+}
+
+void write_metrics(const std::string& path, const Scenario& sc, const formation::RunTally& tally,
+                   const std::string& mode, const std::vector<LinkReport>& links,
+                   const std::string& ended) {
+  const auto metrics = tally.robots();
+  const auto& closest = tally.closest();
+  const auto& contact = tally.contact();
+  const auto& clearance = tally.clearance();
+  // Rows come tick by tick: the ticks that have any, against the run's, and the gaps between
+  // them (a recorder restarted, world samples lost on the way).
+  const std::uint64_t ticks = tally.ticks();
+  const auto& gaps = tally.gaps();
   const auto expected =
       static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s)) + 1;
-  const double last_t = rows.empty() ? 0.0 : rows.back().t_s;
+  const double last_t = tally.last_t_s();
   std::vector<std::string> notes;
   if (ended != "finished")
     notes.push_back("the run ended early (" + ended + ") at t = " + J(last_t) + " s of " +
@@ -147,7 +157,7 @@ void write_metrics(const std::string& path, const Scenario& sc,
   if (ticks < expected)
     notes.push_back(std::to_string(expected - ticks) + " of " + std::to_string(expected) +
                     " ticks have no rows");
-  if (rows.empty() || last_t < sc.metrics.window_start_s)
+  if (tally.rows() == 0 || last_t < sc.metrics.window_start_s)
     notes.push_back("no row after the metrics window (from " + J(sc.metrics.window_start_s) +
                     " s): the errors after it are null");
   const bool clearance_measured = std::isfinite(clearance.distance_m);
@@ -169,8 +179,8 @@ void write_metrics(const std::string& path, const Scenario& sc,
       << "  \"settling_threshold_m\": " << J(sc.metrics.settling_threshold_m) << ",\n"
       << "  \"recording\": {\"ticks_expected\": " << expected << ", \"ticks_recorded\": " << ticks
       << ", \"complete\": " << (ticks == expected ? "true" : "false") << ", \"gap_count\": "
-      << gaps.size() << ", \"gaps\": [";
-  for (std::size_t i = 0; i < gaps.size() && i < kGapsListed; ++i)
+      << tally.gap_count() << ", \"gaps\": [";
+  for (std::size_t i = 0; i < gaps.size(); ++i)
     out << (i ? ", " : "") << "[" << gaps[i].first << ", " << gaps[i].second << "]";
   out << "]},\n"
       << "  \"closest_approach\": {\"distance_m\": " << J(closest.distance_m)
@@ -196,7 +206,9 @@ void write_metrics(const std::string& path, const Scenario& sc,
         << ", \"control_effort_n2m2s\": " << J(m.control_effort)
         << ", \"energy_j\": " << J(m.energy_j) << ", \"max_torque_nm\": " << J(m.max_torque_nm)
         << ", \"braking_ticks\": " << m.braking_ticks << ", \"silent_ticks\": " << m.silent_ticks
-        << "}"
+        << ", \"safety_filtered_ticks\": " << m.safety_filtered_ticks
+        << ", \"safety_braking_ticks\": " << m.safety_braking_ticks
+        << ", \"max_safety_change_nm\": " << J(m.max_safety_change_nm) << "}"
         << (i + 1 < metrics.size() ? "," : "") << "\n";
   }
   out << "  ]";
@@ -227,11 +239,13 @@ void write_metrics(const std::string& path, const Scenario& sc,
 void recover(const std::string& dir, const Scenario& sc, const std::string& ended) {
   const std::filesystem::path d(dir);
   try {
-    const TrajectoryAppender trajectory((d / "trajectory.csv").string(), sc.run.robots.size(), true);
-    write_metrics((d / "metrics.json").string(), sc, trajectory.rows(),
+    formation::RunTally tally = tally_for(sc);
+    const TrajectoryAppender trajectory((d / "trajectory.csv").string(), sc.run.robots.size(), true,
+                                        [&](const formation::TrajectoryRow& r) { tally.add(r); });
+    write_metrics((d / "metrics.json").string(), sc, tally,
                   sc.mode == TimingMode::kLockstep ? "dds-lockstep" : "dds-realtime", {}, ended);
     log::warn("metrics.json written from the {} rows the recorder had flushed ({})",
-              trajectory.rows().size(), ended);
+              trajectory.rows(), ended);
   } catch (const std::exception& e) {
     log::error("{}: could not recover the results: {}", dir, e.what());
   }

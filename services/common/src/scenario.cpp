@@ -17,6 +17,18 @@ namespace echelon {
 namespace fs = std::filesystem;
 
 namespace {
+constexpr double kMaxRobotId = 2147483647.0;  // robot ids are 32-bit keys on the wire
+
+// A map's value by key, or an undefined node: never throws (yaml-cpp's operator[] throws on a
+// scalar, and a missing key of a const node is an invalid node that throws when asked its type).
+YAML::Node at(const YAML::Node& n, const char* key) {
+  if (!n.IsDefined() || !n.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node v = n[key];
+  return v.IsDefined() ? v : YAML::Node(YAML::NodeType::Undefined);
+}
+}  // namespace
+
+namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -45,8 +57,11 @@ class Reader {
       return YAML::Node(YAML::NodeType::Undefined);
     }
     YAML::Node n = parent[key];
-    if (!n.IsDefined() && required) problem(parent, join(prefix, key), "missing");
-    return n;
+    if (n.IsDefined()) return n;
+    if (required) problem(parent, join(prefix, key), "missing");
+    // A missing key of a const node is an invalid node that throws when asked its type: an
+    // undefined one instead.
+    return YAML::Node(YAML::NodeType::Undefined);
   }
 
   std::optional<double> number(const YAML::Node& parent, const std::string& prefix,
@@ -82,6 +97,20 @@ class Reader {
     return *v;
   }
 
+  // A whole number in [0, max] (an id, a seed, a count): converting a double beyond the type's
+  // range is undefined behaviour (found by tests/fuzz/fuzz_scenario.cpp: an id of 1e66).
+  std::uint64_t whole(const YAML::Node& parent, const std::string& prefix, const std::string& key,
+                      double max, std::optional<std::uint64_t> fallback = std::nullopt) {
+    const auto v = number(parent, prefix, key, !fallback);
+    if (!v) return fallback.value_or(0);
+    if (*v < 0.0 || *v > max || *v != std::floor(*v)) {
+      problem(at(parent, key.c_str()), join(prefix, key),
+              "must be a whole number from 0 to " + std::to_string(static_cast<std::uint64_t>(max)));
+      return 0;
+    }
+    return static_cast<std::uint64_t>(*v);
+  }
+
   double any(const YAML::Node& parent, const std::string& prefix, const std::string& key,
              std::optional<double> fallback = std::nullopt) {
     return number(parent, prefix, key, !fallback).value_or(fallback.value_or(0.0));
@@ -96,6 +125,17 @@ class Reader {
       return "";
     }
     return n.as<std::string>();
+  }
+
+  // An element of a list that must be a finite number ([x, y], [fx, fy]).
+  std::optional<double> element(const YAML::Node& n, const std::string& key) {
+    try {
+      const double v = n.as<double>();
+      if (std::isfinite(v)) return v;
+    } catch (const YAML::Exception&) {
+    }
+    problem(n, key, "must be a list of finite numbers");
+    return std::nullopt;
   }
 
   bool flag(const YAML::Node& parent, const std::string& prefix, const std::string& key,
@@ -114,7 +154,7 @@ class Reader {
   void only(const YAML::Node& map, const std::string& prefix, std::set<std::string> known) {
     if (!map.IsDefined() || !map.IsMap()) return;
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = scalar(kv.first);
       if (!known.count(k)) problem(kv.first, join(prefix, k), "unknown key");
     }
   }
@@ -158,6 +198,14 @@ void find_duplicate_keys(const YAML::Node& n, const std::string& prefix, Reader&
 
 // Every configuration file is a YAML mapping of keys, without a key given twice.
 YAML::Node load_yaml(const std::string& path) {
+  // Not a device, a pipe or a folder (/dev/zero would be read for ever), nor a file far larger
+  // than any scenario.
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  std::error_code ec;
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+    throw InputError(path + ": not a regular file");
+  if (fs::exists(path, ec) && fs::file_size(path, ec) > kMaxBytes)
+    throw InputError(path + ": larger than 16 MB: not a scenario or configuration file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -215,7 +263,7 @@ sim::RobotParams read_robot(Reader& r, const YAML::Node& n, const std::string& p
   try {
     variant = sim::parse_model_variant(model);
   } catch (const std::invalid_argument& e) {
-    r.problem(n["model"], Reader::join(prefix, "model"), e.what());
+    r.problem(at(n, "model"), Reader::join(prefix, "model"), e.what());
   }
   return p;
 }
@@ -237,7 +285,7 @@ formation::Shape read_shape(Reader& r, const YAML::Node& n) {
       const std::string ref = r.text(slot, prefix, "reference");
       if (ref == "previous") out.reference = formation::Slot::Reference::kPrevious;
       else if (ref != "leader" && !ref.empty())
-        r.problem(slot["reference"], prefix + ".reference", "must be 'leader' or 'previous'");
+        r.problem(at(slot, "reference"), prefix + ".reference", "must be 'leader' or 'previous'");
       out.distance_m = r.positive(slot, prefix, "distance_m");
       out.angle_rad = r.any(slot, prefix, "angle_deg") * kDeg;
       s.slots.push_back(out);
@@ -262,7 +310,7 @@ control::GeometrySpec read_geometry(Reader& r, const YAML::Node& g, const std::s
     spec.kind = K::kCircle;
     spec.radius_m = r.any(g, prefix, "radius_m");
     if (spec.radius_m == 0.0)
-      r.problem(g["radius_m"], prefix + ".radius_m", "must be non-zero (> 0 turns left)");
+      r.problem(at(g, "radius_m"), prefix + ".radius_m", "must be non-zero (> 0 turns left)");
   } else if (kind == "lemniscate") {
     r.only(g, prefix, {"kind", "x_m", "y_m", "heading_deg", "amplitude_m"});
     spec.kind = K::kLemniscate;
@@ -285,13 +333,15 @@ control::GeometrySpec read_geometry(Reader& r, const YAML::Node& g, const std::s
           r.problem(pts[i], prefix + ".points[" + std::to_string(i) + "]", "must be [x, y]");
           continue;
         }
-        spec.points.emplace_back(pts[i][0].as<double>(), pts[i][1].as<double>());
+        const std::string key = prefix + ".points[" + std::to_string(i) + "]";
+        const auto x = r.element(pts[i][0], key), y = r.element(pts[i][1], key);
+        if (x && y) spec.points.emplace_back(*x, *y);
       }
     } else if (pts.IsDefined()) {
       r.problem(pts, prefix + ".points", "must be a list of [x, y]");
     }
   } else if (!kind.empty()) {
-    r.problem(g["kind"], prefix + ".kind",
+    r.problem(at(g, "kind"), prefix + ".kind",
               "unknown path '" + kind + "' (line, circle, lemniscate, sine, polyline)");
   }
   return spec;
@@ -359,23 +409,39 @@ sim::RobotModel load_robot_model(const std::string& path) {
   return sim::RobotModel(p, variant);
 }
 
+namespace {
+Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed);
+}  // namespace
+
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed) {
+  try {
+    return load_checked(path, seed);
+  } catch (const YAML::Exception& e) {
+    // Every value is checked where it is read; this is the net under a case that is not (the
+    // fuzz target tests/fuzz/fuzz_scenario.cpp takes this message for a finding).
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg +
+                     " (" + std::string(kUncheckedYaml) + ")");
+  }
+}
+
+namespace {
+Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed) {
   YAML::Node root = load_yaml(path);
   Reader r(path);
   Scenario sc;
   sc.file = path;
   r.only(root, "", {"name", "description", "duration_s", "seed", "timing", "robot_model",
                     "controllers", "formation", "leader", "followers", "initial_poses", "link", "network",
-                    "disturbances", "metrics", "faults"});
+                    "disturbances", "metrics", "faults", "safety"});
   sc.name = r.text(root, "", "name");
   sc.description = r.text(root, "", "description", std::string());
   sc.run.duration_s = r.positive(root, "", "duration_s");
   // A day: every run keeps its rows (about 130 bytes a robot a tick) until it writes them.
   constexpr double kMaxDuration = 86400.0;
   if (sc.run.duration_s > kMaxDuration)
-    r.problem(root["duration_s"], "duration_s",
+    r.problem(at(root, "duration_s"), "duration_s",
               "at most " + std::to_string(static_cast<int>(kMaxDuration)) + " s (a day)");
-  sc.seed = static_cast<std::uint64_t>(r.non_negative(root, "", "seed"));
+  sc.seed = r.whole(root, "", "seed", 9007199254740992.0);  // 2^53: every whole double below it
   if (seed) sc.seed = *seed;
 
   // Timing.
@@ -385,22 +451,22 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   const std::string mode = r.text(timing, "timing", "mode");
   if (mode == "realtime") sc.mode = TimingMode::kRealtime;
   else if (mode != "lockstep" && !mode.empty())
-    r.problem(timing["mode"], "timing.mode", "must be lockstep or realtime");
+    r.problem(at(timing, "mode"), "timing.mode", "must be lockstep or realtime");
   sc.run.control_period_s = r.positive(timing, "timing", "control_period_s");
-  const double substeps = r.positive(timing, "timing", "physics_substeps");
-  sc.run.physics_substeps = static_cast<int>(substeps);
-  if (substeps != std::floor(substeps))
-    r.problem(timing["physics_substeps"], "timing.physics_substeps", "must be a whole number");
+  // At most 10000 integration steps a control period (a 0.02 s period: 2 us steps).
+  sc.run.physics_substeps = static_cast<int>(r.whole(timing, "timing", "physics_substeps", 10000.0));
+  if (sc.run.physics_substeps == 0 && at(timing, "physics_substeps").IsDefined())
+    r.problem(at(timing, "physics_substeps"), "timing.physics_substeps", "must be > 0");
   const std::string profile = r.text(timing, "timing", "torque_profile", std::string("held"));
   if (profile == "linear") sc.run.torque_profile = sim::TorqueProfile::kLinear;
   else if (profile != "held")
-    r.problem(timing["torque_profile"], "timing.torque_profile", "must be held or linear");
+    r.problem(at(timing, "torque_profile"), "timing.torque_profile", "must be held or linear");
   // Real time: sim seconds per wall second (1 by default). Lockstep: an optional ceiling on
   // the speed (0, the default, runs as fast as the machine allows).
   sc.realtime_factor = r.non_negative(timing, "timing", "realtime_factor",
                                       sc.mode == TimingMode::kRealtime ? 1.0 : 0.0);
   if (sc.mode == TimingMode::kRealtime && sc.realtime_factor == 0.0)
-    r.problem(timing["realtime_factor"], "timing.realtime_factor", "must be > 0 in real time");
+    r.problem(at(timing, "realtime_factor"), "timing.realtime_factor", "must be > 0 in real time");
   sc.torque_lifespan_s = r.positive(timing, "timing", "torque_lifespan_s", 0.1);
 
   // The robot model (a file, or inline in a resolved scenario).
@@ -416,7 +482,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       params = read_robot(rr, robot_node, "", variant, &sc.metrics.footprint, &watchdog);
       rr.throw_if_any();
     } catch (const InputError& e) {
-      r.problem(root["robot_model"], "robot_model", e.what());
+      r.problem(at(root, "robot_model"), "robot_model", e.what());
     }
   } else if (robot_node.IsDefined() && robot_node.IsMap()) {
     params = read_robot(r, robot_node, "robot_model", variant, &sc.metrics.footprint, &watchdog);
@@ -430,7 +496,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     try {
       ctrl = load_yaml(ctrl_file);
     } catch (const InputError& e) {
-      r.problem(root["controllers"], "controllers", e.what());
+      r.problem(at(root, "controllers"), "controllers", e.what());
       ctrl = YAML::Node();
     }
   }
@@ -448,7 +514,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   const formation::ChainParams chain{cr.non_negative(chain_node, pre("chain"), "trust_error_m"),
                                      cr.positive(chain_node, pre("chain"), "ignore_error_m")};
   if (chain.ignore_error_m <= chain.trust_error_m)
-    cr.problem(chain_node["ignore_error_m"], Reader::join(pre("chain"), "ignore_error_m"),
+    cr.problem(at(chain_node, "ignore_error_m"), Reader::join(pre("chain"), "ignore_error_m"),
                "must be larger than trust_error_m");
   // Planned transitions (used by scenarios that ask for them): the defaults stand for absent keys.
   formation::TransitionParams transition;
@@ -484,14 +550,15 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     kinematic_rules =
         std::make_shared<control::KinematicRules>(control::KinematicRules::load(rules_dir));
   } catch (const fuzzy::LoadError& e) {
-    cr.problem(ctrl["rules_dir"], pre("rules_dir"), e.what());
+    // No controllers node at all (a file that is not a scenario): no line to name.
+    cr.problem(ctrl.IsMap() ? at(ctrl, "rules_dir") : YAML::Node(YAML::NodeType::Undefined), pre("rules_dir"), e.what());
   }
 
   std::optional<sim::RobotModel> valid_model;
   try {
     valid_model.emplace(params, variant);
   } catch (const std::invalid_argument& e) {
-    r.problem(root["robot_model"], "robot_model", e.what());
+    r.problem(at(root, "robot_model"), "robot_model", e.what());
     r.throw_if_any();
   }
   const sim::RobotModel& model = *valid_model;
@@ -528,7 +595,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     try {
       cr.throw_if_any();
     } catch (const InputError& e) {
-      r.problem(root["controllers"], "controllers", e.what());
+      r.problem(at(root, "controllers"), "controllers", e.what());
     }
   }
 
@@ -537,7 +604,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   r.only(form, "formation", {"shapes_dir", "initial", "schedule", "transition"});
   const std::string transition_kind = r.text(form, "formation", "transition", std::string("direct"));
   if (transition_kind != "direct" && transition_kind != "planned")
-    r.problem(form["transition"], "formation.transition",
+    r.problem(at(form, "transition"), "formation.transition",
               "'" + transition_kind + "' is not 'direct' (the paper's) or 'planned'");
   const std::string shapes_text = r.text(form, "formation", "shapes_dir");
   const std::string shapes_dir = fs::absolute(relative_to(path, shapes_text)).lexically_normal();
@@ -545,14 +612,14 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     try {
       sc.shapes = load_shapes(shapes_dir);
     } catch (const InputError& e) {
-      r.problem(form["shapes_dir"], "formation.shapes_dir", e.what());
+      r.problem(at(form, "shapes_dir"), "formation.shapes_dir", e.what());
     }
   }
 
   // Leader and path.
   const YAML::Node leader = r.child(root, "", "leader", true);
   r.only(leader, "leader", {"id", "path", "start"});
-  sc.run.leader_id = static_cast<std::uint32_t>(r.non_negative(leader, "leader", "id"));
+  sc.run.leader_id = static_cast<std::uint32_t>(r.whole(leader, "leader", "id", kMaxRobotId));
   const YAML::Node pathn = r.child(leader, "leader", "path", true);
   r.only(pathn, "leader.path", {"geometry", "speed"});
   const control::GeometrySpec geometry =
@@ -591,16 +658,16 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       const std::string prefix = "followers[" + std::to_string(i) + "]";
       const YAML::Node f = followers[i];
       r.only(f, prefix, {"id", "controller", "start"});
-      FollowerEntry e{static_cast<std::uint32_t>(r.non_negative(f, prefix, "id")),
+      FollowerEntry e{static_cast<std::uint32_t>(r.whole(f, prefix, "id", kMaxRobotId)),
                       formation::ControllerKind::kFuzzy, std::nullopt};
       if (!ids.insert(e.id).second)
-        r.problem(f["id"], prefix + ".id", "robot " + std::to_string(e.id) + " is defined twice");
+        r.problem(at(f, "id"), prefix + ".id", "robot " + std::to_string(e.id) + " is defined twice");
       try {
         e.kind = formation::parse_controller_kind(r.text(f, prefix, "controller"));
       } catch (const std::invalid_argument& ex) {
-        r.problem(f["controller"], prefix + ".controller", ex.what());
+        r.problem(at(f, "controller"), prefix + ".controller", ex.what());
       }
-      if (f["start"].IsDefined()) e.start = read_start(f["start"], prefix + ".start");
+      if (at(f, "start").IsDefined()) e.start = read_start(at(f, "start"), prefix + ".start");
       entries.push_back(e);
       sc.follower_ids.push_back(e.id);
     }
@@ -621,23 +688,23 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     if (!resolved.plan) r.problem(where, key, resolved.error);
     return resolved.plan;
   };
-  if (auto p = plan_for(initial, 0.0, form["initial"], "formation.initial"))
+  if (auto p = plan_for(initial, 0.0, at(form, "initial"), "formation.initial"))
     sc.run.plans.push_back(*p);
   const YAML::Node schedule = r.child(form, "formation", "schedule", false);
   if (schedule.IsDefined() && schedule.IsSequence()) {
     for (std::size_t i = 0; i < schedule.size(); ++i) {
       const std::string prefix = "formation.schedule[" + std::to_string(i) + "]";
       r.only(schedule[i], prefix, {"at_s", "shape"});
-      const double at = r.positive(schedule[i], prefix, "at_s");
-      if (auto p = plan_for(r.text(schedule[i], prefix, "shape"), at, schedule[i]["shape"],
+      const double at_s = r.positive(schedule[i], prefix, "at_s");
+      if (auto p = plan_for(r.text(schedule[i], prefix, "shape"), at_s, at(schedule[i], "shape"),
                             prefix + ".shape"))
         sc.run.plans.push_back(*p);
     }
   }
 
   // The network between the robots (docs/scenarios.md, "network").
-  if (root["link"].IsDefined())
-    r.problem(root["link"], "link",
+  if (at(root, "link").IsDefined())
+    r.problem(at(root, "link"), "link",
               "moved: noise is per link (network.links[].noise), the filter is network.filter");
   std::optional<formation::ReferenceFilterParams> filter;
   std::optional<formation::CompensationParams> compensation;
@@ -647,9 +714,9 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   if (net.IsDefined()) {
     sc.network_model = r.text(net, "network", "model", "sim");
     if (sc.network_model != "sim" && sc.network_model != "transport")
-      r.problem(net["model"], "network.model", "must be sim or transport");
+      r.problem(at(net, "model"), "network.model", "must be sim or transport");
     if (sc.network_model == "transport" && sc.mode == TimingMode::kLockstep)
-      r.problem(net["model"], "network.model",
+      r.problem(at(net, "model"), "network.model",
                 "transport impairs the datagrams in wall-clock time, which a lockstep run does not "
                 "follow: use it with timing.mode: realtime (or model: sim)");
     const YAML::Node links = r.child(net, "network", "links", false);
@@ -679,11 +746,11 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       }
       const std::string topic = r.text(l, pre, "topic", "pose");
       if (topic == "plan" || topic == "torque")
-        r.problem(l["topic"], pre + ".topic",
+        r.problem(at(l, "topic"), pre + ".topic",
                   "the sim model impairs robot-to-robot poses only ('" + topic +
                       "' travels reliably between the services)");
       else if (topic != "pose" && topic != "*")
-        r.problem(l["topic"], pre + ".topic", "must be pose, plan, torque or *");
+        r.problem(at(l, "topic"), pre + ".topic", "must be pose, plan, torque or *");
       formation::LinkImpairment& im = rule.impairment;
       im.delay_ms = r.non_negative(l, pre, "delay_ms", 0.0);
       im.jitter_ms = r.non_negative(l, pre, "jitter_ms", 0.0);
@@ -697,11 +764,11 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       im.duplicate = probability(l, pre, "duplicate", 0.0);
       im.bandwidth_kbps = r.non_negative(l, pre, "bandwidth_kbps", 0.0);
       if (im.bandwidth_kbps > 0.0 && sc.network_model != "transport")
-        r.problem(l["bandwidth_kbps"], pre + ".bandwidth_kbps",
+        r.problem(at(l, "bandwidth_kbps"), pre + ".bandwidth_kbps",
                   "a capacity limits datagrams on the wire: model: transport only (a pose "
                   "sample every tick is a few kbit/s)");
-      if (l["burst"].IsDefined()) {
-        const YAML::Node bn = l["burst"];
+      if (at(l, "burst").IsDefined()) {
+        const YAML::Node bn = at(l, "burst");
         const std::string bp = pre + ".burst";
         r.only(bn, bp, {"p_good_to_bad", "p_bad_to_good", "loss_good", "loss_bad"});
         formation::BurstLoss burst;
@@ -709,12 +776,12 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
         burst.p_bad_to_good = probability(bn, bp, "p_bad_to_good", burst.p_bad_to_good);
         burst.loss_good = probability(bn, bp, "loss_good", burst.loss_good);
         burst.loss_bad = probability(bn, bp, "loss_bad", burst.loss_bad);
-        if (l["loss"].IsDefined())
-          r.problem(l["loss"], pre + ".loss", "give loss or burst, not both");
+        if (at(l, "loss").IsDefined())
+          r.problem(at(l, "loss"), pre + ".loss", "give loss or burst, not both");
         im.burst = burst;
       }
-      if (l["noise"].IsDefined()) {
-        const YAML::Node nn = l["noise"];
+      if (at(l, "noise").IsDefined()) {
+        const YAML::Node nn = at(l, "noise");
         const std::string np = pre + ".noise";
         r.only(nn, np, {"position_m", "heading_rad", "speed_mps", "yaw_rate_radps"});
         im.noise.position_m = r.non_negative(nn, np, "position_m", 0.0);
@@ -724,8 +791,8 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       }
       sc.run.network.links.push_back(rule);
     }
-    if (net["filter"].IsDefined()) {
-      const YAML::Node fn = net["filter"];
+    if (at(net, "filter").IsDefined()) {
+      const YAML::Node fn = at(net, "filter");
       r.only(fn, "network.filter", {"position_gain", "heading_gain", "rate_gain"});
       filter.emplace();
       for (auto [key, value] : {std::pair{"position_gain", &filter->position_gain},
@@ -736,8 +803,8 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
           r.problem(fn[key], std::string("network.filter.") + key, "must be at most 1");
       }
     }
-    if (net["compensation"].IsDefined()) {
-      const YAML::Node cn = net["compensation"];
+    if (at(net, "compensation").IsDefined()) {
+      const YAML::Node cn = at(net, "compensation");
       r.only(cn, "network.compensation", {"max_age_s"});
       compensation.emplace();
       compensation->max_age_s = r.positive(cn, "network.compensation", "max_age_s");
@@ -764,12 +831,12 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   {
     const control::PathSample s0 = sc.run.path->sample(0.0);
     leader_start.x0_m = s0.x_m, leader_start.y0_m = s0.y_m, leader_start.phi_rad = s0.heading_rad;
-    if (leader["start"].IsDefined()) leader_start = read_start(leader["start"], "leader.start");
+    if (at(leader, "start").IsDefined()) leader_start = read_start(at(leader, "start"), "leader.start");
   }
   std::map<std::uint32_t, sim::RobotState> starts = {{sc.run.leader_id, leader_start}};
   const YAML::Node poses = r.child(root, "", "initial_poses", false);
   r.only(poses, "initial_poses", {"random"});
-  const YAML::Node random = poses.IsDefined() ? poses["random"] : YAML::Node();
+  const YAML::Node random = poses.IsDefined() ? at(poses, "random") : YAML::Node();
   std::mt19937_64 rng(sc.seed);
   const formation::Plan& first = sc.run.plans.front();
   for (const FollowerEntry& e : entries) {
@@ -785,7 +852,9 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     const double radius = r.positive(random, "initial_poses.random", "radius_m");
     const double separation = r.non_negative(random, "initial_poses.random", "min_separation_m");
     // Desired pose at t = 0 from its reference's start (references come first in a plan).
+    // (A robot with no slot, or whose reference could not be placed, has its problem listed.)
     const formation::Assignment* a = first.find(e.id);
+    if (!a || !starts.count(a->reference_id)) continue;
     const sim::RobotState& ref = starts.at(a->reference_id);
     const auto vf = control::virtual_follower({ref.x0_m, ref.y0_m, ref.phi_rad, 0, 0}, a->offset,
                                               0.05);
@@ -816,16 +885,17 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       const std::string prefix = "disturbances[" + std::to_string(i) + "]";
       const YAML::Node d = dist[i];
       r.only(d, prefix, {"robot", "start_s", "end_s", "force_n", "torque_nm"});
-      const auto robot = static_cast<std::uint32_t>(r.non_negative(d, prefix, "robot"));
-      if (!ids.count(robot)) r.problem(d["robot"], prefix + ".robot", "no such robot");
+      const auto robot = static_cast<std::uint32_t>(r.whole(d, prefix, "robot", kMaxRobotId));
+      if (!ids.count(robot)) r.problem(at(d, "robot"), prefix + ".robot", "no such robot");
       sim::Disturbance x;
       x.start_s = r.non_negative(d, prefix, "start_s");
       x.end_s = r.positive(d, prefix, "end_s");
-      if (x.end_s <= x.start_s) r.problem(d["end_s"], prefix + ".end_s", "must be after start_s");
-      const YAML::Node f = d["force_n"];
+      if (x.end_s <= x.start_s) r.problem(at(d, "end_s"), prefix + ".end_s", "must be after start_s");
+      const YAML::Node f = at(d, "force_n");
       if (f.IsDefined()) {
         if (!f.IsSequence() || f.size() != 2) r.problem(f, prefix + ".force_n", "must be [fx, fy]");
-        else x.wrench.fx_n = f[0].as<double>(), x.wrench.fy_n = f[1].as<double>();
+        else x.wrench.fx_n = r.element(f[0], prefix + ".force_n").value_or(0.0),
+             x.wrench.fy_n = r.element(f[1], prefix + ".force_n").value_or(0.0);
       }
       x.wrench.mz_nm = r.any(d, prefix, "torque_nm", 0.0);
       disturbances[robot].push_back(x);
@@ -847,12 +917,52 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     const YAML::Node s = silent[i];
     r.only(s, prefix, {"robot", "from_s", "to_s"});
     formation::SilentAgent a;
-    a.robot = static_cast<std::uint32_t>(r.non_negative(s, prefix, "robot"));
-    if (!ids.count(a.robot)) r.problem(s["robot"], prefix + ".robot", "no such robot");
+    a.robot = static_cast<std::uint32_t>(r.whole(s, prefix, "robot", kMaxRobotId));
+    if (!ids.count(a.robot)) r.problem(at(s, "robot"), prefix + ".robot", "no such robot");
     a.from_s = r.non_negative(s, prefix, "from_s");
     a.to_s = r.positive(s, prefix, "to_s", std::numeric_limits<double>::infinity());
-    if (a.to_s <= a.from_s) r.problem(s["to_s"], prefix + ".to_s", "must be after from_s");
+    if (a.to_s <= a.from_s) r.problem(at(s, "to_s"), prefix + ".to_s", "must be after from_s");
     sc.run.silent.push_back(a);
+  }
+  // The safety filter (docs/controller-design.md, "The safety filter"): under every robot's
+  // controller. Its defaults come from what the scenario says elsewhere: the clearance the
+  // metrics check, the drivers' watchdog (how a silent robot brakes) and the loss limit (when a
+  // peer not heard of is taken as silent).
+  const YAML::Node safety_node = r.child(root, "", "safety", false);
+  r.only(safety_node, "safety",
+         {"enabled", "clearance_m", "brake_decel_mps2", "brake_yaw_decel_radps2", "peer_decel_mps2",
+          "peer_silent_after_s", "model_margin_m", "yield_after_s", "yield_for_s", "yield_speed_mps"});
+  formation::SafetyParams safety;
+  safety.enabled = r.flag(safety_node, "safety", "enabled", false);
+  safety.clearance_m =
+      r.non_negative(safety_node, "safety", "clearance_m", sc.metrics.safety_clearance_m);
+  safety.brake_decel_mps2 =
+      r.positive(safety_node, "safety", "brake_decel_mps2", safety.brake_decel_mps2);
+  safety.brake_yaw_decel_radps2 =
+      r.positive(safety_node, "safety", "brake_yaw_decel_radps2", safety.brake_yaw_decel_radps2);
+  safety.peer_decel_mps2 =
+      r.positive(safety_node, "safety", "peer_decel_mps2", watchdog.deceleration_mps2);
+  safety.peer_silent_after_s = r.positive(safety_node, "safety", "peer_silent_after_s",
+                                          sc.run.supervisor.loss_after_s);
+  safety.watchdog_timeout_s = watchdog.timeout_s;
+  safety.model_margin_m =
+      r.non_negative(safety_node, "safety", "model_margin_m", safety.model_margin_m);
+  safety.yield_after_s = r.non_negative(safety_node, "safety", "yield_after_s", safety.yield_after_s);
+  safety.yield_for_s = r.non_negative(safety_node, "safety", "yield_for_s", safety.yield_for_s);
+  safety.yield_speed_mps =
+      r.non_negative(safety_node, "safety", "yield_speed_mps", safety.yield_speed_mps);
+  // The brakes must be within what the motors can do at cruise: both wheels' torque for
+  // both decelerations at 1 m/s and 1 rad/s.
+  if (safety.enabled) {
+    const double need =
+        loop.wheel_radius_m * (loop.mass_u_kg * safety.brake_decel_mps2 + loop.mcd_kgm) +
+        loop.wheel_radius_m * (loop.inertia_w_kgm2 * safety.brake_yaw_decel_radps2 + loop.mcd_kgm) /
+            loop.half_track_m;
+    if (need > 2.0 * loop.max_torque_nm)
+      r.problem(at(safety_node, "brake_decel_mps2"), "safety.brake_decel_mps2",
+                "with brake_yaw_decel_radps2 needs more torque than the motors have (" +
+                    std::to_string(need) + " of " + std::to_string(2.0 * loop.max_torque_nm) +
+                    " N m at 1 m/s and 1 rad/s)");
   }
   sc.run.shapes = sc.shapes;
   r.throw_if_any();
@@ -875,6 +985,9 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     a.kinematic_rules = kinematic_rules;
     a.reference_filter = filter;
     a.compensation = compensation;
+    if (safety.enabled) a.safety = safety;
+    a.footprint = sc.metrics.footprint;
+    a.fleet = order;
     // Every agent has the leader's path: a follower may be promoted to lead (supervisor.hpp),
     // and planned transitions predict the leader along it.
     a.leader_path = sc.run.path;
@@ -910,5 +1023,6 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   sc.resolved_yaml = std::string("# resolved from ") + path + "\n" + out.c_str() + "\n";
   return sc;
 }
+}  // namespace
 
 }  // namespace echelon

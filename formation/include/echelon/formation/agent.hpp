@@ -15,6 +15,7 @@
 #include "echelon/formation/network.hpp"
 #include "echelon/formation/plan.hpp"
 #include "echelon/formation/reference_filter.hpp"
+#include "echelon/formation/safety.hpp"
 #include "echelon/formation/transition.hpp"
 
 namespace echelon::formation {
@@ -59,7 +60,15 @@ struct AgentSpec {
   // The leader's reference path, which the scenario gives every agent: transitions predict the
   // leader along it (else with its speed and yaw rate at the switch).
   std::shared_ptr<const control::ReferencePath> leader_path;
+  // The safety filter under whatever controller commands (none: off), the robots' outline, and
+  // every robot of the run (whose poses the filter reads).
+  std::optional<SafetyParams> safety;
+  Footprint footprint;
+  std::vector<std::uint32_t> fleet;
 };
+
+// What the safety filter did to a decision's torque.
+enum class Safety : std::uint8_t { kPassed = 0, kFiltered = 1, kBraking = 2 };
 
 enum class Role : std::uint8_t { kLeader, kFollower, kUnassigned };
 
@@ -91,6 +100,10 @@ struct Decision {
   double plan_end_s = 0.0;
   // What this robot tells the others this tick (the robot-to-robot pose topic).
   PoseSample pose;
+  // The safety filter: passed, changed (by safety_change_nm, the Euclidean norm over the two
+  // wheels' N m), or braking because no torque pair kept the clearance.
+  Safety safety = Safety::kPassed;
+  double safety_change_nm = 0.0;
 };
 
 class RobotAgent {
@@ -120,6 +133,9 @@ class RobotAgent {
   void update_transition(std::uint64_t tick, double t, double dt,
                          const control::RobotMeasurement& own, const PeerView& peers,
                          const Plan& plan, Decision& d);
+  // The safety filter on the decision's torque, against every peer's newest pose.
+  void apply_safety(std::uint64_t tick, double t, double dt, const control::RobotMeasurement& own,
+                    const PeerView& peers, Decision& d);
   // Its own state at `tick`, or the first it has after it (a dropped real-time sample).
   control::RobotMeasurement own_at(std::uint64_t tick, const control::RobotMeasurement& now) const;
 
@@ -129,6 +145,10 @@ class RobotAgent {
   std::unique_ptr<control::KinematicFuzzyFollower> kinematic_;
   std::unique_ptr<control::DesaiFollower> desai_;
   std::optional<ReferenceFilter> filter_;
+  std::optional<SafetyFilter> safety_;  // made at the first tick (it needs the period)
+  std::vector<SafetyPeer> safety_peers_;
+  double held_s_ = 0.0;        // held by the filter, nearly at rest, this long
+  double yielding_until_ = -1.0;  // backing away until then (sim time)
   // The transition into the plan of last_epoch_, while it lasts.
   std::optional<Transition> transition_;
   std::uint32_t last_epoch_ = UINT32_MAX;

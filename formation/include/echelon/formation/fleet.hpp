@@ -47,10 +47,26 @@ class Fleet {
   void step();
 
   // Robot loss and failover (supervisor.hpp), at the start of tick k: a plan put in force
-  // from this tick (already in plans()) when the live robots no longer match the plan.
-  std::optional<Plan> supervise(std::uint64_t k);
+  // from this tick (already in plans()) when the live robots no longer match the plan. Each
+  // robot's silence is its drivers' (sim time without a valid command), or, given
+  // `silent_s` (robot order), that: a real-time simulator measures it on the wall clock.
+  std::optional<Plan> supervise(std::uint64_t k, const std::vector<double>* silent_s = nullptr);
   std::vector<Supervisor::Event> take_events() { return supervisor_.take_events(); }
   bool lost(std::uint32_t id) const { return supervisor_.lost(id); }
+
+  // The whole tick object at the start of tick `tick` (before supervise()): a simulator that
+  // resumes from it goes on exactly as this one would have (services/common/checkpoint.hpp
+  // writes it every tick).
+  struct Checkpoint {
+    std::uint64_t tick = 0;
+    sim::World::Snapshot world;
+    std::vector<sim::MotorDriver::State> drivers;
+    Supervisor::State supervisor;
+    std::vector<Plan> plans;
+  };
+  Checkpoint checkpoint(std::uint64_t tick) const;
+  // Throws std::invalid_argument when it is of another fleet.
+  void restore(const Checkpoint& c);
 
  private:
   static sim::World make_world(const RunSpec& spec);

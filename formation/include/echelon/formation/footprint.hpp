@@ -15,4 +15,12 @@ struct Footprint {
 double footprint_clearance(const Footprint& f, double xa, double ya, double phia, double xb,
                            double yb, double phib);
 
+// An outline placed at a pose (its corners counter-clockwise), for checks that compare one
+// pose with many: placed once, compared without trigonometry.
+struct Outline {
+  double x[4], y[4];
+};
+Outline place(const Footprint& f, double x, double y, double phi);
+double outline_clearance(const Outline& a, const Outline& b);
+
 }  // namespace echelon::formation

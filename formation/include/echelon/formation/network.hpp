@@ -160,7 +160,6 @@ class PeerView {
   // Decides every sample of ticks before k; returns the newest one usable at k, if any.
   std::optional<std::pair<std::uint64_t, Delivery>> target(Peer& p, std::uint64_t k);
 
-  std::uint32_t self_;
   std::map<std::uint32_t, Peer> peers_;
 };
 

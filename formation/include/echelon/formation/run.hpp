@@ -11,6 +11,7 @@
 
 #include "echelon/formation/agent.hpp"
 #include "echelon/formation/footprint.hpp"
+#include "echelon/formation/metrics.hpp"
 #include "echelon/formation/network.hpp"
 #include "echelon/formation/supervisor.hpp"
 #include "echelon/simulator/motor_driver.hpp"
@@ -51,22 +52,6 @@ struct RunSpec {
   NetworkSpec network;  // robot-to-robot links (perfect when empty)
 };
 
-// One row per robot per control tick: the state at tick k and the torque commanded at tick k
-// (applied over [t_k, t_k+1]).
-// TrajectoryRow::status of a robot whose command for the tick never arrived (DDS runs).
-constexpr std::uint8_t kNoCommandStatus = 255;
-
-struct TrajectoryRow {
-  std::uint64_t tick = 0;
-  double t_s = 0.0;
-  std::uint32_t robot = 0;
-  double x_m = 0, y_m = 0, phi_rad = 0, speed_mps = 0, yaw_rate_radps = 0;
-  double wl_radps = 0, wr_radps = 0;
-  double x_d_m = 0, y_d_m = 0, error_m = 0;  // desired pose and the true distance to it
-  double tau_l_nm = 0, tau_r_nm = 0;
-  std::uint8_t status = 0;
-};
-
 // What the simulator tells the agents about a robot (and the DDS state message carries).
 control::RobotMeasurement measure(const sim::RobotModel& model, const sim::RobotState& state);
 
@@ -87,44 +72,5 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
                                           const std::function<void(double)>& progress = {},
                                           const SwitchObserver& switched = {},
                                           const FleetObserver& events = {});
-
-struct RobotMetrics {
-  std::uint32_t robot = 0;
-  bool leader = false;
-  double rms_error_m = 0;         // whole run
-  double rms_error_after_m = 0;   // from window_start_s
-  double max_error_after_m = 0;
-  double final_error_m = 0;
-  double settling_time_s = 0;     // last time the error exceeded the threshold
-  double control_effort = 0;      // integral of tau_l^2 + tau_r^2, N^2 m^2 s
-  double energy_j = 0;            // integral of |tau_l wl| + |tau_r wr|
-  double max_torque_nm = 0;       // largest |tau_l| or |tau_r| commanded
-  std::uint64_t braking_ticks = 0;  // its agent braked (invalid or stale input)
-  std::uint64_t silent_ticks = 0;   // no command from its agent arrived (status 255)
-};
-
-struct MetricsOptions {
-  double window_start_s = 20.0;
-  double settling_threshold_m = 0.1;
-  double control_period_s = 0.02;
-  Footprint footprint;
-  double safety_clearance_m = 0.3;  // the smallest gap between two outlines that counts as safe
-  double clearance_from_s = 20.0;   // the safety check's start (after the approach from the starts)
-};
-
-std::vector<RobotMetrics> compute_metrics(const std::vector<TrajectoryRow>& rows,
-                                          std::uint32_t leader_id, const MetricsOptions& options);
-
-// Smallest distance between two robots over the run (and when and who).
-struct Closest {
-  double distance_m = 0.0;
-  double t_s = 0.0;
-  std::uint32_t a = 0, b = 0;
-};
-// Between axle midpoints.
-Closest closest_approach(const std::vector<TrajectoryRow>& rows, double from_s = 0.0);
-// Between outlines (0 when they overlap: a collision).
-Closest smallest_clearance(const std::vector<TrajectoryRow>& rows, const Footprint& footprint,
-                           double from_s = 0.0);
 
 }  // namespace echelon::formation

@@ -67,6 +67,18 @@ class Supervisor {
   bool lost(std::uint32_t id) const { return lost_.count(id) > 0; }
   std::vector<Event> take_events() { return std::move(events_); }
 
+  // Who is lost and back, and the next epoch: for a checkpoint.
+  struct State {
+    std::set<std::uint32_t> lost, returned;
+    std::uint32_t next_epoch = kSupervisorEpochBase;
+  };
+  State state() const { return {lost_, returned_, next_epoch_}; }
+  void restore(const State& s) {
+    lost_ = s.lost;
+    returned_ = s.returned;
+    next_epoch_ = s.next_epoch;
+  }
+
  private:
   // The path delay that puts `at` on the leader's path at time t: t minus the path time of
   // the path point nearest to it.

@@ -19,7 +19,7 @@ using Matrix5x2 = Eigen::Matrix<double, 5, 2>;
 // Constraint matrix of Eqs. (1)-(3): A(q) q' = 0.
 Matrix3x5 constraint_matrix(const RobotModel& model, const Vector5& q);
 
-// Null-space basis with v = [theta_l', theta_r'], derived from (1)-(3) (NOTES erratum 2:
+// Null-space basis with v = [theta_l', theta_r'], derived from (1)-(3) (docs/errata.md, erratum 2:
 // its third row is [-c, c], not the printed [c, -c]).
 Matrix5x2 null_space_basis(const RobotModel& model, const Vector5& q);
 Matrix5x2 null_space_basis_rate(const RobotModel& model, const Vector5& q, double phi_dot);

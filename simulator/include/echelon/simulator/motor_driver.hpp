@@ -34,6 +34,17 @@ class MotorDriver {
   // The per-wheel torque bound of the brake: deceleration * mass_u * r / 2, within max_torque.
   double brake_torque_nm() const { return brake_nm_; }
 
+  // Its watchdog, for a checkpoint.
+  struct State {
+    double silent_s = 0.0;
+    bool braking = false;
+  };
+  State state() const { return {silent_s_, braking_}; }
+  void restore(const State& s) {
+    silent_s_ = s.silent_s;
+    braking_ = s.braking;
+  }
+
  private:
   WatchdogParams params_;
   double brake_nm_, gain_;     // N m, N m s / rad

@@ -30,7 +30,7 @@ struct RobotParams {
   double platform_inertia_kgm2;  // I_c about the vertical through pc
   double wheel_spin_inertia_kgm2;  // I_w about the axle
   double wheel_yaw_inertia_kgm2;   // I_m about the vertical (each wheel)
-  double wheel_radius_m;      // r (missing from Table 1; 0.1 m, see NOTES erratum 1)
+  double wheel_radius_m;      // r (missing from Table 1; 0.1 m, see docs/errata.md, erratum 1)
   double max_torque_nm;       // per-wheel actuator limit, commands beyond it saturate
   double wheel_viscous_nms;   // viscous friction on each wheel axle (0 = none)
 

@@ -53,6 +53,19 @@ class World {
   // Advance every robot by dt.
   void step(double dt);
 
+  // Everything one step carries to the next: what a checkpoint must hold to go on exactly as
+  // if it had not stopped (the models and disturbances come from the scenario).
+  struct Snapshot {
+    std::vector<RobotState> states;
+    std::vector<WheelTorque> commands, previous;
+    std::vector<WheelRates> rates;
+    std::vector<CommandCounters> counters;
+    double time_s = 0.0;
+  };
+  Snapshot snapshot() const;
+  // Throws std::invalid_argument when the snapshot is of a fleet of another size.
+  void restore(const Snapshot& s);
+
  private:
   std::vector<RobotModel> models_;
   std::vector<RobotState> states_;

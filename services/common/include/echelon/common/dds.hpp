@@ -14,6 +14,8 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "echelon/common/guarded_type.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -77,7 +79,7 @@ class Participant {
 
   template <class PubSubType>
   fdds::Topic* topic(const std::string& name) {
-    fdds::TypeSupport type(new PubSubType());
+    fdds::TypeSupport type(new Guarded<PubSubType>());  // guarded_type.hpp: why
     type.register_type(participant_);
     return make_topic(name, type.get_type_name());
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <vector>
@@ -12,11 +13,13 @@ namespace echelon::links {
 
 class LinkStats {
  public:
-  // A sample with sequence number `seq` that arrived `latency_ms` after it was sent.
+  // A sample with sequence number `seq` that arrived `latency_ms` after it was sent (NaN: its
+  // stamp cannot be read; it counts as received, with no latency).
   void add(std::uint64_t seq, double latency_ms) {
     if (received_ == 0 || seq < first_) first_ = seq;
     last_ = std::max(last_, seq);
     ++received_;
+    if (std::isnan(latency_ms)) return;
     latencies_.push_back(latency_ms);
     if (latencies_.size() > kWindow) latencies_.pop_front();
   }

@@ -34,7 +34,9 @@ struct Scenario {
 };
 
 // Throws InputError listing every problem ("file:line: key: what"). `seed` replaces the
-// file's seed (repeating an experiment over seeds).
+// file's seed (repeating an experiment over seeds). A YAML error the loader does not check for
+// by name still comes as an InputError, its message ending with kUncheckedYaml.
+inline constexpr const char* kUncheckedYaml = "a case the loader does not check yet: please report it";
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed = std::nullopt);
 
 // Formation shape files (config/formations/*.yaml); throws InputError.

@@ -15,7 +15,11 @@ struct Options {
   std::string out;                     // record: results folder
   bool resume = false;                 // record: continue the trajectory already in `out`;
                                        // manager: take the plans in force from the simulator;
-                                       // robot: join a running domain
+                                       // robot: join a running domain;
+                                       // sim: go on from the newest checkpoint
+  std::string checkpoint_dir;          // sim: checkpoint every tick there (checkpoint.hpp)
+  double sim_grace_s = 10.0;           // robot, record, manager: how long a simulator that went
+                                       // away mid-run is waited for (a restarted one resumes)
   int extra_state_readers = 2;         // sim: state readers besides the robots (recorder, manager)
   double startup_timeout_s = 30.0;     // discovery
   double dead_robot_timeout_s = 5.0;   // lockstep: a robot (sim) or a peer's pose (robot) silent this long is dead
