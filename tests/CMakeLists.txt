@@ -128,7 +128,12 @@ echelon_dds_test(integration.net_set_changes_a_running_network net_set.sh 47)
 echelon_dds_test(integration.sweep_runs_cells_over_dds sweep_transport.sh 50)
 echelon_dds_test(integration.launcher_faults_leave_no_orphans launcher_failure.sh 49)
 echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_failure.sh 51)
-echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52)
+echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52 lockstep)
+# Real time under the sanitizers: a CI run had the three live agents wait 15 s for the
+# supervisor's plan after the SIGKILL (the simulator now sends the plan in force again every
+# second, docs/qos.md); real time asks for CPU on time, as above.
+echelon_dds_test(integration.killed_leader_is_replaced_in_real_time leader_failure.sh 59 realtime)
+set_tests_properties(integration.killed_leader_is_replaced_in_real_time PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.second_run_on_a_domain_is_refused shared_domain.sh 54)
 echelon_dds_test(integration.killed_manager_is_restarted_and_serves manager_failure.sh 55)
 echelon_dds_test(integration.killed_manager_is_restarted_and_serves_in_real_time manager_failure.sh 58

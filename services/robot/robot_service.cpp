@@ -84,6 +84,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
     matched_ = status.current_count;
     if (status.current_count > 0) sim_seen_ = true;
+    if (status.current_count > 0) gone_logged_ = false;  // back: a later loss is news again
     if (status.current_count == 0) sim_gone_since_ = Clock::now();
   }
 
@@ -312,7 +313,6 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     }
     if (static_cast<std::int64_t>(world.tick()) <= done_ || failed_) return true;
     resent_logged_ = false;
-    gone_logged_ = false;
     plans::take(plan_inbox_, plans_, bounds_, refusals_);
     const formation::Plan* plan = formation::plan_with_epoch(plans_, world.plan_epoch());
     if (!plan && world.plan_epoch() != 0) {

@@ -289,6 +289,7 @@ int run_sim(const Options& o) {
   const auto wall_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(fleet.time(first_tick) / pace));
   auto last_report = wall_start;
+  auto last_plan_resend = Clock::now();
 
   msg::WorldState world_msg;
   world_msg.robots().resize(n);
@@ -319,6 +320,15 @@ int run_sim(const Options& o) {
     }
     for (const auto& e : fleet.take_events()) log::fleet_event(e);
     const formation::Plan* plan = fleet.plan_at(k);
+    // The plan in force once more every second (its readers drop a plan they hold): an agent
+    // waits for the plan a world sample names, and once in CI, after a peer's SIGKILL, three
+    // agents waited 15 s for a plan that reliable repair did not bring (docs/qos.md). This write
+    // goes out from this thread, as the world samples do.
+    if (plan && Clock::now() - last_plan_resend > std::chrono::seconds(1)) {
+      last_plan_resend = Clock::now();
+      msg::FormationPlan m = convert::to_msg(*plan);
+      plan_writer->write(&m);
+    }
     world_msg.tick(k);
     world_msg.t(t);
     world_msg.plan_epoch(plan ? plan->epoch : 0);

@@ -6,11 +6,13 @@
 # it. The smallest gap between outlines is printed, not asserted: the re-formation is not
 # collision-free in every case (once in CI robots 2 and 3 touched, 6 s after the promotion);
 # keeping robots apart is the safety layer's (issue 18).
+#   leader_failure.sh ECHELON ROOT OUT DOMAIN MODE   (MODE: lockstep or realtime; CMake makes a
+#   test of each, the real-time one labelled wall_clock: not under the sanitizers)
 set -euo pipefail
-echelon=$1 root=$2 out=$3 domain=$4
+echelon=$1 root=$2 out=$3 domain=$4 mode=$5
 rm -rf "$out" && mkdir -p "$out"
 "$echelon" --log-level warn run "$root/tests/data/failover.yaml" --out "$out/resolved" --in-process
-for mode in lockstep realtime; do
+{
   mkdir -p "$out/$mode"
   # The failover scenario without its in-process faults, 40 s at 2 x in this mode.
   /usr/bin/python3 - "$out/resolved/scenario.yaml" "$mode" > "$out/$mode/scenario.yaml" <<'PY'
@@ -61,4 +63,4 @@ assert late["1"] < 0.1 and late["2"] < 0.15 and late["3"] < 0.15, late
 speed = [abs(float(r["speed"])) for r in rows if r["robot"] == "0" and float(r["t"]) > died + 2.0]
 assert max(speed) < 0.01, max(speed)  # the dead leader braked to rest
 PY
-done
+}
