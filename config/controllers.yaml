@@ -37,7 +37,9 @@ transition:                     # planned formation switches (formation.transiti
   max_yaw_rate_radps: 0.8
   merge_time_s: 2.0             # from rest onto the arriving slot
   clearance_m: 0.45             # planned gap between outlines (the safety distance is 0.3 m)
-  at_slot_m: 0.3                # closer to the new slot than this: keep station at once
+  min_clearance_m: 0.1          # none fits: the search again, down to this, before pursuit
+  at_slot_m: 0.3                # closer to the new slot than this, and heading within
+  at_slot_heading_rad: 0.5      #   this of its heading: keep station at once
   grid_s: 0.25                  # re-forming times tried, from the switch on
   horizon_s: 40.0
   check_step_s: 0.1

@@ -31,12 +31,15 @@ case "${1:-}" in
   deps) deps ;;
   build) deps; build ;;
   demo)
-    # The main job: a formation scenario over DDS, one process per robot, on this machine.
+    # The main job: a formation scenario over DDS, one process per robot, on this machine. The
+    # paper's controllers with the approach from the random starts planned (the paper's own
+    # pursuit, scenarios/circle-column.yaml, lets outlines touch in about a third of the seeds:
+    # docs/results.md).
     deps; build
-    scripts/netns-run "$BUILD_DIR/services/echelon" run scenarios/circle-column.yaml \
-      --out results/circle-column
-    tools/plot_run.py results/circle-column
-    echo "results and plots in results/circle-column"
+    scripts/netns-run "$BUILD_DIR/services/echelon" run scenarios/circle-column-planned.yaml \
+      --out results/circle-column-planned
+    tools/plot_run.py results/circle-column-planned
+    echo "results and plots in results/circle-column-planned"
     ;;
   test)
     deps; build

@@ -142,6 +142,11 @@ set_tests_properties(integration.killed_manager_is_restarted_and_serves_in_real_
                      PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.killed_robot_is_restarted_and_rejoins robot_restart.sh 56)
 
+add_test(NAME experiments.planned_approach_regression_seeds
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/planned_approach_seeds.sh
+                 $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/planned-approach-seeds)
+
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
         line-to-column-push)
   add_test(NAME experiments.${scenario}_goals_over_20_seeds

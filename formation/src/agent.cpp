@@ -162,6 +162,7 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
     d.on_slot_s = path && path->kind() == TransitionPath::Kind::kPlanned ? path->end_s() : t;
     d.input_tick = at;
     d.plan_end_s = transition_ ? transition_->end_s : 0.0;
+    d.plan_clearance_m = transition_ ? transition_->clearance_m : 0.0;
   };
   if (first_pending_) {
     // The switch itself, from every robot's state at the switch tick (which every pose of the

@@ -391,6 +391,7 @@ class TransitionSearch {
     Transition out;
     out.t0_s = t0_;
     out.end_s = best_end;
+    out.clearance_m = params_.clearance_m;
     out.paths = std::move(*best);
     return out;
   }
@@ -419,9 +420,12 @@ class TransitionSearch {
     }
     if (!on_leader) return std::nullopt;
     const control::VirtualFollower slot = p.slot_at(t0_);
-    p.kind_ = std::hypot(slot.x_m - own.x_m, slot.y_m - own.y_m) < params_.at_slot_m
-                  ? TransitionPath::Kind::kLive
-                  : TransitionPath::Kind::kPlanned;
+    // On its slot by place and by heading: close but facing away, live station keeping swings
+    // it out across its neighbours (issue 14: 0.12 m off, facing 132 degrees away, it touched).
+    const bool close = std::hypot(slot.x_m - own.x_m, slot.y_m - own.y_m) < params_.at_slot_m;
+    const bool aligned = std::abs(control::wrap_angle(own.heading_rad - slot.heading_rad)) <
+                         params_.at_slot_heading_rad;
+    p.kind_ = close && aligned ? TransitionPath::Kind::kLive : TransitionPath::Kind::kPlanned;
     return p;
   }
 
@@ -540,9 +544,21 @@ std::optional<Transition> plan_transition(
     double heading_blend_speed_mps, std::shared_ptr<const control::ReferencePath> leader_path) {
   const control::RobotMeasurement* leader = states(plan.leader_id);
   if (!leader) return std::nullopt;
-  return detail::TransitionSearch(plan, t0, *leader, std::move(leader_path), states, params,
-                                  heading_blend_speed_mps)
-      .run();
+  // The scenario's clearance first, then smaller ones: a path that keeps 0.1 m is still a path
+  // that was checked, where the pursuit fallback is not (seeds where none fit at 0.45 m touched).
+  constexpr int kSteps = 3;
+  const double from = params.clearance_m;
+  const double to = std::min(params.min_clearance_m, from);
+  for (int k = 0; k <= kSteps; ++k) {
+    TransitionParams p = params;
+    p.clearance_m = from - (from - to) * k / kSteps;
+    if (k > 0 && p.clearance_m == from) break;  // nothing smaller to try
+    if (auto t = detail::TransitionSearch(plan, t0, *leader, leader_path, states, p,
+                                          heading_blend_speed_mps)
+                     .run())
+      return t;
+  }
+  return std::nullopt;
 }
 
 }  // namespace echelon::formation

@@ -223,6 +223,57 @@ TEST(Transition, AFollowerFacingAwayTurnsOnTheSpotFirst) {
   EXPECT_TRUE(turned);
 }
 
+TEST(Transition, OnItsSlotButFacingAwayIsNotOnItsSlot) {
+  // Issue 14's seed 228: 0.12 m from its slot but facing 132 degrees away. Taken for on its
+  // slot by distance alone, its live station keeping swung it out across its neighbour; its
+  // heading makes it plan a path (turn on the spot, curve, merge) clear of the others. As
+  // there, the approach from the starts: the leader at rest.
+  const control::RobotMeasurement resting{10.0, 0.0, 0.0, 0.0, 0.0};
+  Fleet fleet = on_slots(resting, column());
+  fleet.states[2].x_m += 0.12;
+  fleet.states[2].heading_rad = 132 * kDeg;
+  fleet.states[2].speed_mps = 0.0;
+  fleet.states[3].heading_rad += 0.9 * kParams.at_slot_heading_rad;  // within the limit: live
+  const auto tr = plan_transition(column(), 20.0, fleet.lookup(), kParams, kBlend);
+  ASSERT_TRUE(tr.has_value());
+  EXPECT_EQ(tr->find(1)->kind(), TransitionPath::Kind::kLive);
+  EXPECT_EQ(tr->find(2)->kind(), TransitionPath::Kind::kPlanned);
+  EXPECT_EQ(tr->find(3)->kind(), TransitionPath::Kind::kLive);
+  // Its path starts where it is, facing where it faces, and ends on its slot, heading as the
+  // slot heads.
+  const TransitionPath& p = *tr->find(2);
+  const control::RobotMeasurement& s2 = fleet.states.at(2);
+  EXPECT_GT(p.end_s(), 20.0);
+  EXPECT_NEAR(p.at(20.0).x_m, s2.x_m, 1e-9);
+  EXPECT_NEAR(control::wrap_angle(p.at(20.0).heading_rad - s2.heading_rad), 0.0, 1e-9);
+  const auto end = p.at(p.end_s()), slot = expected_slot(resting, 0.0, column().assignments[1].offset);
+  EXPECT_NEAR(end.x_m, slot.x_m, 1e-6);
+  EXPECT_NEAR(end.y_m, slot.y_m, 1e-6);
+  EXPECT_NEAR(control::wrap_angle(end.heading_rad - slot.heading_rad), 0.0, 1e-6);
+  EXPECT_GE(smallest_gap(*tr, resting, p.end_s()), kParams.clearance_m - 1e-6);
+}
+
+TEST(Transition, ASmallerClearanceIsTriedBeforeThereIsNoPlan) {
+  // Where no path keeps the scenario's clearance the same search runs again with smaller ones
+  // (down to min_clearance_m): the plan it finds keeps the one it was made with. A clearance
+  // no path of this start can keep (followers 1 and 2 must pass each other on the way) makes
+  // the point: with the fallback it is planned at a smaller one, without it there is none.
+  Fleet fleet = on_slots(kStraight, line());
+  TransitionParams strict = kParams;
+  strict.clearance_m = 2.5;
+  strict.min_clearance_m = 2.5;  // no fallback
+  const auto none = plan_transition(column(), 20.0, fleet.lookup(), strict, kBlend);
+  TransitionParams relaxed = strict;
+  relaxed.min_clearance_m = kParams.clearance_m;
+  const auto tr = plan_transition(column(), 20.0, fleet.lookup(), relaxed, kBlend);
+  EXPECT_FALSE(none.has_value());
+  ASSERT_TRUE(tr.has_value());
+  EXPECT_LT(tr->clearance_m, strict.clearance_m);
+  EXPECT_GE(tr->clearance_m, kParams.clearance_m - 1e-9);
+  expect_drivable_and_on_slot(*tr, column(), fleet, kStraight);
+  EXPECT_GE(smallest_gap(*tr, kStraight, tr->end_s), std::min(tr->clearance_m, 1.0) - 1e-3);
+}
+
 TEST(Transition, WithoutTheLeaderThereIsNoPlan) {
   Fleet fleet = on_slots(kStraight, line());
   fleet.states.erase(0);

@@ -6,8 +6,8 @@
 #   RMS error from 20 s below 0.05 m, in every seed (random starts within 3 m of the slots).
 # circle-column-planned (the same with the approach from the random starts planned, beyond the
 #   paper): the same goals, and no two outlines ever touch, the approach included (the paper's
-#   pursuit touches in 6 seeds of 20). One seed's starts leave no plan that keeps the gap (it
-#   falls back to pursuit, closest 0.07 m), so the 0.3 m safety distance is not asserted here.
+#   pursuit touches in 6 seeds of 20). Some starts leave a plan only at a clearance below the
+#   0.3 m safety distance (seeds 1-20: 0.238 m), so that distance is not asserted here.
 # noisy-leader (Fig. 28, noise 5 cm / 0.02 rad / 0.05 m/s per tick): error and torques stay
 #   bounded: RMS from 20 s below 0.30 m, largest error from 20 s below 0.80 m, torques within
 #   the 5 N m actuator limit, never a braking tick (no invalid or stale command).

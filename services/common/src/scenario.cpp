@@ -524,15 +524,17 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
     const std::string tp = pre("transition");
     cr.only(tn, tp,
             {"max_speed_mps", "max_accel_mps2", "brake_mps2", "max_yaw_rate_radps", "merge_time_s",
-             "clearance_m", "at_slot_m", "grid_s", "horizon_s", "check_step_s", "replan_error_m",
-             "replan_interval_s", "input_timeout_s"});
+             "clearance_m", "min_clearance_m", "at_slot_m", "at_slot_heading_rad", "grid_s",
+             "horizon_s", "check_step_s", "replan_error_m", "replan_interval_s", "input_timeout_s"});
     for (auto [key, value] :
          {std::pair{"max_speed_mps", &transition.max_speed_mps},
           std::pair{"max_accel_mps2", &transition.max_accel_mps2},
           std::pair{"brake_mps2", &transition.brake_mps2},
           std::pair{"max_yaw_rate_radps", &transition.max_yaw_rate_radps},
           std::pair{"merge_time_s", &transition.merge_time_s},
-          std::pair{"at_slot_m", &transition.at_slot_m}, std::pair{"grid_s", &transition.grid_s},
+          std::pair{"at_slot_m", &transition.at_slot_m},
+          std::pair{"at_slot_heading_rad", &transition.at_slot_heading_rad},
+          std::pair{"grid_s", &transition.grid_s},
           std::pair{"horizon_s", &transition.horizon_s},
           std::pair{"check_step_s", &transition.check_step_s},
           std::pair{"replan_error_m", &transition.replan_error_m},
@@ -540,6 +542,10 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
           std::pair{"input_timeout_s", &transition.input_timeout_s}})
       *value = cr.positive(tn, tp, key, *value);
     transition.clearance_m = cr.non_negative(tn, tp, "clearance_m", transition.clearance_m);
+    transition.min_clearance_m = cr.non_negative(tn, tp, "min_clearance_m", transition.min_clearance_m);
+    if (tn.IsMap() && tn["min_clearance_m"] && transition.min_clearance_m > transition.clearance_m)
+      cr.problem(at(tn, "min_clearance_m"), Reader::join(tp, "min_clearance_m"),
+                 "must not be larger than clearance_m");
   }
   const YAML::Node fo = sub("follower"), ki = sub("kinematic"), de = sub("desai"),
                    tr = sub("tracker"), vl = sub("velocity_loop");

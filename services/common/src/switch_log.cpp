@@ -12,9 +12,9 @@ void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
       return;
     case S::kPlanned:
       info(
-          "robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s: on its slot at "
-          "t = {:.2f} s",
-          robot, plan.shape, plan.epoch, t, d.on_slot_s);
+          "robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s, outlines {:.2f} m "
+          "apart: on its slot at t = {:.2f} s",
+          robot, plan.shape, plan.epoch, t, d.plan_clearance_m, d.on_slot_s);
       return;
     case S::kReplanned:
       if (d.strayed_m < 0.0)
@@ -30,8 +30,8 @@ void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
       return;
     case S::kUnplanned:
       warn(
-          "robot {}: no transition into '{}' keeps the clearance within the horizon; switching "
-          "at once, as the paper's followers do",
+          "robot {}: no transition into '{}' keeps even the smallest clearance within the "
+          "horizon; switching at once, as the paper's followers do",
           robot, plan.shape);
       return;
     case S::kNoInput:

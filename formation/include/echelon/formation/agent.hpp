@@ -98,6 +98,7 @@ struct Decision {
   // (every agent that planned from the same input reports the same two).
   std::uint64_t input_tick = 0;
   double plan_end_s = 0.0;
+  double plan_clearance_m = 0.0;  // the gap the plan keeps (smaller than asked: a fallback)
   // What this robot tells the others this tick (the robot-to-robot pose topic).
   PoseSample pose;
   // The safety filter: passed, changed (by safety_change_nm, the Euclidean norm over the two

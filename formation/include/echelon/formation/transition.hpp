@@ -35,7 +35,13 @@ struct TransitionParams {
   double max_yaw_accel_radps2 = 1.0;  // a turn on the spot
   double merge_time_s = 2.0;          // from rest onto the arriving slot
   double clearance_m = 0.45;          // planned gap between outlines, above the safety distance
-  double at_slot_m = 0.3;             // a follower this close to its new slot keeps station live
+  // A follower this close to its new slot, and heading within at_slot_heading_rad of the way
+  // the slot heads, keeps station live; one close but facing away gets a planned path too.
+  double at_slot_m = 0.3;
+  double at_slot_heading_rad = 0.5;
+  // When no transition keeps clearance_m, the same search again with smaller clearances, down
+  // to min_clearance_m in three steps, before the paper's pursuit (which nothing checks).
+  double min_clearance_m = 0.1;
   double grid_s = 0.25;               // re-forming times tried
   double horizon_s = 40.0;            // latest re-forming time tried, after the switch
   double check_step_s = 0.1;          // clearance sampling
@@ -58,8 +64,9 @@ class TransitionSearch;  // plan_transition's search (transition.cpp)
 
 // Plans the transition into `plan` from the states at its switch tick t0. The leader is
 // predicted along `leader_path` when given (the scenario's, which every agent loads), else with
-// its speed and yaw rate at t0. nullopt when no re-forming time within the horizon keeps the
-// clearance (the followers then switch at once, as the paper's do) or the leader is unknown.
+// its speed and yaw rate at t0. nullopt when no re-forming time within the horizon keeps even
+// the smallest clearance tried (the followers then switch at once, as the paper's do) or the
+// leader is unknown.
 std::optional<Transition> plan_transition(
     const Plan& plan, double t0_s, const StateLookup& states, const TransitionParams& params,
     double heading_blend_speed_mps,
@@ -131,6 +138,7 @@ class TransitionPath {
 struct Transition {
   double t0_s = 0.0;
   double end_s = 0.0;                 // when the last follower is on its slot
+  double clearance_m = 0.0;           // the clearance it keeps (below the params' on a fallback)
   std::vector<TransitionPath> paths;  // the followers of the plan
   const TransitionPath* find(std::uint32_t id) const;
   // The follower farthest off its path at t (still on it, before its end) if that is more than
