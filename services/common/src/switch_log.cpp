@@ -12,8 +12,8 @@ void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
       return;
     case S::kPlanned:
       info(
-          "robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s, outlines {:.2f} m "
-          "apart: on its slot at t = {:.2f} s",
+          "robot {}: planned transition into '{}' (epoch {}) at t = {:.2f} s, clearance {:.2f} m: "
+          "on its slot at t = {:.2f} s",
           robot, plan.shape, plan.epoch, t, d.plan_clearance_m, d.on_slot_s);
       return;
     case S::kReplanned:
