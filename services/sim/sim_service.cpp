@@ -289,6 +289,11 @@ int run_sim(const Options& o) {
   const auto wall_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(fleet.time(first_tick) / pace));
   auto last_report = wall_start;
+  // Silence is counted from here, not from wall_start: a resumed simulator's wall_start lies
+  // back by the checkpoint's sim time, and the agents could not answer a simulator that was
+  // dead (counted from wall_start, every robot was lost at once on resuming, and one that
+  // answered first was promoted over the leader).
+  const auto loop_start = Clock::now();
   auto last_plan_resend = Clock::now();
 
   msg::WorldState world_msg;
@@ -313,7 +318,7 @@ int run_sim(const Options& o) {
     // off the CPU a moment) moves the simulator's clock on by as many ticks as it lasted while
     // no agent could answer; in sim time that took every robot for lost at once (5x real time:
     // 100 ms of wall clock is 0.5 s of sim time).
-    if (!lockstep) torques.wall_silence(wall_start, period / sc.realtime_factor, wall_silent);
+    if (!lockstep) torques.wall_silence(loop_start, period / sc.realtime_factor, wall_silent);
     if (const auto replanned = fleet.supervise(k, lockstep ? nullptr : &wall_silent)) {
       msg::FormationPlan m = convert::to_msg(*replanned);
       plan_writer->write(&m);

@@ -50,6 +50,9 @@ grep "resuming from its checkpoint" "$out/lockstep.log"
 cmp "$out/lockstep/trajectory.csv" "$out/in-process/trajectory.csv"
 echo "lockstep, the simulator killed twice: identical to the in-process run ($(wc -l < "$out/in-process/trajectory.csv") lines)"
 grep "resuming from its checkpoint" "$out/realtime.log"
+# No robot is silent here: the simulator's own downtime must not count as theirs (it once took
+# every robot for lost on resuming, and promoted robot 1 over the live leader).
+if grep " lost at t = " "$out/realtime.log"; then echo "real time: a robot was taken for lost"; exit 1; fi
 /usr/bin/python3 - "$out" <<'PY'
 import csv, json, os, sys
 d = sys.argv[1]
