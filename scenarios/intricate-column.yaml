@@ -1,7 +1,9 @@
-# Figs. 24-25: a figure-eight (Gerono lemniscate) leader path, three followers in a column
+# Figs. 24-25: a figure-eight (Gerono lemniscate) leader path, three followers in a column.
+# 200 s covers the whole path, both lobes (91.5 m at 0.5 m/s after the 2 s ramp; the leader
+# passes the crossing, where the curvature changes sign, at 92 s and 184 s), and 8 m more.
 name: intricate-column
 description: "Figs. 24-25: a figure-eight (Gerono lemniscate) leader path, three followers in a column"
-duration_s: 90
+duration_s: 200
 seed: 7
 timing: {mode: lockstep, control_period_s: 0.02, physics_substeps: 20}
 robot_model: ../config/robots/table1.yaml

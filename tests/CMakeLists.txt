@@ -154,3 +154,12 @@ foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-f
                    $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/experiments-${scenario} ${scenario})
 endforeach()
+
+# The docs' tables over seeds 1-20 against a fresh run (tools/docs_numbers.py; the 200-seed
+# tables are --tier full, run by hand). Floating-point results are those of the Release build,
+# so the sanitizer suite leaves it out (scripts/setup.sh, -LE report).
+add_test(NAME docs.generated_tables_agree_with_a_fresh_run
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/docs_numbers.py check --tier ci
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/docs-fresh)
+set_tests_properties(docs.generated_tables_agree_with_a_fresh_run PROPERTIES
+  LABELS report TIMEOUT 900 ENVIRONMENT "ECHELON=$<TARGET_FILE:echelon>")

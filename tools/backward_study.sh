@@ -55,17 +55,19 @@ for s in range(first, last + 1):
                 rms=st.mean(r["rms_error_after_window_m"] for r in fol),
                 late=st.mean(st.mean(v) for v in late.values()),
                 settled=max(final.values()) < 0.1,
-                contact=m["contact"]["smallest_clearance_m"] <= 0.0))
-rows = ["| controller | planner | followers' RMS after the window, mean / worst (m) | mean error over the last 20 s, mean / worst (m) | seeds ending within 0.1 m | seeds with contact |",
+                contact=m["contact"]["smallest_clearance_m"] <= 0.0,
+                late_contact=m["clearance"]["smallest_m"] <= 0.0))  # from the window on
+rows = ["| controller | planner | followers' RMS after the window, mean / worst (m) | mean error over the last 20 s, mean / worst (m) | seeds ending within 0.1 m | seeds with contact (of them after the window) |",
         "| --- | --- | --- | --- | --- | --- |"]
 for (c, flag), xs in sorted(cells.items()):
-    rows.append("| %s | %s | %.3f / %.3f | %.3f / %.3f | %d of %d | %d |" % (
+    rows.append("| %s | %s | %.3f / %.3f | %.3f / %.3f | %d of %d | %d (%d) |" % (
         "dynamic fuzzy (the paper's)" if c == "fuzzy" else "kinematic fuzzy (ref. [12], reconstructed)",
         "approach_backward (not in the paper)" if flag else "literal Eq. (14)",
         st.mean(x["rms"] for x in xs), max(x["rms"] for x in xs),
         st.mean(x["late"] for x in xs), max(x["late"] for x in xs),
-        sum(x["settled"] for x in xs), len(xs), sum(x["contact"] for x in xs)))
-text = "# Fig. 30 as a 2 x 2, seeds %d-%d (in process)\n\n%s\n" % (first, last, "\n".join(rows))
+        sum(x["settled"] for x in xs), len(xs), sum(x["contact"] for x in xs),
+        sum(x["late_contact"] for x in xs)))
+text = "Fig. 30 as a 2 x 2, seeds %d-%d (in process):\n\n%s\n" % (first, last, "\n".join(rows))
 open(os.path.join(out, "summary.md"), "w").write(text)
 print(text)
 PY

@@ -62,7 +62,7 @@ for (f, i), c in sorted(table.items()):
     rows.append("| %s | %s | %.3f / %.3f | %.1f %% / %.1f %% | %.2f / %.2f |" % (
         f, slot.get(i, i), st.mean(c["rms"]), max(c["rms"]), 100 * st.mean(c["sat"]),
         100 * max(c["sat"]), st.mean(c["rate50"]), st.mean(c["rate95"])))
-text = "# The noisy leader per follower, seeds %d-%d (in process)\n\n%s\n" % (first, last, "\n".join(rows))
+text = "The noisy leader per follower, seeds %d-%d (in process):\n\n%s\n" % (first, last, "\n".join(rows))
 open(os.path.join(out, "summary.md"), "w").write(text)
 print(text)
 PY

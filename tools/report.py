@@ -4,7 +4,11 @@ fills (runs/NAME: one run with its trajectory; seeds/NAME/SEED: metrics over see
 validation*: the model against MuJoCo). Writes OUT/NAME.png per experiment, OUT/compare-*.png,
 OUT/validation.png and OUT/index.md.
 
-usage: tools/report.py OUT --experiments scenarios/experiments.json
+usage: tools/report.py OUT --experiments scenarios/experiments.json [--tables-only]
+
+The metrics table and the switch study are generated blocks (tools/docs_numbers.py): the check
+that the committed index agrees with a fresh run makes them with `run_experiments.sh --tables`,
+which --tables-only serves (no figures; OUT/seeds and OUT/switch-study.md only).
 """
 import argparse
 import csv
@@ -24,6 +28,13 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_run import footprint, footprint_size, load  # noqa: E402
 
 DPI = 80
+def marker(tier, command, name):
+    return "<!-- generated (%s): %s > %s/index.md#%s -->" % (tier, command, command.split()[1][4:], name)
+
+
+TABLES, SWITCHES = (marker("ci", "tools/run_experiments.sh OUT/experiments --tables", n) for n in ("metrics", "switches"))
+NETWORK, NOISE = (marker("full", "tools/run_experiments.sh OUT/report", n) for n in ("network", "noise"))
+END = "<!-- end generated -->"
 COLORS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
 
 
@@ -206,16 +217,32 @@ def noise_sweep_figure(out):
     plt.close(fig)
 
 
+def noise_sweep_table(out):
+    """The noise sweep's numbers: the worst follower's RMS from 20 s per noise scale, as received
+    and filtered, mean / worst over the seeds (a generated block)."""
+    with open(os.path.join(out, "noise-sweep.csv")) as f:
+        rows = list(csv.DictReader(f))
+    lines = [NOISE, "| noise scale | as received: RMS, mean / worst (m) | filtered: RMS, mean / worst (m) |",
+             "| --- | --- | --- |"]
+    for sc in sorted({r["scale"] for r in rows}, key=float):
+        cell = lambda filtered: "%.3f / %.3f" % (  # noqa: E731
+            statistics.mean(float(r["rms_m"]) for r in rows if r["scale"] == sc and r["filtered"] == filtered),
+            max(float(r["rms_m"]) for r in rows if r["scale"] == sc and r["filtered"] == filtered))
+        lines.append("| %s | %s | %s |" % (sc, cell("0"), cell("1")))
+    return lines + [END]
+
+
 def network_sweep_section(out, network):
     """The latency/loss sweeps (tools/network_sweeps.sh): a table of a few cells and the
     heatmaps, copied next to index.md as network-<scenario>-<what>.png."""
     lines = ["", "## Latency and loss on every robot-to-robot link (tools/network_sweeps.sh, echelon sweep)", "",
              "Formation RMS after the window (mean / worst seed, followers' RMS combined), worst settling, "
              "smallest clearance from the window's start, contact seeds (any time, the approach "
-             "included); without and with delay compensation.", "",
+             "included); without and with delay compensation.", "", NETWORK,
              "| scenario | delay (ms) | loss | compensation | RMS (m) | worst settle (s) | clearance (m) | contact seeds |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    shown = [(0, 0), (50, 0.1), (100, 0.2), (200, 0.3), (200, 0.5)]
+    shown = {"intricate-column": [(0, 0), (0, 0.5), (100, 0), (200, 0), (200, 0.8), (400, 0), (400, 0.8)]}
+    default = [(0, 0), (0, 0.5), (100, 0), (50, 0.1), (100, 0.2), (200, 0.3), (200, 0.5)]
     pictures = []
     for name in sorted(os.listdir(network)):
         summary = os.path.join(network, name, "sweep-summary.csv")
@@ -223,7 +250,7 @@ def network_sweep_section(out, network):
             continue
         with open(summary) as f:
             rows = list(csv.DictReader(f))
-        for d, p in shown:
+        for d, p in shown.get(name, default):
             for comp in ("0", "1"):
                 r = next((r for r in rows if float(r["delay_ms"]) == d and float(r["loss"]) == p
                           and r["compensation"] == comp), None)
@@ -239,7 +266,7 @@ def network_sweep_section(out, network):
                 dst = "network-%s-%s.png" % (name, what)
                 shutil.copyfile(src, os.path.join(out, dst))
                 pictures += ["", "![%s %s](%s)" % (name, what, dst)]
-    return lines + pictures
+    return lines + [END] + pictures
 
 
 def seed_statistics(seeds_dir):
@@ -279,6 +306,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("out")
     ap.add_argument("--experiments", required=True)
+    ap.add_argument("--tables-only", action="store_true")
     a = ap.parse_args()
     spec = load_json(a.experiments)
     runs_dir = os.path.join(a.out, "runs")
@@ -290,6 +318,7 @@ def main():
              "from the random starts), safe when at least 0.3 m; contact counts the seeds in which "
              "two outlines touched at any time, the approach included (the controllers have no "
              "collision avoidance).", "",
+             TABLES,
              "| scenario | paper | seeds | settle to 0.1 m (s) | RMS after window (m) | max after window (m) "
              "| effort (N² m² s) | energy (J) | max torque (N m) | clearance from t (m) | unsafe seeds | contact seeds |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -307,27 +336,35 @@ def main():
             statistics.mean(col("torque")), max(col("torque")),
             stats[0]["clearance_from"], statistics.mean(col("clearance")), min(col("clearance")),
             sum(1 for s in stats if not s["safe"]), sum(1 for s in stats if s["contact"])))
+        if a.tables_only:
+            continue
         run_dir = os.path.join(runs_dir, name)
         m = load_json(os.path.join(run_dir, "metrics.json"))
         experiment_figure(a.out, name, run_dir, m["settling_threshold_m"])
         figures += ["", f"## {name} ({e['paper']})", "", f"![{name}]({name}.png)"]
         print(f"report: {name}", flush=True)
+    lines.append(END)
+    study = os.path.join(a.out, "switch-study.md")
+    if os.path.exists(study):
+        with open(study) as f:
+            lines += ["", "## Switches of five followers, immediate against planned (tools/switch_study.sh)",
+                      "", "Settled: from the switch at 25 s until every follower stays within 0.1 m; "
+                      "clearance: the smallest gap between outlines from the switch on; mean / worst.",
+                      "", SWITCHES, f.read().strip(), END]
+    if a.tables_only:
+        with open(os.path.join(a.out, "index.md"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+        return 0
     for comp in spec["comparisons"]:
         comparison_figure(a.out, comp, runs_dir)
         figures += ["", f"## {comp['title']}", "", f"![{comp['name']}](compare-{comp['name']}.png)"]
     if os.path.exists(os.path.join(a.out, "noise-sweep.csv")):
         noise_sweep_figure(a.out)
-        figures += ["", "## Noise level sweep (tools/noise_sweep.sh)", "", "![noise sweep](noise-sweep.png)"]
+        figures += ["", "## Noise level sweep (tools/noise_sweep.sh)", "", "![noise sweep](noise-sweep.png)", ""]
+        figures += noise_sweep_table(a.out)
     network = os.path.join(a.out, "network")
     if os.path.isdir(network):
         figures += network_sweep_section(a.out, network)
-    study = os.path.join(a.out, "switch-study.md")
-    if os.path.exists(study):
-        with open(study) as f:
-            figures += ["", "## Switches of five followers, immediate against planned (tools/switch_study.sh)",
-                        "", "Settled: from the switch at 25 s until every follower stays within 0.1 m; "
-                        "clearance: the smallest gap between outlines from the switch on; mean / worst.",
-                        "", f.read().strip()]
     if os.path.isdir(os.path.join(a.out, "validation")):
         validation_figure(a.out)
         figures += ["", "## The model against MuJoCo (Figs. 3-6)", "", "![validation](validation.png)"]
