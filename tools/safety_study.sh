@@ -41,8 +41,8 @@ done
 import json, os, statistics as st, sys
 out, first, last, files = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4:]
 seeds = range(first, last + 1)
-rows = ["| scenario | filter | contacts | smallest gap (m) | median smallest gap (m) | followers' RMS after the window, mean (m) | median RMS ratio on/off over seeds | worst settling (s) | seeds with a changed command | changed ticks per seed, mean | seeds braking with no safe pair |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+rows = ["| scenario | filter | contacts | smallest gap (m) | median smallest gap (m) | followers' RMS after the window, mean (m) | median RMS ratio on/off over seeds | seeds within 10 % of the RMS without it | worst settling (s) | seeds with a changed command | changed ticks per seed, mean | seeds braking with no safe pair |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 def follower_rms(x):
     return st.mean(r["rms_error_after_window_m"] for r in x["robots"]
                    if r["role"] == "follower" and r["rms_error_after_window_m"] is not None)
@@ -55,13 +55,15 @@ for f in files:
         smallest = min(range(len(m)), key=lambda i: gaps[i])
         at_start = " (t = 0)" if m[smallest]["contact"].get("t_s") == 0 else ""
         rms = [follower_rms(x) for x in m]
-        ratio = "%.2f" % st.median(a / b for a, b in zip(rms, off)) if off else ""
+        ratios = [a / b for a, b in zip(rms, off)] if off else []
+        ratio = "%.2f" % st.median(ratios) if off else ""
+        within = "%d of %d" % (sum(r <= 1.1 for r in ratios), len(ratios)) if off else ""
         settle = max(max(r["settling_time_s"] for r in x["robots"] if r["role"] == "follower") for x in m)
         changed = [sum(r.get("safety_filtered_ticks", 0) for r in x["robots"]) for x in m]
         braking = [sum(r.get("safety_braking_ticks", 0) for r in x["robots"]) for x in m]
-        rows.append("| %s | %s | %d of %d | %.3f%s | %.3f | %.4f | %s | %.1f | %s | %s | %s |" % (
+        rows.append("| %s | %s | %d of %d | %.3f%s | %.3f | %.4f | %s | %s | %.1f | %s | %s | %s |" % (
             name if mode == "off" else "", mode, sum(g <= 0 for g in gaps), len(gaps), min(gaps), at_start,
-            st.median(gaps), st.mean(rms), ratio, settle,
+            st.median(gaps), st.mean(rms), ratio, within, settle,
             *(("%d" % sum(c > 0 for c in changed), "%.1f" % st.mean(changed), "%d" % sum(b > 0 for b in braking))
               if mode == "on" else ("", "", ""))))
         off = rms
