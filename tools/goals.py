@@ -9,6 +9,7 @@
 """
 import argparse
 import csv
+import json
 import math
 import os
 import statistics
@@ -58,7 +59,7 @@ def seed_dirs(folder):
 
 def metrics_of(folder, seed):
     with open(os.path.join(folder, str(seed), "metrics.json")) as f:
-        return yaml.safe_load(f)  # JSON is YAML; one parser for both files
+        return json.load(f)
 
 
 def check(folder, scenario):
