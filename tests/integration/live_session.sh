@@ -42,7 +42,13 @@ joined net set --to 2 --delay-ms 150 --loss 0.3 > "$out/net.txt" 2>&1
 cat "$out/net.txt"
 grep -q "robot 2: accepted: 3 link(s) into robot 2 now 150.0 ms" "$out/net.txt" || fail "robot 2 did not take the new links"
 sleep 20
-joined status --timeout 5 > "$out/status1.txt" 2>&1
+# `status` prints the link reports that came within its 1.5 s of samples (each robot sends one
+# a second, best effort, from a reader that may match late): a user looks again, and so does
+# this test.
+for _ in 1 2 3 4 5; do
+  joined status --timeout 5 > "$out/status1.txt" 2>&1
+  grep -Eq "^ *0->2 " "$out/status1.txt" && grep -Eq "^ *0->1 " "$out/status1.txt" && break
+done
 cat "$out/status1.txt"
 grep -Eq "^ *0->2 +transport +150.0 ms" "$out/status1.txt" || fail "status does not show the slower links into robot 2"
 grep -Eq "^ *0->1 +transport +10.0 ms" "$out/status1.txt" || fail "the links into robot 1 changed"
