@@ -11,13 +11,14 @@ cd "$(dirname "$0")/.."
 build=$1 seconds=$2 out=${3:-$build/fuzz-findings}
 shift $(( $# < 3 ? $# : 3 ))
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scenario fll torque_csv request samples)
+[ ${#targets[@]} -gt 0 ] || targets=(scenario fll torque_csv request samples mcap)
 declare -A seeds=(
   [scenario]="scenarios tests/data"
   [fll]="config/rules tests/data"
   [torque_csv]="tests/fuzz/corpus/torque_csv tests/data"
   [request]="tests/fuzz/corpus/request"
   [samples]="tests/fuzz/corpus/samples"
+  [mcap]="tests/fuzz/corpus/mcap"
 )
 # Fast DDS 2.9.1 trips ASan's new/delete size check (docs/testing.md); the loaders' yaml-cpp
 # and the generated types leak nothing we look for here.

@@ -15,11 +15,22 @@ deps() {
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" ||
       missing+=("$pkg")
   done < scripts/packages.txt
-  [ ${#missing[@]} -eq 0 ] && return 0
-  echo "installing ${missing[*]}"
+  install_packages "${missing[@]}"
+}
+
+install_packages() {
+  [ $# -eq 0 ] && return 0
+  echo "installing $*"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  apt-get install -y -qq --no-install-recommends "$@" >/dev/null
+}
+
+# The tests' independent MCAP reader (tests/mcap): Foxglove's packages from npm, pinned by
+# package-lock.json. Debian's nodejs and npm unless a node with npm is installed already.
+test_deps() {
+  command -v node >/dev/null && command -v npm >/dev/null || install_packages nodejs npm
+  npm ci --prefix tests/mcap --no-audit --no-fund --loglevel error
 }
 
 build() {
@@ -42,7 +53,7 @@ case "${1:-}" in
     echo "results and plots in results/circle-column-planned"
     ;;
   test)
-    deps; build
+    deps; test_deps; build
     # The sanitizer build (docs/testing.md): clang with AddressSanitizer, UndefinedBehavior-
     # Sanitizer and libFuzzer's coverage, the fuzz targets linked with libFuzzer. Fast DDS
     # 2.9.1 itself trips the new/delete size check (docs/testing.md); leaks are not what this

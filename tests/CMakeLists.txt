@@ -29,7 +29,7 @@ target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_
 # Scenarios as the services load them, run in process; the transport model's decisions.
 echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp
               common/test_failover.cpp common/test_inbound.cpp common/test_checkpoint.cpp
-              common/test_safety_runs.cpp)
+              common/test_safety_runs.cpp common/test_mcap.cpp)
 target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -128,6 +128,7 @@ echelon_dds_test(integration.net_set_changes_a_running_network net_set.sh 47)
 echelon_dds_test(integration.sweep_runs_cells_over_dds sweep_transport.sh 50)
 echelon_dds_test(integration.launcher_faults_leave_no_orphans launcher_failure.sh 49)
 echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_failure.sh 51)
+echelon_dds_test(integration.mcap_recording_reads_back_independently mcap_recording.sh 53)
 echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52 lockstep)
 # Real time under the sanitizers: a CI run had the three live agents wait 15 s for the
 # supervisor's plan after the SIGKILL (the simulator now sends the plan in force again every

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
-"""Plots of one run folder (trajectory.csv from echelon run): paths with start and end
-markers and the desired formation at a few instants, distance to the desired pose over time,
-and wheel torques. Writes paths.png, errors.png and torques.png into the folder.
+"""Plots of one run folder (trajectory.csv from echelon run, or its run.mcap from
+echelon run --mcap): paths with start and end markers and the desired formation at a few
+instants, distance to the desired pose over time, and wheel torques. Writes paths.png,
+errors.png and torques.png into the folder.
 
-usage: tools/plot_run.py RESULTS_DIR [--title TEXT]
+usage: tools/plot_run.py RESULTS_DIR [--title TEXT] [--source csv|mcap]
+  --source: what to read (default: trajectory.csv when the folder has one, else run.mcap)
 """
 import argparse
 import csv
@@ -18,15 +20,36 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def load(folder):
+def load(folder, source=None):
+    """Per robot, each trajectory.csv column as a list of floats. From run.mcap (its
+    /echelon/trajectory channel, the same rows as the CSV's, the same doubles) when `source` is
+    "mcap", or when it is None and the folder has no trajectory.csv."""
+    csv_path = os.path.join(folder, "trajectory.csv")
+    if source is None:
+        source = "csv" if os.path.exists(csv_path) else "mcap"
     rows = {}
-    with open(os.path.join(folder, "trajectory.csv")) as f:
+    if source == "mcap":
+        from mcap_reader import messages
+
+        for _topic, _t, data in messages(os.path.join(folder, "run.mcap"), {"/echelon/trajectory"}):
+            tick = json.loads(data)
+            for r in tick["robots"]:
+                d = rows.setdefault(int(r["robot"]), {k: [] for k in CSV_COLUMNS})
+                for k in CSV_COLUMNS:
+                    v = tick[k] if k in ("tick", "t") else r[k]
+                    d[k].append(float("nan") if v is None else float(v))
+        return rows
+    with open(csv_path) as f:
         for r in csv.DictReader(f):
             rid = int(r["robot"])
             d = rows.setdefault(rid, {k: [] for k in r})
             for k, v in r.items():
                 d[k].append(float(v))
     return rows
+
+
+CSV_COLUMNS = ["tick", "t", "robot", "x", "y", "phi", "speed", "yaw_rate", "wl", "wr", "x_d", "y_d",
+               "error", "tau_l", "tau_r", "status", "safety", "safety_change"]
 
 
 def footprint_size(folder):
@@ -55,8 +78,9 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("folder")
     ap.add_argument("--title", default=None)
+    ap.add_argument("--source", choices=["csv", "mcap"], default=None)
     a = ap.parse_args()
-    rows = load(a.folder)
+    rows = load(a.folder, a.source)
     meta = {}
     mpath = os.path.join(a.folder, "metrics.json")
     if os.path.exists(mpath):

@@ -16,5 +16,6 @@ void add_validate(CLI::App& app);
 void add_fis(CLI::App& app);
 void add_services(CLI::App& app);
 void add_operator(CLI::App& app);
+void add_mcap(CLI::App& app);
 
 }  // namespace echelon::cli

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   echelon::cli::add_fis(app);
   echelon::cli::add_services(app);
   echelon::cli::add_operator(app);
+  echelon::cli::add_mcap(app);
 
   try {
     app.parse(argc, argv);

@@ -84,6 +84,10 @@ void add_services(CLI::App& app) {
   record->add_flag("--resume", o->resume,
                    "continue the trajectory.csv already in --out (a restarted recorder; the ticks "
                    "missed meanwhile are a gap)");
+  record->add_flag("--mcap", o->mcap,
+                   "also write everything on the bus to run.mcap in --out (CDR with the IDL as "
+                   "schema, plus Foxglove's scene, transforms and the trajectory rows; "
+                   "docs/recording.md)");
   record->callback([o] {
     dds::install_stop_handlers();
     set_exit_status(service::run_record(*o));
@@ -96,6 +100,8 @@ void add_services(CLI::App& app) {
   run->add_option("scenario", r->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
   run->add_option("--out", r->out, "results folder")->required();
   run->add_flag("--in-process", r->in_process, "compose the same cores in this process, no DDS");
+  run->add_flag("--mcap", r->mcap, "the recorder also writes run.mcap (echelon record --mcap)")
+      ->excludes("--in-process");
   run->add_option("--domain", r->domain, "DDS domain id (default: picked from the process id)")
       ->check(CLI::Range(1u, dds::kMaxDomain));
   run->add_option("--qos", r->qos, "QoS profiles file");

@@ -16,6 +16,7 @@
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
+#include "mcap_recording.hpp"
 
 namespace echelon::service {
 
@@ -36,15 +37,48 @@ int run_record(const Options& o) {
   p.reader(topics.torque, "echelon.torque", &torques);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   p.reader(topics.links, "echelon.link", &link_inbox);
+  // With --mcap, what else travels on the bus (requests and answers, the robots' poses).
+  dds::Inbox<msg::RobotPose> pose_inbox;
+  dds::Inbox<msg::FormationRequest> request_inbox;
+  dds::Inbox<msg::FormationStatus> status_inbox;
+  dds::Inbox<msg::NetRequest> net_request_inbox;
+  dds::Inbox<msg::NetStatus> net_status_inbox;
+  std::unique_ptr<McapRecording> mcap;
+  if (o.mcap) {
+    p.reader(topics.pose, lockstep ? "echelon.pose.lockstep" : "echelon.pose.realtime", &pose_inbox);
+    p.reader(topics.request, "echelon.request", &request_inbox);
+    p.reader(topics.status, "echelon.request", &status_inbox);
+    p.reader(topics.net_request, "echelon.request", &net_request_inbox);
+    p.reader(topics.net_status, "echelon.request", &net_status_inbox);
+    const auto path = std::filesystem::path(o.out) / "run.mcap";
+    std::filesystem::create_directories(o.out);
+    if (o.resume && std::filesystem::exists(path)) {
+      // The recording of the recorder that died: made whole, then kept beside the new one.
+      const auto r = mcap::recover(path.string());
+      auto kept = path;
+      for (int i = 1; std::filesystem::exists(kept); ++i)
+        kept = std::filesystem::path(o.out) / ("run." + std::to_string(i) + ".mcap");
+      std::filesystem::rename(path, kept);
+      log::warn("recorder: {} recovered: {} messages in {} chunks kept, {} torn bytes dropped; "
+                "the rest of the run goes to {}",
+                kept.string(), r.messages, r.chunks, r.dropped_bytes, path.string());
+    }
+    mcap = std::make_unique<McapRecording>(path.string(), sc, lockstep ? "dds-lockstep" : "dds-realtime");
+  }
   const inbound::Bounds bounds = inbound::Bounds::of(sc);
   inbound::Refusals refusals("recorder");
   std::map<std::pair<std::uint32_t, std::uint32_t>, results::LinkReport> links;  // newest per link
+  // The sim time the recording has reached (what messages of no tick are stamped with).
+  double written_t = 0;
   std::vector<dds::Inbox<msg::LinkStatus>::Item> l_items;
   const auto take_links = [&] {
     link_inbox.drain(l_items, std::chrono::microseconds(0));
     for (const auto& it : l_items)
       if (const auto problem = inbound::check(it.data, bounds)) refusals.add("echelon/link_status", *problem);
-      else links[{it.data.from_id(), it.data.to_id()}] = convert::from_msg(it.data);
+      else {
+        links[{it.data.from_id(), it.data.to_id()}] = convert::from_msg(it.data);
+        if (mcap) mcap->link(it.data, written_t);
+      }
     l_items.clear();
   };
 
@@ -56,6 +90,11 @@ int run_record(const Options& o) {
   std::map<std::uint64_t, std::map<std::uint32_t, msg::RobotState>> state_at;
   std::map<std::uint64_t, std::uint32_t> epoch_at;  // the plan in force, as the simulator says
   std::map<std::uint64_t, std::map<std::uint32_t, msg::WheelTorque>> torque_at;
+  // For the MCAP file: a tick's world sample and poses, the plans written so far, a tick's rows.
+  std::map<std::uint64_t, msg::WorldState> world_at;
+  std::map<std::uint64_t, std::map<std::uint32_t, msg::RobotPose>> pose_at;
+  std::size_t plans_written = 0;
+  std::vector<formation::TrajectoryRow> tick_rows;
   // Written as it goes (a killed recorder leaves every tick it had flushed); a restarted one
   // resumes the file.
   std::filesystem::create_directories(o.out);
@@ -71,6 +110,28 @@ int run_record(const Options& o) {
   std::uint64_t skipped = 0;  // ticks whose world sample never came
   std::vector<dds::Inbox<msg::WorldState>::Item> s_items;
   std::vector<dds::Inbox<msg::WheelTorque>::Item> t_items;
+  // What only the MCAP file keeps (checked like every input: a refused sample is counted, never
+  // written).
+  std::vector<dds::Inbox<msg::RobotPose>::Item> p_items;
+  const auto take_bus = [&] {
+    pose_inbox.drain(p_items, std::chrono::microseconds(0));
+    for (const auto& it : p_items)
+      if (const auto problem = inbound::check(it.data, bounds))
+        refusals.add("echelon/robot_pose", "robot " + std::to_string(it.data.robot_id()) + ": " + *problem);
+      else if (it.data.tick() >= next)
+        pose_at[it.data.tick()][it.data.robot_id()] = it.data;
+    p_items.clear();
+    // Requests and answers as they are: what a bad one said is part of the record.
+    const auto each = [](auto& inbox, auto&& write) {
+      std::vector<typename std::remove_reference_t<decltype(inbox)>::Item> items;
+      inbox.drain(items, std::chrono::microseconds(0));
+      for (const auto& it : items) write(it.data);
+    };
+    each(request_inbox, [&](const auto& m) { mcap->request(m, written_t); });
+    each(status_inbox, [&](const auto& m) { mcap->status(m, written_t); });
+    each(net_request_inbox, [&](const auto& m) { mcap->net_request(m, written_t); });
+    each(net_status_inbox, [&](const auto& m) { mcap->net_status(m, written_t); });
+  };
 
   // A tick is written once all its states and torques are in. States and torques come by
   // different readers, so a torque of tick k may arrive after states of later ticks; only when
@@ -84,6 +145,8 @@ int run_record(const Options& o) {
     next = state_at.begin()->first;
     torque_at.erase(torque_at.begin(), torque_at.lower_bound(next));
     epoch_at.erase(epoch_at.begin(), epoch_at.lower_bound(next));
+    world_at.erase(world_at.begin(), world_at.lower_bound(next));
+    pose_at.erase(pose_at.begin(), pose_at.lower_bound(next));
   };
   auto flush = [&](bool everything) {
     // One writer's samples arrive in order: when a later tick is in and this one is not, this
@@ -100,6 +163,7 @@ int run_record(const Options& o) {
       const formation::Plan* plan = formation::plan_with_epoch(plans, epoch_at[next]);
       if (!plan && epoch_at[next] != 0 && !everything) break;
       const double t = static_cast<double>(next) * period;
+      tick_rows.clear();
       std::map<std::uint32_t, control::RobotMeasurement> measured;
       for (const auto& [id, m] : st) measured[id] = convert::to_measurement(m);
       const formation::StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
@@ -124,6 +188,17 @@ int run_record(const Options& o) {
                                         row.x_d_m, row.y_d_m))
           row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
         trajectory.append(row);
+        if (mcap) tick_rows.push_back(row);
+      }
+      if (mcap) {
+        // A plan goes in at the tick the world first names it (or a later one) in force.
+        while (plans_written < plans.size() && plans[plans_written].epoch <= epoch_at[next])
+          mcap->plan(convert::to_msg(plans[plans_written++]), t);
+        if (const auto w = world_at.find(next); w != world_at.end())
+          mcap->tick(w->second, tq, pose_at[next], tick_rows);
+        written_t = t;
+        world_at.erase(next);
+        pose_at.erase(next);
       }
       state_at.erase(next);
       torque_at.erase(next);
@@ -161,6 +236,7 @@ int run_record(const Options& o) {
       } else if (it.data.tick() >= next) {
         for (const auto& m : it.data.robots()) state_at[it.data.tick()][m.robot_id()] = m;
         epoch_at[it.data.tick()] = it.data.plan_epoch();
+        if (mcap) world_at[it.data.tick()] = it.data;
       }
     s_items.clear();
     torques.drain(t_items, std::chrono::microseconds(0));
@@ -173,6 +249,7 @@ int run_record(const Options& o) {
     t_items.clear();
     plans::take(plan_inbox, plans, bounds, refusals);
     take_links();
+    if (mcap) take_bus();
     // The schedule's plans must be in before the first row uses them.
     if (plans.size() < sc.run.plans.size()) {
       if (sim_gone || std::chrono::steady_clock::now() - started > std::chrono::seconds(60)) {
@@ -207,6 +284,13 @@ int run_record(const Options& o) {
   while (!dds::g_stop && std::chrono::steady_clock::now() < linger) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     take_links();
+  }
+  if (mcap) {
+    for (; plans_written < plans.size(); ++plans_written)
+      mcap->plan(convert::to_msg(plans[plans_written]), written_t);
+    take_bus();
+    mcap->close();
+    log::info("recorder: {} messages in {}/run.mcap", mcap->messages(), o.out);
   }
   refusals.log_totals();
   std::vector<results::LinkReport> link_list;

@@ -145,6 +145,7 @@ int run(const Options& o) {
             sc.mode == TimingMode::kLockstep ? "lockstep" : "real time");
   auto record = common("record");
   record.insert(record.end(), {"--out", o.out});
+  if (o.mcap) record.push_back("--mcap");
   start("record", record);
   start("manager", common("manager"));
   for (const auto& r : sc.run.robots) {

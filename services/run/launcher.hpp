@@ -13,6 +13,7 @@ struct Options {
   std::string scenario;
   std::string out;
   bool in_process = false;
+  bool mcap = false;  // the recorder writes run.mcap too
   std::uint32_t domain = 0;  // 0: pick one
   std::string qos;
   std::string log_level = "info";

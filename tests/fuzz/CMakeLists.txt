@@ -34,6 +34,7 @@ echelon_fuzz_target(torque_csv fuzz_torque_csv.cpp LIBS echelon_common
                     SEEDS ${corpus}/torque_csv ${PROJECT_SOURCE_DIR}/tests/data)
 echelon_fuzz_target(request fuzz_request.cpp LIBS echelon_manager SEEDS ${corpus}/request)
 echelon_fuzz_target(samples fuzz_samples.cpp LIBS echelon_dds echelon_manager SEEDS ${corpus}/samples)
+echelon_fuzz_target(mcap fuzz_mcap.cpp LIBS echelon_common SEEDS ${corpus}/mcap)
 
 add_executable(fuzz_make_corpus make_corpus.cpp)
 target_link_libraries(fuzz_make_corpus PRIVATE echelon_dds)

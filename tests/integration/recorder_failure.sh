@@ -20,7 +20,7 @@ for scenario in switch realtime-circle; do
     source "$ROOT/tests/integration/fleet.sh"
     mkdir -p "$OUT"
     "$ECHELON" --log-level info run "$OUT/../$SCENARIO.yaml" --out "$OUT/run" --domain "$DOMAIN" \
-      2> "$OUT/run.log" &
+      --mcap 2> "$OUT/run.log" &
     run=$!
     wait_for_line "x real time" "$OUT/run.log" || true
     sleep 1
@@ -31,6 +31,19 @@ for scenario in switch realtime-circle; do
   ' || exit 1
   grep -q "the recorder died (status 137): starting it again" "$out/$scenario/run.log"
   grep -q "recorder: resuming" "$out/$scenario/run.log"
+  # The MCAP file the killed recorder was writing is made whole and kept (run.1.mcap), the
+  # restarted one writes run.mcap: both are complete indexed files an independent reader opens,
+  # the first from tick 0, the second to the end, no tick twice, every tick the CSV's.
+  grep -q "run.1.mcap recovered" "$out/$scenario/run.log"
+  "$root/tests/mcap/check.sh" "$out/$scenario/run" --parts > "$out/$scenario/mcap.json"
+  python3 - "$out/$scenario/mcap.json" <<'PY'
+import json, sys
+files = json.load(open(sys.argv[1]))["files"]
+print("mcap:", {k: (v["first_tick"], v["last_tick"], v["chunks"]) for k, v in files.items()})
+assert sorted(files) == ["run.1.mcap", "run.mcap"], files
+assert files["run.1.mcap"]["first_tick"] == 0 and files["run.1.mcap"]["ticks"] > 50, files
+assert files["run.mcap"]["first_tick"] > files["run.1.mcap"]["last_tick"], files
+PY
   python3 - "$out/$scenario/run" <<'PY'
 import csv, json, os, sys
 d = sys.argv[1]

@@ -7,7 +7,7 @@ echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
   set -euo pipefail
-  "$ECHELON" run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
+  "$ECHELON" run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" --mcap 2> "$OUT/run.log" &
   run=$!
   trap "kill $run 2>/dev/null || true" EXIT  # a failed check must not leave the run going
   # Until the simulator ticks (echelon run now first listens 0.6 s for another run on the
@@ -42,6 +42,19 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
 # for planned transitions; a fallback to the immediate switch is logged as a warning).
 grep "planned transition into .wedge." "$out/run.log"
 [ "$(grep -c "planned transition into .wedge." "$out/run.log")" -eq 3 ]
+# The recording (--mcap) holds the manager's answers, the new plan and every tick of
+# trajectory.csv, as an independent reader decodes them; and the requests the recorder heard (an
+# operator command lives for a moment: docs/recording.md says which it can miss).
+"$root/tests/mcap/check.sh" "$out/run" --expect-status "unknown formation 'hexagon'" \
+  --expect-status "formation 'wedge' from t = " > "$out/mcap.json"
+grep -q '"echelon/formation_request"' "$out/mcap.json"
+python3 - "$out/mcap.json" <<'PY'
+import json, sys
+counts = json.load(open(sys.argv[1]))["files"]["run.mcap"]["counts"]
+print("mcap:", counts)
+assert counts["echelon/formation_request"] >= 1 and counts["echelon/formation_status"] >= 4, counts
+assert counts["echelon/formation_plan"] >= 2, counts  # the scenario's first plan and the wedge
+PY
 # After the switch (about 10 s into the run) every follower settles on its wedge slot: in the
 # last 6 s (from 34 s) the error stays below 0.1 m.
 python3 - "$out/run/trajectory.csv" <<'PY'

@@ -17,6 +17,7 @@ struct Options {
                                        // manager: take the plans in force from the simulator;
                                        // robot: join a running domain;
                                        // sim: go on from the newest checkpoint
+  bool mcap = false;                   // record: also write everything on the bus to out/run.mcap
   std::string checkpoint_dir;          // sim: checkpoint every tick there (checkpoint.hpp)
   double sim_grace_s = 10.0;           // robot, record, manager: how long a simulator that went
                                        // away mid-run is waited for (a restarted one resumes)
