@@ -26,16 +26,17 @@ install_packages() {
   apt-get install -y -qq --no-install-recommends "$@" >/dev/null
 }
 
-# The tests' independent MCAP reader (tests/mcap): Foxglove's packages from npm, pinned by
-# package-lock.json. Debian's nodejs and npm unless a node with npm is installed already.
+# What the tests drive from node: the independent MCAP reader (tests/mcap: Foxglove's packages)
+# and the monitor's page in Debian's headless Chromium (tests/monitor: puppeteer-core), from npm,
+# pinned by their package-lock.json. Debian's nodejs and npm unless a node with npm is there.
 test_deps() {
-  command -v node >/dev/null && command -v npm >/dev/null || install_packages nodejs npm
-  npm ci --prefix tests/mcap --no-audit --no-fund --loglevel error
-}
-
-build() {
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD_DIR" -j "$JOBS"
+  local need=()
+  command -v node > /dev/null && command -v npm > /dev/null || need+=(nodejs npm)
+  command -v chromium > /dev/null || need+=(chromium)
+  install_packages "${need[@]}"
+  for dir in tests/mcap tests/monitor; do
+    npm ci --prefix "$dir" --no-audit --no-fund --loglevel error
+  done
 }
 
 case "${1:-}" in

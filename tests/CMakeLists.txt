@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # tests read the monitor's JSON with it
 include(GoogleTest)
 
 # Tests mirror the source tree: pure cores first, then the reference engines, then the CLI.
@@ -29,8 +30,10 @@ target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_
 # Scenarios as the services load them, run in process; the transport model's decisions.
 echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp
               common/test_failover.cpp common/test_inbound.cpp common/test_checkpoint.cpp
-              common/test_safety_runs.cpp common/test_mcap.cpp)
-target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager)
+              common/test_safety_runs.cpp common/test_mcap.cpp
+              common/test_fleet_view.cpp)
+target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager echelon_monitor_view
+                                          nlohmann_json::nlohmann_json)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME structure.pure_cores
@@ -129,6 +132,9 @@ echelon_dds_test(integration.sweep_runs_cells_over_dds sweep_transport.sh 50)
 echelon_dds_test(integration.launcher_faults_leave_no_orphans launcher_failure.sh 49)
 echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_failure.sh 51)
 echelon_dds_test(integration.mcap_recording_reads_back_independently mcap_recording.sh 53)
+# The monitor's page in headless Chromium, live (a real-time run at 1 x: 40 s) and in replay.
+echelon_dds_test(integration.monitor_page_in_a_browser monitor_page.sh 90)
+set_tests_properties(integration.monitor_page_in_a_browser PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52 lockstep)
 # Real time under the sanitizers: a CI run had the three live agents wait 15 s for the
 # supervisor's plan after the SIGKILL (the simulator now sends the plan in force again every

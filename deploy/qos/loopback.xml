@@ -169,6 +169,28 @@
       </qos>
     </data_reader>
 
+    <!-- An observer's torques (the monitor): best effort, the newest few of each robot. The
+         robots' writers then keep no state for it and wait for no acknowledgement from it. -->
+    <data_reader profile_name="echelon.torque.observer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>512</max_samples>
+          <max_instances>128</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
     <!-- Robot to robot poses, lockstep: every sample of every robot reaches every robot (the
          sim-time link model, not the middleware, decides which one a robot reads at a tick, so
          nothing may be lost on the way). One instance per robot. -->

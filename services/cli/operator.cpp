@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
+#include "echelon/common/operator_client.hpp"
 
 namespace echelon::cli {
 
@@ -37,56 +39,24 @@ struct OperatorOptions {
   double delay_ms = 0.0, jitter_ms = 0.0, loss = 0.0, duplicate = 0.0;
 };
 
+std::string client_name() { return "operator-" + std::to_string(::getpid()); }
+
 // echelon net set: sends the new impairment to the receiving robots and prints each one's
 // answer; exit status 1 when one refused, or the robot named did not answer.
 int net_set(const OperatorOptions& o) {
-  for (auto [name, v] : {std::pair{"--delay-ms", o.delay_ms}, std::pair{"--jitter-ms", o.jitter_ms},
-                         std::pair{"--loss", o.loss}, std::pair{"--duplicate", o.duplicate}})
-    if (!std::isfinite(v) || v < 0.0)
-      throw InputError(std::string(name) + ": must be a finite number >= 0");
-  if (o.loss > 1.0) throw InputError("--loss: is a probability: at most 1");
-  if (o.duplicate > 1.0) throw InputError("--duplicate: is a probability: at most 1");
-  dds::Inbox<msg::NetStatus> answers;
-  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator", nullptr,
-                     dds::late_participant_id());
-  const auto topics = dds::make_topics(p);
-  auto* writer = p.writer(topics.net_request, "echelon.request");
-  p.reader(topics.net_status, "echelon.request", &answers);
-  const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
-  if (!dds::Participant::wait_for_readers(writer, 1, timeout)) {
+  if (auto problem = operator_client::check_impairment(o.delay_ms, o.jitter_ms, o.loss, o.duplicate)) {
+    // Named as the flags are (delay_ms: --delay-ms).
+    std::replace(problem->begin(), problem->begin() + static_cast<long>(problem->find(':')), '_', '-');
+    throw InputError("--" + *problem);
+  }
+  operator_client::Client c(o.domain, dds::profiles_file(o.qos), "echelon.operator", client_name(),
+                            dds::late_participant_id());
+  bool seen = false;
+  const auto got = c.impair({o.from, o.to, o.delay_ms, o.jitter_ms, o.loss, o.duplicate},
+                            std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000)), &seen);
+  if (!seen) {
     std::fprintf(stderr, "echelon: no robot on domain %u\n", o.domain);
     return 1;
-  }
-  const std::string client = "operator-" + std::to_string(::getpid());
-  msg::NetRequest r;
-  r.request_id(1);
-  r.client(client);
-  r.from_id(o.from);
-  r.to_id(o.to);
-  r.delay_ms(o.delay_ms);
-  r.jitter_ms(o.jitter_ms);
-  r.loss(o.loss);
-  r.duplicate(o.duplicate);
-  // Resend until answered (a reader may match a moment after this writer matched it); every
-  // robot that receives it answers; the answers of the next second are collected.
-  std::map<std::uint32_t, msg::NetStatus> got;
-  std::vector<dds::Inbox<msg::NetStatus>::Item> items;
-  const auto end = Clock::now() + timeout;
-  auto resend = Clock::now();
-  std::optional<Clock::time_point> settle;
-  while (Clock::now() < end && !dds::g_stop && (!settle || Clock::now() < *settle)) {
-    if (Clock::now() >= resend) {
-      writer->write(&r);
-      resend = Clock::now() + std::chrono::milliseconds(300);
-    }
-    answers.drain(items, std::chrono::milliseconds(50));
-    for (const auto& it : items)
-      if (it.data.client().to_string() == client && !got.count(it.data.robot_id())) {
-        got[it.data.robot_id()] = it.data;
-        if (!settle) settle = Clock::now() + std::chrono::seconds(1);
-        if (o.to >= 0) settle = Clock::now();
-      }
-    items.clear();
   }
   bool ok = !got.empty();
   for (const auto& [id, s] : got) {
@@ -104,48 +74,22 @@ int net_set(const OperatorOptions& o) {
 
 // Sends one request to the manager and prints its answer; exit status 1 when refused.
 int request(const OperatorOptions& o, const std::string& command) {
-  // Inboxes outlive the participant: its listeners may run until it is deleted.
-  dds::Inbox<msg::FormationStatus> answers;
-  dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.operator", nullptr,
-                     dds::late_participant_id());
-  const auto topics = dds::make_topics(p);
-  auto* writer = p.writer(topics.request, "echelon.request");
-  p.reader(topics.status, "echelon.request", &answers);
-  const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
-  if (!dds::Participant::wait_for_readers(writer, 1, timeout)) {
+  operator_client::Client c(o.domain, dds::profiles_file(o.qos), "echelon.operator", client_name(),
+                            dds::late_participant_id());
+  const auto a = c.formation(command, o.shape, o.at_s,
+                             std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000)));
+  using Outcome = operator_client::FormationAnswer::Outcome;
+  if (a.outcome == Outcome::kNoManager) {
     std::fprintf(stderr, "echelon: no formation manager on domain %u\n", o.domain);
     return 1;
   }
-  while (answers.matched() < 1 && !dds::g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const std::string client = "operator-" + std::to_string(::getpid());
-  msg::FormationRequest r;
-  r.request_id(1);
-  r.client(client);
-  r.command(command);
-  r.shape(o.shape);
-  r.at_time(o.at_s);
-  // The manager's reader may match this writer a moment after this writer matched it, and a
-  // sample sent in between is dropped: resend until answered (the manager answers a repeated
-  // request without applying it twice).
-  std::vector<dds::Inbox<msg::FormationStatus>::Item> items;
-  const auto end = Clock::now() + timeout;
-  auto resend = Clock::now();
-  while (Clock::now() < end && !dds::g_stop) {
-    if (Clock::now() >= resend) {
-      writer->write(&r);
-      resend = Clock::now() + std::chrono::milliseconds(500);
-    }
-    answers.drain(items, std::chrono::milliseconds(50));
-    for (const auto& it : items) {
-      if (it.data.client().to_string() != client) continue;
-      std::printf("%s: %s\n", it.data.accepted() ? "accepted" : "refused",
-                  it.data.reason().to_string().c_str());
-      return it.data.accepted() ? 0 : 1;
-    }
-    items.clear();
+  if (a.outcome == Outcome::kNoAnswer) {
+    std::fprintf(stderr, "echelon: the manager did not answer within %.0f s\n", o.timeout_s);
+    return 1;
   }
-  std::fprintf(stderr, "echelon: the manager did not answer within %.0f s\n", o.timeout_s);
-  return 1;
+  std::printf("%s: %s\n", a.status.accepted() ? "accepted" : "refused",
+              a.status.reason().to_string().c_str());
+  return a.status.accepted() ? 0 : 1;
 }
 
 // Live view of every robot: role, reference, formation, error, last tick, alive.
@@ -199,11 +143,25 @@ int status(const OperatorOptions& o) {
   do {
     // Discovery (the world's reader can match well after the torques' on a busy machine):
     // until a world sample is in or the timeout, then a second of samples.
-    const auto give_up = Clock::now() + std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
+    const auto give_up = Clock::now() + std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000)) +
+                         std::chrono::milliseconds(1500);
     while (!world_seen && Clock::now() < give_up && !dds::g_stop)
       collect(std::chrono::milliseconds(100));
-    // A second and a half of samples: the robots' link reports come once a second each.
+    // A second and a half of samples, then on until every commanding robot's word on its links
+    // is in, within --timeout: each robot reports once a second, best effort, and a report
+    // lost on the way left a table without it (the live session's test saw none at all).
     collect(std::chrono::milliseconds(1500));
+    const auto reported = [&] {
+      for (const auto& [id, r] : rows) {
+        if (!r.has_torque) continue;
+        const bool any = std::any_of(links.begin(), links.end(),
+                                     [id = id](const auto& l) { return l.first.second == id; });
+        if (!any) return false;
+      }
+      return true;
+    };
+    while (rows.size() > 1 && !reported() && Clock::now() < give_up && !dds::g_stop)
+      collect(std::chrono::milliseconds(100));
     if (rows.empty()) {
       std::printf("no robots on domain %u\n", o.domain);
       if (!o.watch) return 1;

@@ -11,7 +11,9 @@
 #include "checks.hpp"
 #include "commands.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/error.hpp"
 #include "echelon/common/service.hpp"
+#include "../monitor/monitor_service.hpp"
 
 namespace echelon::cli {
 
@@ -91,6 +93,29 @@ void add_services(CLI::App& app) {
   record->callback([o] {
     dds::install_stop_handlers();
     set_exit_status(service::run_record(*o));
+  });
+
+  auto m = std::make_shared<monitor::Options>();
+  auto* mon = app.add_subcommand(
+      "monitor", "A web page of a running fleet (robots to scale, errors, plan, links; switch the "
+                 "formation, change links), or of a finished run with --replay");
+  mon->add_option("--domain", m->domain, "the run's DDS domain id")->check(CLI::Range(0u, dds::kMaxDomain));
+  mon->add_option("--listen", m->listen, "IPv4-ADDRESS:PORT to serve on (port 0: any free one)")
+      ->capture_default_str();
+  mon->add_option("--scenario", m->scenario,
+                  "the run's scenario (the leader's path, the outlines, the checks of samples)")
+      ->check(CLI::ExistingFile);
+  mon->add_option("--replay", m->replay, "a results folder to replay instead (echelon run --out)")
+      ->check(CLI::ExistingDirectory);
+  mon->add_option("--qos", m->qos, "QoS profiles file");
+  mon->add_option("--timeout", m->timeout_s, "s a request from the page waits for its answer")
+      ->capture_default_str()
+      ->check(seconds(true));
+  mon->callback([m, mon] {
+    if (m->replay.empty() && mon->count("--domain") == 0)
+      throw InputError("monitor: --domain (a running fleet) or --replay (a results folder) is required");
+    dds::install_stop_handlers();
+    set_exit_status(monitor::run(*m));
   });
 
   auto r = std::make_shared<run::Options>();

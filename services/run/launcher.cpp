@@ -118,7 +118,10 @@ int run(const Options& o) {
   // refused (given) or skipped (picked).
   std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
   for (int tries = 0;; ++tries) {
-    const auto others = dds::participants_on(domain, qos, std::chrono::milliseconds(600));
+    auto others = dds::participants_on(domain, qos, std::chrono::milliseconds(600));
+    // Observers take no plan and no tick: a monitor or a status probe waiting for the run (or
+    // left from the last one) does not make the domain busy.
+    for (const char* observer : {"echelon.monitor", "echelon.status", "echelon.operator"}) others.erase(observer);
     if (others.empty()) break;
     std::string who;
     for (const auto& n : others) who += (who.empty() ? "" : ", ") + n;

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# echelon monitor in a real browser (Debian's headless Chromium, driven by
+# tests/monitor/drive_page.mjs): the monitor starts first and waits, a real-time run of the
+# runtime switch joins its domain; the page shows the four robots moving, at least 10 updates a
+# second; a wedge chosen and clicked on the page is accepted by the manager and comes in force,
+# and the followers re-form (every follower within 0.1 m of its wedge slot in the last 6 s of the
+# run); a link change clicked on the page is answered by robot 2; bad requests get their
+# reasons. Then the finished run replays with a time slider. Screenshots in OUT.
+set -euo pipefail
+echelon=$1 root=$2 out=$3 domain=$4
+rm -rf "$out" && mkdir -p "$out"
+if [ ! -d "$root/tests/monitor/node_modules/puppeteer-core" ]; then
+  echo "tests/monitor/node_modules is missing: scripts/setup.sh test installs it (npm ci --prefix tests/monitor)"; exit 1
+fi
+command -v chromium > /dev/null || { echo "no chromium: scripts/setup.sh test installs it"; exit 1; }
+# In real time at 1 x: the page has 40 s of run to act in.
+sed -E 's/realtime_factor: [0-9.]+/realtime_factor: 1/' "$root/tests/data/switch-realtime.yaml" |
+  sed "s|\.\./\.\./|$root/|g" > "$out/switch.yaml"
+ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" bash -c '
+  set -euo pipefail
+  source "$ROOT/tests/integration/fleet.sh"
+  "$ECHELON" monitor --domain "$DOMAIN" --listen 127.0.0.1:0 --scenario "$OUT/switch.yaml" \
+    > "$OUT/monitor.out" 2> "$OUT/monitor.log" &
+  monitor=$!
+  trap "kill $monitor 2> /dev/null || true" EXIT
+  wait_for_line "http://" "$OUT/monitor.out"
+  url=$(grep -o "http://[^ ]*" "$OUT/monitor.out")
+  "$ECHELON" run "$OUT/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
+  run=$!
+  node "$ROOT/tests/monitor/drive_page.mjs" live "$url" "$OUT" 4 | tee "$OUT/live.json"
+  wait $run
+  kill -INT $monitor; rc=0; wait $monitor || rc=$?
+  [ $rc = 130 ] || { echo "the monitor exited $rc on SIGINT"; exit 1; }
+  # The finished run, replayed.
+  "$ECHELON" monitor --replay "$OUT/run" --listen 127.0.0.1:0 > "$OUT/replay.out" 2> "$OUT/replay.log" &
+  monitor=$!
+  wait_for_line "http://" "$OUT/replay.out"
+  node "$ROOT/tests/monitor/drive_page.mjs" replay "$(grep -o "http://[^ ]*" "$OUT/replay.out")" "$OUT" |
+    tee "$OUT/replay.json"
+  kill -INT $monitor; wait $monitor || true
+'
+grep -q "planned transition into .wedge." "$out/run.log"
+python3 - "$out/run/trajectory.csv" "$out/live.json" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+end = max(float(r["t"]) for r in rows)
+worst = {}
+for r in rows:
+    if r["robot"] != "0" and float(r["t"]) >= end - 6:
+        worst[r["robot"]] = max(worst.get(r["robot"], 0.0), float(r["error"]))
+live = json.load(open(sys.argv[2]))
+print("page: %.1f updates/s; followers' worst error in the last 6 s: %s" % (live["updates_per_s"], worst))
+assert len(worst) == 3 and all(e < 0.1 for e in worst.values()), worst
+PY
+test -s "$out/monitor-live.png" && test -s "$out/monitor-replay.png"
