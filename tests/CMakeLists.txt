@@ -134,7 +134,7 @@ echelon_dds_test(integration.killed_recorder_is_restarted_and_resumes recorder_f
 echelon_dds_test(integration.mcap_recording_reads_back_independently mcap_recording.sh 53)
 # The monitor's page in headless Chromium, live (a real-time run at 1 x: 40 s) and in replay.
 echelon_dds_test(integration.monitor_page_in_a_browser monitor_page.sh 90)
-set_tests_properties(integration.monitor_page_in_a_browser PROPERTIES LABELS wall_clock)
+set_tests_properties(integration.monitor_page_in_a_browser PROPERTIES LABELS wall_clock RUN_SERIAL TRUE)
 echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52 lockstep)
 # Real time under the sanitizers: a CI run had the three live agents wait 15 s for the
 # supervisor's plan after the SIGKILL (the simulator now sends the plan in force again every
@@ -148,11 +148,12 @@ echelon_dds_test(integration.killed_manager_is_restarted_and_serves_in_real_time
 set_tests_properties(integration.killed_manager_is_restarted_and_serves_in_real_time
                      PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.killed_robot_is_restarted_and_rejoins robot_restart.sh 56)
-# The README's live session (tests/integration/live_session.sh) is not in the suite yet: a CI
-# run failed it once when `echelon status` printed no link reports (they come once a second,
-# best effort, and status collects 1.5 s), and a retried version failed once locally for a
-# reason not yet found. Run it by hand:
-#   scripts/netns-run tests/integration/live_session.sh build/services/echelon . /tmp/live 40
+# The README's live session, typed as a user does (real time at 1 x, about 50 s). Run alone: two
+# real-time fleets at once on 2 cores starve each other's control loops (every follower's error
+# in the last 5 s rose past 0.1 m when the monitor's test ran beside it). `echelon status` now
+# waits for every robot's link report (it once printed none).
+echelon_dds_test(integration.live_session_as_the_readme_types_it live_session.sh 40)
+set_tests_properties(integration.live_session_as_the_readme_types_it PROPERTIES LABELS wall_clock RUN_SERIAL TRUE)
 
 add_test(NAME experiments.planned_approach_regression_seeds
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/planned_approach_seeds.sh
