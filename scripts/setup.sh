@@ -39,6 +39,11 @@ test_deps() {
   done
 }
 
+build() {
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
 case "${1:-}" in
   deps) deps ;;
   build) deps; build ;;

@@ -52,8 +52,20 @@ void reply(httplib::Response& res, int status, const json& body) {
   res.set_content(body.dump(), "application/json");
 }
 
-// A request body as JSON, or a 400 with the reason (and false).
+// A control request's body as JSON, or an error status with the reason (and false). It must
+// say it is JSON: a page of another site can POST a form or text to this address without
+// asking, but not JSON (its browser asks first, and this server does not answer that); and a
+// browser that names the page's origin must name this server's.
 bool parse_body(const httplib::Request& req, httplib::Response& res, json& out) {
+  if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
+    reply(res, 415, {{"accepted", false}, {"reason", "a control request is JSON (Content-Type: application/json)"}});
+    return false;
+  }
+  if (const auto origin = req.get_header_value("Origin");
+      !origin.empty() && origin != "http://" + req.get_header_value("Host")) {
+    reply(res, 403, {{"accepted", false}, {"reason", "a control request from another page (" + origin + ")"}});
+    return false;
+  }
   try {
     out = json::parse(req.body);
     if (!out.is_object()) throw std::invalid_argument("not an object");
@@ -83,6 +95,19 @@ std::vector<std::string> shapes_of(const std::string& listing) {
   for (auto it = std::sregex_iterator(listing.begin(), listing.end(), name); it != std::sregex_iterator(); ++it)
     out.push_back((*it)[1]);
   return out;
+}
+
+// Only names of this machine's loopback (or the address listened on) are answered: a site whose
+// name is made to resolve to 127.0.0.1 (DNS rebinding) gets nothing, its Host is its own name.
+void guard_host(httplib::Server& svr, const std::string& listen_host) {
+  svr.set_pre_routing_handler([listen_host](const httplib::Request& req, httplib::Response& res) {
+    const std::string host = req.get_header_value("Host");
+    const std::string name = host.substr(0, host.rfind(':'));
+    if (name == "127.0.0.1" || name == "localhost" || name == listen_host) return httplib::Server::HandlerResponse::Unhandled;
+    const std::string names = listen_host == "127.0.0.1" ? "127.0.0.1 or localhost" : "127.0.0.1, localhost or " + listen_host;
+    reply(res, 403, {{"reason", "this monitor answers to " + names + ", not '" + host + "'"}});
+    return httplib::Server::HandlerResponse::Handled;
+  });
 }
 
 void serve_page(httplib::Server& svr, const std::string& info) {
@@ -119,6 +144,7 @@ int listen(httplib::Server& svr, const Endpoint& at) {
 int replay(const Options& o, const Endpoint& at) {
   const std::string frames = replay_json(o.replay, 0.1);
   httplib::Server svr;
+  guard_host(svr, at.host);
   serve_page(svr, json{{"mode", "replay"}, {"folder", o.replay}}.dump());
   svr.Get("/api/replay", [&frames](const httplib::Request&, httplib::Response& res) {
     res.set_content(frames, "application/json");
@@ -226,6 +252,7 @@ int run(const Options& o) {
   });
 
   httplib::Server svr;
+  guard_host(svr, at.host);
   serve_page(svr, json{{"mode", "live"}, {"domain", o.domain}}.dump());
   std::atomic<int> pages{0};
   svr.Get("/api/events", [&](const httplib::Request&, httplib::Response& res) {

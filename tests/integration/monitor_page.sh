@@ -5,7 +5,8 @@
 # second; a wedge chosen and clicked on the page is accepted by the manager and comes in force,
 # and the followers re-form (every follower within 0.1 m of its wedge slot in the last 6 s of the
 # run); a link change clicked on the page is answered by robot 2; bad requests get their
-# reasons. Then the finished run replays with a time slider. Screenshots in OUT.
+# reasons; another site's requests are refused. Then the finished run replays with a time
+# slider. Screenshots in OUT.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -28,6 +29,23 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
   "$ECHELON" run "$OUT/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
   run=$!
   node "$ROOT/tests/monitor/drive_page.mjs" live "$url" "$OUT" 4 | tee "$OUT/live.json"
+  # Another site cannot drive it: a Host that is not loopback (DNS rebinding) is answered 403,
+  # and so is a control request whose page is of another origin.
+  python3 - "$url" <<PY
+import http.client, json, sys, urllib.parse
+u = urllib.parse.urlparse(sys.argv[1])
+def ask(method, path, headers, body=None):
+    c = http.client.HTTPConnection(u.hostname, u.port, timeout=10)
+    c.request(method, path, body=body, headers=headers)
+    r = c.getresponse()
+    return r.status, r.read().decode()
+rebound = ask("GET", "/api/info", {"Host": "rebound.example:%d" % u.port})
+other = ask("POST", "/api/formation", {"Content-Type": "application/json", "Origin": "http://other.example"},
+            json.dumps({"shape": "column"}))
+print("rebound host:", rebound, "other origin:", other)
+assert rebound[0] == 403 and "rebound.example" in rebound[1], rebound
+assert other[0] == 403 and "other.example" in other[1], other
+PY
   wait $run
   kill -INT $monitor; rc=0; wait $monitor || rc=$?
   [ $rc = 130 ] || { echo "the monitor exited $rc on SIGINT"; exit 1; }

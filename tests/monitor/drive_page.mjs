@@ -79,13 +79,19 @@ if (mode === "live") {
   if (!net.ok || !net.text.includes("robot 2: accepted")) await fail(`link change not accepted: ${net.text}`);
   // Bad requests (as a script could send them) get their reason and change nothing.
   summary.refusals = await page.evaluate(async () => {
-    const post = async (u, b) => { const r = await fetch(u, { method: "POST", body: typeof b === "string" ? b : JSON.stringify(b) }); return [r.status, await r.json()]; };
+    const post = async (u, b, type = "application/json") => {
+      const r = await fetch(u, { method: "POST", headers: { "Content-Type": type }, body: typeof b === "string" ? b : JSON.stringify(b) });
+      return [r.status, await r.json()];
+    };
     return [await post("/api/formation", { shape: "hexagon" }), await post("/api/formation", { shape: "wedge", at: -3 }),
             await post("/api/formation", "{not json"), await post("/api/net", { delay_ms: 10, loss: 1.5 }),
-            await post("/api/net", { delay_ms: null, loss: 0 }), await post("/api/net", { to: "two", delay_ms: 1, loss: 0 })];
+            await post("/api/net", { delay_ms: null, loss: 0 }), await post("/api/net", { to: "two", delay_ms: 1, loss: 0 }),
+            // What a page of another site could send without asking: plain text.
+            await post("/api/formation", JSON.stringify({ shape: "column" }), "text/plain")];
   });
   const want = [[200, "unknown formation 'hexagon'"], [400, "at: a sim time in s, >= 0"], [400, "not a JSON object"],
-                [400, "loss: is a probability"], [400, "delay_ms: required"], [400, "to: a robot id"]];
+                [400, "loss: is a probability"], [400, "delay_ms: required"], [400, "to: a robot id"],
+                [415, "a control request is JSON"]];
   for (const [i, [status, text]] of want.entries()) {
     const [got, body] = summary.refusals[i];
     if (got !== status || !body.reason.includes(text) || body.accepted === true)
