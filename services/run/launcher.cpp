@@ -118,10 +118,13 @@ int run(const Options& o) {
   // refused (given) or skipped (picked).
   std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
   for (int tries = 0;; ++tries) {
-    auto others = dds::participants_on(domain, qos, std::chrono::milliseconds(600));
     // Observers take no plan and no tick: a monitor or a status probe waiting for the run (or
-    // left from the last one) does not make the domain busy.
-    for (const char* observer : {"echelon.monitor", "echelon.status", "echelon.operator"}) others.erase(observer);
+    // left from the last one) does not make the domain busy. The probe listens up to 1.5 s,
+    // less once it hears a run: under load a 0.6 s probe heard nothing of a run in full swing
+    // (CI), and the second run took the first one's ticks.
+    const std::set<std::string> observers{"echelon.monitor", "echelon.status", "echelon.operator"};
+    auto others = dds::participants_on(domain, qos, std::chrono::milliseconds(1500), observers);
+    for (const auto& observer : observers) others.erase(observer);
     if (others.empty()) break;
     std::string who;
     for (const auto& n : others) who += (who.empty() ? "" : ", ") + n;

@@ -10,7 +10,7 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
   "$ECHELON" run "$ROOT/tests/data/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" --mcap 2> "$OUT/run.log" &
   run=$!
   trap "kill $run 2>/dev/null || true" EXIT  # a failed check must not leave the run going
-  # Until the simulator ticks (echelon run now first listens 0.6 s for another run on the
+  # Until the simulator ticks (echelon run now first listens up to 1.5 s for another run on the
   # domain: a fixed second was not always enough in CI, and the status probe found no robot).
   source "$ROOT/tests/integration/fleet.sh"
   wait_for_line "robots up" "$OUT/run.log"

@@ -16,8 +16,8 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain "$root/scripts/netns-run" ba
   rc=$?
   cat "$OUT/second.log"
   [ $rc = 2 ] || { echo "the second run exited $rc, expected 2"; kill $first; exit 1; }
-  # The probe lists whom it heard within 600 ms: under load that can be any part of the fleet
-  # (CI once heard the manager, recorder and two robots, not yet the simulator).
+  # The probe lists whom it heard before it stopped (at the first participant of a run, or
+  # after 1.5 s): under load that can be any part of the fleet.
   grep -q "domain $DOMAIN is in use (participants: echelon\." "$OUT/second.log" || exit 1
   [ ! -e "$OUT/second/trajectory.csv" ] || { echo "the second run wrote results"; exit 1; }
   wait $first; rc=$?
