@@ -124,6 +124,7 @@ int listen(httplib::Server& svr, const Endpoint& at) {
   const int port = at.port == 0 ? svr.bind_to_any_port(at.host) : (svr.bind_to_port(at.host, at.port) ? at.port : -1);
   if (port < 0) {
     log::error("monitor: cannot listen on {}:{} (in use, or not an address of this host)", at.host, at.port);
+    dds::g_stop = true;  // the pump stops with it
     return 1;
   }
   if (at.host != "127.0.0.1")
@@ -131,11 +132,18 @@ int listen(httplib::Server& svr, const Endpoint& at) {
   std::printf("monitor: http://%s:%d/\n", at.host.c_str(), port);
   std::fflush(stdout);
   log::info("monitor: http://{}:{}/", at.host, port);
-  std::thread stopper([&svr] {
+  // stop() does nothing before the server runs: asked again until listening has ended (a
+  // Ctrl-C just after the address was printed is not lost).
+  std::atomic<bool> served{false};
+  std::thread stopper([&svr, &served] {
     while (!dds::g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    svr.stop();
+    while (!served) {
+      svr.stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   });
   svr.listen_after_bind();
+  served = true;
   dds::g_stop = true;
   stopper.join();
   return 130;
@@ -313,7 +321,7 @@ int run(const Options& o) {
     std::optional<std::string> problem;
     for (auto [key, target] : {std::pair{"from", &m.from}, std::pair{"to", &m.to}}) {
       if (problem || !body.contains(key) || body[key].is_null()) continue;
-      if (!body[key].is_number_integer() || body[key].get<long>() < -1)
+      if (!body[key].is_number_integer() || body[key].get<double>() < -1 || body[key].get<double>() > 2147483647.0)
         problem = std::string(key) + ": a robot id, or -1 for every robot";
       else *target = body[key].get<long>();
     }

@@ -9,6 +9,7 @@
 #include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/error.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
@@ -54,14 +55,22 @@ int run_record(const Options& o) {
     std::filesystem::create_directories(o.out);
     if (o.resume && std::filesystem::exists(path)) {
       // The recording of the recorder that died: made whole, then kept beside the new one.
-      const auto r = mcap::recover(path.string());
       auto kept = path;
       for (int i = 1; std::filesystem::exists(kept); ++i)
         kept = std::filesystem::path(o.out) / ("run." + std::to_string(i) + ".mcap");
-      std::filesystem::rename(path, kept);
-      log::warn("recorder: {} recovered: {} messages in {} chunks kept, {} torn bytes dropped; "
-                "the rest of the run goes to {}",
-                kept.string(), r.messages, r.chunks, r.dropped_bytes, path.string());
+      try {
+        const auto r = mcap::recover(path.string());
+        std::filesystem::rename(path, kept);
+        log::warn("recorder: {} recovered: {} messages in {} chunks kept, {} torn bytes dropped; "
+                  "the rest of the run goes to {}",
+                  kept.string(), r.messages, r.chunks, r.dropped_bytes, path.string());
+      } catch (const InputError& e) {
+        // What cannot be mended is kept as it is, beside the new recording: the run goes on.
+        kept.replace_extension(".unrecovered");
+        std::filesystem::rename(path, kept);
+        log::error("recorder: {} (kept as {}); the rest of the run goes to {}", e.what(),
+                   kept.string(), path.string());
+      }
     }
     mcap = std::make_unique<McapRecording>(path.string(), sc, lockstep ? "dds-lockstep" : "dds-realtime");
   }

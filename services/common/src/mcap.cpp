@@ -495,12 +495,23 @@ Recovery recover(const std::string& path) {
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   }
+  // Into a new file, then renamed over the old one: a failure on the way leaves the original.
   const std::string_view kept = std::string_view(bytes).substr(0, keep);
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw InputError(path + ": cannot rewrite: " + std::strerror(errno));
-  write_all(f, kept, path);
-  finish(f, path, keep, crc32(kept), sm);
-  if (std::fclose(f) != 0) throw InputError(path + ": cannot rewrite");
+  const std::string tmp = path + ".recovering";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw InputError(tmp + ": cannot write: " + std::strerror(errno));
+  try {
+    write_all(f, kept, tmp);
+    finish(f, tmp, keep, crc32(kept), sm);
+  } catch (...) {
+    std::fclose(f);
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot rewrite");
+  }
   r.messages = sm.messages;
   r.kept_bytes = keep;
   r.dropped_bytes = bytes.size() - keep;
