@@ -34,7 +34,10 @@ if (mode === "live") {
   const robots = Number(robotsText);
   await page.waitForFunction((n) => window.echelonMonitor.frames > 5 && window.echelonMonitor.last?.robots?.length === n,
                              { timeout: 30000 }, robots).catch(() => fail(`no ${robots} robots on the page within 30 s`));
-  // The robots move: the leader's position a second and a half apart.
+  // The robots move: positions a second and a half apart, once the leader is under way (from rest
+  // it covered 0.3 m in a CI run's first 1.5 s; at its 0.5 m/s, 0.75 m).
+  await page.waitForFunction(() => window.echelonMonitor.last.t > 3, { timeout: 30000 })
+    .catch(() => fail("the run's time never passed 3 s on the page"));
   const a = await monitor();
   await sleep(1500);
   const b = await monitor();
