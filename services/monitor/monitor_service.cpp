@@ -262,10 +262,8 @@ int run(const Options& o) {
   httplib::Server svr;
   guard_host(svr, at.host);
   serve_page(svr, json{{"mode", "live"}, {"domain", o.domain}}.dump());
-  std::atomic<int> pages{0};
   svr.Get("/api/events", [&](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-cache");
-    ++pages;
     auto seen = std::make_shared<std::uint64_t>(0);
     res.set_chunked_content_provider(
         "text/event-stream",
@@ -279,8 +277,7 @@ int run(const Options& o) {
             else data = "data: " + snapshot + "\n\n", *seen = version;
           }
           return sink.write(data.data(), data.size());
-        },
-        [&](bool) { --pages; });
+        });
   });
   const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
   using Outcome = operator_client::FormationAnswer::Outcome;
