@@ -4,6 +4,8 @@
 #   plain     the run alone (the baseline, measured in the same invocation)
 #   mcap      echelon run --mcap (the recorder also writes run.mcap)
 #   monitor   echelon monitor on the run's domain, with one page's event stream open (curl)
+#   ros2      echelon ros2-bridge on the run's domain (publishing odometry, transforms, clock and
+#             markers at its default rates; no ROS 2 subscriber)
 # Prints each mode's median control tick and wall time, and the files' sizes.
 #   bench/observer_cost.sh [RUNS (default 6)] [BUILD_DIR (default build)]
 set -euo pipefail
@@ -16,7 +18,7 @@ OUT=$out RUNS=$runs ECHELON=$PWD/$build/services/echelon ROOT=$PWD scripts/netns
   source "$ROOT/tests/integration/fleet.sh"
   domain=91
   for i in $(seq "$RUNS"); do
-    for mode in plain mcap monitor; do
+    for mode in plain mcap monitor ros2; do
       rm -rf "$OUT/run"
       flag=()
       if [ $mode = mcap ]; then flag=(--mcap); fi
@@ -28,10 +30,17 @@ OUT=$out RUNS=$runs ECHELON=$PWD/$build/services/echelon ROOT=$PWD scripts/netns
         curl -s -N "$(grep -o "http://[^ ]*" "$OUT/monitor.out")api/events" > /dev/null &
         page=$!
       fi
+      if [ $mode = ros2 ]; then
+        : > "$OUT/bridge.log"
+        "$ECHELON" ros2-bridge --domain $domain 2> "$OUT/bridge.log" &
+        bridge=$!
+        wait_for_line "fleet on domain" "$OUT/bridge.log"
+      fi
       "$ECHELON" run "$ROOT/scenarios/circle-column-planned.yaml" --out "$OUT/run" --domain $domain \
         "${flag[@]}" 2>&1 |
         sed -nE "s/.*control loop over DDS.*median ([0-9.]+) us.*/$mode tick \1/p; s/.*done: .* in ([0-9.]+) s .*/$mode wall \1/p" >> "$OUT/times"
       if [ $mode = monitor ]; then kill $page; kill -INT $monitor; wait $monitor || true; fi
+      if [ $mode = ros2 ]; then kill -INT $bridge; wait $bridge || true; fi
       if [ $mode = mcap ]; then cp "$OUT/run/run.mcap" "$OUT/run.mcap"; fi
       if [ $mode = plain ]; then cp "$OUT/run/trajectory.csv" "$OUT/trajectory.csv"; fi
     done
@@ -45,7 +54,7 @@ for line in open(os.path.join(d, "times")):
     mode, what, x = line.split()
     v.setdefault((mode, what), []).append(float(x))
 base = statistics.median(v["plain", "tick"])
-for mode in ("plain", "mcap", "monitor"):
+for mode in ("plain", "mcap", "monitor", "ros2"):
     tick = statistics.median(v[mode, "tick"])
     print("%-8s median tick %7.1f us (%+5.1f %%)   median wall %5.2f s   (%d runs)" % (
         mode, tick, 100 * (tick / base - 1), statistics.median(v[mode, "wall"]), len(v[mode, "tick"])))

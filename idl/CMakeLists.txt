@@ -15,3 +15,19 @@ target_include_directories(echelon_idl PUBLIC ${GEN})
 target_link_libraries(echelon_idl PUBLIC fastcdr fastrtps)
 # Generated code is not ours to warn about.
 target_compile_options(echelon_idl PRIVATE -w)
+
+# The ROS 2 messages of the bridge (docs/ros2.md), with ROS 2's type names on the wire
+# (-typeros2: "nav_msgs::msg::dds_::Odometry_"), C++ classes named as in ROS (nav_msgs::msg::Odometry).
+set(ROS2_FILES ${GEN}/ros2/ros2_interfaces.h ${GEN}/ros2/ros2_interfaces.cxx
+               ${GEN}/ros2/ros2_interfacesPubSubTypes.h ${GEN}/ros2/ros2_interfacesPubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${ROS2_FILES}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN}/ros2
+  COMMAND ${FASTDDSGEN} -typeros2 -replace -d ${GEN}/ros2 ${CMAKE_CURRENT_SOURCE_DIR}/ros2/ros2_interfaces.idl
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ros2/ros2_interfaces.idl
+  COMMENT "fastddsgen -typeros2 ros2_interfaces.idl"
+  VERBATIM)
+add_library(echelon_ros2_idl ${GEN}/ros2/ros2_interfaces.cxx ${GEN}/ros2/ros2_interfacesPubSubTypes.cxx)
+target_include_directories(echelon_ros2_idl PUBLIC ${GEN}/ros2)
+target_link_libraries(echelon_ros2_idl PUBLIC fastcdr fastrtps)
+target_compile_options(echelon_ros2_idl PRIVATE -w)

@@ -33,6 +33,10 @@ test_deps() {
   local need=()
   command -v node > /dev/null && command -v npm > /dev/null || need+=(nodejs npm)
   command -v chromium > /dev/null || need+=(chromium)
+  # The ROS 2 bridge's test reads it with Cyclone DDS (tests/ros2).
+  for pkg in cyclonedds-dev cyclonedds-tools; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
+  done
   install_packages "${need[@]}"
   for dir in tests/mcap tests/monitor; do
     npm ci --prefix "$dir" --no-audit --no-fund --loglevel error

@@ -60,6 +60,11 @@ add_library(echelon_monitor_view monitor/fleet_view.cpp)
 target_include_directories(echelon_monitor_view PUBLIC monitor)
 target_link_libraries(echelon_monitor_view PUBLIC echelon_common)
 
+# The ROS 2 messages the bridge publishes, made from echelon's (tests link it too).
+add_library(echelon_ros2 ros2/ros2_messages.cpp)
+target_include_directories(echelon_ros2 PUBLIC ros2)
+target_link_libraries(echelon_ros2 PUBLIC echelon_common echelon_ros2_idl)
+
 find_package(Threads REQUIRED)
 add_executable(echelon
   cli/main.cpp
@@ -76,13 +81,14 @@ add_executable(echelon
   manager/manager_service.cpp
   record/record_service.cpp
   record/mcap_recording.cpp
-  monitor/monitor_service.cpp)
+  monitor/monitor_service.cpp
+  ros2/ros2_bridge.cpp)
 # The monitor's web server and its requests' JSON (Debian's cpp-httplib and nlohmann-json).
 # (Debian's cpp-httplib is a compiled library with a pkg-config file, no CMake package.)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(echelon PRIVATE echelon_dds echelon_manager echelon_monitor_view echelon_common echelon_validation echelon_controllers
+target_link_libraries(echelon PRIVATE echelon_dds echelon_manager echelon_monitor_view echelon_ros2 echelon_common echelon_validation echelon_controllers
                                       CLI11::CLI11 Threads::Threads PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 # echelon sweep draws its heatmaps with the project's tools/plot_sweep.py.
 target_compile_definitions(echelon PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

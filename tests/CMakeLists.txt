@@ -31,13 +31,16 @@ target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_
 echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp
               common/test_failover.cpp common/test_inbound.cpp common/test_checkpoint.cpp
               common/test_safety_runs.cpp common/test_mcap.cpp
-              common/test_fleet_view.cpp)
-target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager echelon_monitor_view
+              common/test_fleet_view.cpp common/test_ros2_messages.cpp)
+target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager echelon_monitor_view echelon_ros2
                                           nlohmann_json::nlohmann_json)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME structure.pure_cores
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_pure_cores.sh ${PROJECT_SOURCE_DIR})
+
+add_test(NAME structure.ros2_messages_mirror_their_msg_files
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_ros2_msgs.py ${PROJECT_SOURCE_DIR})
 
 include(cli/cli_tests.cmake)
 
@@ -135,6 +138,9 @@ echelon_dds_test(integration.mcap_recording_reads_back_independently mcap_record
 # The monitor's page in headless Chromium, live (a real-time run at 1 x: 40 s) and in replay.
 echelon_dds_test(integration.monitor_page_in_a_browser monitor_page.sh 90)
 set_tests_properties(integration.monitor_page_in_a_browser PROPERTIES LABELS wall_clock RUN_SERIAL TRUE)
+# The ROS 2 bridge, read and driven by Cyclone DDS with ROS 2's names and types (tests/ros2).
+add_subdirectory(ros2)
+echelon_dds_test(integration.ros2_bridge_is_read_by_cyclone ros2_bridge.sh 39 "${ECHELON_ROS2_READER}")
 echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52 lockstep)
 # Real time under the sanitizers: a CI run had the three live agents wait 15 s for the
 # supervisor's plan after the SIGKILL (the simulator now sends the plan in force again every

@@ -39,7 +39,7 @@ struct OperatorOptions {
   double delay_ms = 0.0, jitter_ms = 0.0, loss = 0.0, duplicate = 0.0;
 };
 
-std::string client_name() { return "operator-" + std::to_string(::getpid()); }
+std::string client_name() { return operator_client::unique_name("operator"); }
 
 // echelon net set: sends the new impairment to the receiving robots and prints each one's
 // answer; exit status 1 when one refused, or the robot named did not answer.

@@ -14,6 +14,7 @@
 #include "echelon/common/error.hpp"
 #include "echelon/common/service.hpp"
 #include "../monitor/monitor_service.hpp"
+#include "../ros2/ros2_bridge.hpp"
 
 namespace echelon::cli {
 
@@ -116,6 +117,34 @@ void add_services(CLI::App& app) {
       throw InputError("monitor: --domain (a running fleet) or --replay (a results folder) is required");
     dds::install_stop_handlers();
     set_exit_status(monitor::run(*m));
+  });
+
+  auto b = std::make_shared<ros2::Options>();
+  auto* bridge = app.add_subcommand(
+      "ros2-bridge", "The fleet as ROS 2 sees it: rt/robot_N/odom, rt/tf, rt/clock, formation markers; "
+                     "formation switches from rt/formation/request (docs/ros2.md)");
+  bridge->add_option("--domain", b->domain, "the fleet's DDS domain id")
+      ->required()
+      ->check(CLI::Range(0u, dds::kMaxDomain));
+  bridge->add_option("--ros-domain", b->ros_domain, "ROS 2's domain (ROS_DOMAIN_ID; default: the fleet's)")
+      ->check(CLI::Range(0, static_cast<int>(dds::kMaxDomain)));
+  bridge->add_option("--scenario", b->scenario,
+                     "the run's scenario (outlines, the leader's path, the checks of samples)")
+      ->check(CLI::ExistingFile);
+  bridge->add_option("--qos", b->qos, "QoS profiles file");
+  bridge->add_option("--max-rate", b->max_rate_hz, "Hz: odometry, transforms and clock at most this often")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 1000.0));
+  bridge->add_option("--markers-rate", b->markers_hz, "Hz: the formation's markers")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 100.0));
+  bridge->add_option("--fixed-frame", b->fixed_frame, "the world's frame id")->capture_default_str();
+  bridge->add_option("--timeout", b->timeout_s, "s a forwarded request waits for the manager's answer")
+      ->capture_default_str()
+      ->check(seconds(true));
+  bridge->callback([b] {
+    dds::install_stop_handlers();
+    set_exit_status(ros2::run(*b));
   });
 
   auto r = std::make_shared<run::Options>();

@@ -183,7 +183,7 @@ int run(const Options& o) {
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Inbox<msg::LinkStatus> link_inbox;
   operator_client::Client client(o.domain, dds::profiles_file(o.qos), "echelon.monitor",
-                                 "monitor-" + std::to_string(::getpid()), dds::late_participant_id());
+                                 operator_client::unique_name("monitor"), dds::late_participant_id());
   auto& p = client.participant();
   const auto& topics = client.topics();
   p.reader(topics.world, "echelon.world.realtime", &states);

@@ -118,13 +118,21 @@ int run(const Options& o) {
   // refused (given) or skipped (picked).
   std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
   for (int tries = 0;; ++tries) {
-    // Observers take no plan and no tick: a monitor or a status probe waiting for the run (or
-    // left from the last one) does not make the domain busy. The probe listens up to 1.5 s,
-    // less once it hears a run: under load a 0.6 s probe heard nothing of a run in full swing
-    // (CI), and the second run took the first one's ticks.
-    const std::set<std::string> observers{"echelon.monitor", "echelon.status", "echelon.operator"};
-    auto others = dds::participants_on(domain, qos, std::chrono::milliseconds(1500), observers);
-    for (const auto& observer : observers) others.erase(observer);
+    // A run is made of echelon's services. Observers take no plan and no tick: a monitor, a
+    // ROS 2 bridge or a status probe waiting for the run (or left from the last one) does not
+    // make the domain busy, nor does another program's participant (a ROS 2 node reading the
+    // bridge's topics); another launcher's probe does (two runs starting at once). The probe
+    // listens up to 1.5 s, less once it hears a run: under load a 0.6 s probe heard nothing of
+    // a run in full swing (CI), and the second run took the first one's ticks.
+    const std::set<std::string> observers{"echelon.monitor", "echelon.status", "echelon.operator",
+                                          "echelon.ros2_bridge"};
+    const auto of_a_run = [&](const std::string& name) {
+      return name.rfind("echelon.", 0) == 0 && !observers.count(name);
+    };
+    auto heard = dds::participants_on(domain, qos, std::chrono::milliseconds(1500), of_a_run);
+    std::set<std::string> others;
+    for (const auto& n : heard)
+      if (of_a_run(n)) others.insert(n);
     if (others.empty()) break;
     std::string who;
     for (const auto& n : others) who += (who.empty() ? "" : ", ") + n;

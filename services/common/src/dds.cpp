@@ -85,7 +85,7 @@ class DiscoveryLog : public fdds::DomainParticipantListener {
 
 std::set<std::string> participants_on(std::uint32_t domain, const std::string& file,
                                       std::chrono::milliseconds listen,
-                                      const std::set<std::string>& enough_unless) {
+                                      const std::function<bool(const std::string&)>& enough) {
   DiscoveryLog log;  // outlives the participant
   fdds::DomainParticipantQos qos = participant_qos(file, "echelon.probe");
   qos.wire_protocol().participant_id = late_participant_id();
@@ -96,12 +96,12 @@ std::set<std::string> participants_on(std::uint32_t domain, const std::string& f
     p = factory->create_participant(domain, qos, &log);
   }
   if (!p) throw std::runtime_error("dds: cannot create a participant on domain " + std::to_string(domain));
-  // Until the window ends, or one participant not in `enough_unless` is heard.
+  // Until the window ends, or a participant that is `enough` is heard.
   const auto end = std::chrono::steady_clock::now() + listen;
   while (std::chrono::steady_clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const auto heard = log.names();
-    if (std::any_of(heard.begin(), heard.end(), [&](const auto& n) { return !enough_unless.count(n); })) break;
+    if (enough && std::any_of(heard.begin(), heard.end(), enough)) break;
   }
   p->set_listener(nullptr);
   factory->delete_participant(p);

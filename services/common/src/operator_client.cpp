@@ -1,6 +1,10 @@
 #include "echelon/common/operator_client.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -10,6 +14,12 @@ namespace echelon::operator_client {
 
 namespace {
 using Clock = std::chrono::steady_clock;
+}
+
+std::string unique_name(const std::string& prefix) {
+  // An identity, not an experiment's randomness: nothing of a run depends on it.
+  std::random_device entropy;
+  return fmt::format("{}-{}-{:08x}", prefix, ::getpid(), entropy());
 }
 
 std::optional<std::string> check_impairment(double delay_ms, double jitter_ms, double loss,

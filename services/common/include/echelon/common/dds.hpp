@@ -190,10 +190,10 @@ int late_participant_id();
 
 // The names of the participants heard on `domain` within `listen` (from a short-lived probe of
 // the project's profile): another run on the domain shows up here. The probe stops early once
-// it has heard a participant whose name is not in `enough_unless`.
+// it has heard a participant whose name is `enough`.
 std::set<std::string> participants_on(std::uint32_t domain, const std::string& profiles_file,
                                       std::chrono::milliseconds listen,
-                                      const std::set<std::string>& enough_unless = {});
+                                      const std::function<bool(const std::string&)>& enough = {});
 
 // A domain id for a run that nothing else on this machine uses at the same time: from the
 // process id, within Fast DDS's range.

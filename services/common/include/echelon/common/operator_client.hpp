@@ -17,6 +17,11 @@
 
 namespace echelon::operator_client {
 
+// A client name for the requests of this process: PREFIX-PID-RANDOM. The manager recognises a
+// repeated request by (client, id), and the process id alone repeats across containers (every
+// container's first process is pid 1): two operators of two containers would be taken for one.
+std::string unique_name(const std::string& prefix);
+
 // An impairment as `echelon net set` takes it: the reason it is refused, or nothing.
 std::optional<std::string> check_impairment(double delay_ms, double jitter_ms, double loss,
                                             double duplicate);
