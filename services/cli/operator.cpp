@@ -229,8 +229,11 @@ void add_operator(CLI::App& app) {
   auto* ns = net->add_subcommand(
       "set", "New delay, jitter, loss and duplication on the robot-to-robot links (every link, or "
              "--from / --to); each receiving robot answers");
-  ns->add_option("--from", o->from, "robot id whose links out are changed (default: every robot)");
-  ns->add_option("--to", o->to, "robot id whose links in are changed (default: every robot)");
+  // Robot ids travel as the IDL's 32-bit long: a larger one would wrap to another robot's id.
+  ns->add_option("--from", o->from, "robot id whose links out are changed (default: every robot)")
+      ->check(CLI::Range(-1L, 2147483647L));
+  ns->add_option("--to", o->to, "robot id whose links in are changed (default: every robot)")
+      ->check(CLI::Range(-1L, 2147483647L));
   ns->add_option("--delay-ms", o->delay_ms, "one-way delay, ms")->required();
   ns->add_option("--jitter-ms", o->jitter_ms, "standard deviation of the delay, ms")->capture_default_str();
   ns->add_option("--loss", o->loss, "loss probability")->required();

@@ -103,6 +103,14 @@ void guard_host(httplib::Server& svr, const std::string& listen_host) {
   svr.set_pre_routing_handler([listen_host](const httplib::Request& req, httplib::Response& res) {
     const std::string host = req.get_header_value("Host");
     const std::string name = host.substr(0, host.rfind(':'));
+    // A browser says where a request comes from (Fetch Metadata): another site's page (or a
+    // page on another port of this machine, same-site but not same-origin) may not read the
+    // API, nor hold event streams open with <img src=/api/events>.
+    const std::string from = req.get_header_value("Sec-Fetch-Site");
+    if (req.path.rfind("/api/", 0) == 0 && !from.empty() && from != "same-origin" && from != "none") {
+      reply(res, 403, {{"reason", "the monitor's API answers its own page only (Sec-Fetch-Site: " + from + ")"}});
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (name == "127.0.0.1" || name == "localhost" || name == listen_host) return httplib::Server::HandlerResponse::Unhandled;
     const std::string names = listen_host == "127.0.0.1" ? "127.0.0.1 or localhost" : "127.0.0.1, localhost or " + listen_host;
     reply(res, 403, {{"reason", "this monitor answers to " + names + ", not '" + host + "'"}});
@@ -259,10 +267,18 @@ int run(const Options& o) {
     pushed.notify_all();
   });
 
+  std::atomic<int> pages{0};  // open event streams (outlives the server's workers)
   httplib::Server svr;
   guard_host(svr, at.host);
   serve_page(svr, json{{"mode", "live"}, {"domain", o.domain}}.dump());
+  // Each open page holds one of the server's worker threads: at most kMaxPages streams, so that
+  // the page's controls always find a worker.
+  constexpr int kMaxPages = 4;
   svr.Get("/api/events", [&](const httplib::Request&, httplib::Response& res) {
+    if (pages.fetch_add(1) >= kMaxPages) {
+      pages.fetch_sub(1);
+      return reply(res, 503, {{"reason", std::to_string(kMaxPages) + " pages are open already (the most it serves)"}});
+    }
     res.set_header("Cache-Control", "no-cache");
     auto seen = std::make_shared<std::uint64_t>(0);
     res.set_chunked_content_provider(
@@ -277,7 +293,8 @@ int run(const Options& o) {
             else data = "data: " + snapshot + "\n\n", *seen = version;
           }
           return sink.write(data.data(), data.size());
-        });
+        },
+        [&pages](bool) { pages.fetch_sub(1); });
   });
   const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
   using Outcome = operator_client::FormationAnswer::Outcome;

@@ -8,6 +8,8 @@
 #include "echelonPubSubTypes.h"
 #include "echelon/embedded.hpp"
 #include "echelon/version.hpp"
+#include "echelon/common/error.hpp"
+#include "echelon/common/log.hpp"
 
 namespace echelon::service {
 
@@ -96,9 +98,25 @@ McapRecording::McapRecording(const std::string& path, const Scenario& sc, const 
   writer_.add_metadata("echelon.scenario", {{"yaml", sc.resolved_yaml}});
 }
 
+// A write error (a full disk) ends the MCAP recording, not the recorder: the error is logged
+// once, the file keeps what was written before (echelon mcap recover mends it), and the CSV
+// goes on.
 void McapRecording::put(Channel& c, double t, const std::string& data) {
-  writer_.write(c.id, c.sequence++, ns(t), ns(t), data);
+  guarded([&] { writer_.write(c.id, c.sequence++, ns(t), ns(t), data); });
 }
+
+void McapRecording::guarded(const std::function<void()>& call) {
+  if (writer_.failed()) return;
+  try {
+    call();
+  } catch (const InputError& e) {
+    log::error("recorder: {}; the MCAP recording stops here (what was written is kept: echelon mcap "
+               "recover mends it), the CSV goes on",
+               e.what());
+  }
+}
+
+void McapRecording::flush() { guarded([&] { writer_.close_chunk(); }); }
 
 void McapRecording::tick(const msg::WorldState& world,
                          const std::map<std::uint32_t, msg::WheelTorque>& torques,
@@ -211,6 +229,6 @@ void McapRecording::plan(const msg::FormationPlan& m, double t) {
   put(plan_, t, cdr<msg::FormationPlanPubSubType>(m));
 }
 
-void McapRecording::close() { writer_.close(); }
+void McapRecording::close() { guarded([&] { writer_.close(); }); }
 
 }  // namespace echelon::service

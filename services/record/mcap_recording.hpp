@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -42,8 +43,12 @@ class McapRecording {
   void net_status(const msg::NetStatus& m, double t);
   void plan(const msg::FormationPlan& m, double t);
 
+  // Writes the open chunk now: the simulator is gone, and a recorder killed while it waits
+  // would lose up to a second of recording held in memory.
+  void flush();
   void close();
   std::uint64_t messages() const { return writer_.messages(); }
+  bool failed() const { return writer_.failed(); }
 
  private:
   struct Channel {
@@ -51,6 +56,7 @@ class McapRecording {
     std::uint32_t sequence = 0;
   };
   void put(Channel& c, double t, const std::string& data);
+  void guarded(const std::function<void()>& call);
   void scene(const std::vector<formation::TrajectoryRow>& rows,
              const std::map<std::uint32_t, msg::WheelTorque>& torques, double t);
 

@@ -272,6 +272,7 @@ int run_record(const Options& o) {
     if (sim_gone && !gone) {
       gone = true;
       gone_since = std::chrono::steady_clock::now();
+      if (mcap) mcap->flush();
       if (next + end_slack <= final_tick)
         log::warn("recorder: the simulator went away at tick {} of {}: waiting up to {} s for it to "
                   "come back", next, final_tick, o.sim_grace_s);
@@ -299,7 +300,7 @@ int run_record(const Options& o) {
       mcap->plan(convert::to_msg(plans[plans_written]), written_t);
     take_bus();
     mcap->close();
-    log::info("recorder: {} messages in {}/run.mcap", mcap->messages(), o.out);
+    if (!mcap->failed()) log::info("recorder: {} messages in {}/run.mcap", mcap->messages(), o.out);
   }
   refusals.log_totals();
   std::vector<results::LinkReport> link_list;

@@ -68,6 +68,10 @@ add_test(NAME cli.formation_set_refuses_an_infinite_time
          COMMAND ${ECHELON} formation set line --at 1e400 --domain 5)
 set_tests_properties(cli.formation_set_refuses_an_infinite_time PROPERTIES
   PASS_REGULAR_EXPRESSION "--at: '1e400' is not a number of seconds >= 0")
+add_test(NAME cli.net_set_refuses_a_robot_id_beyond_32_bits
+         COMMAND ${ECHELON} net set --to 4294967298 --delay-ms 10 --loss 0 --domain 5)
+set_tests_properties(cli.net_set_refuses_a_robot_id_beyond_32_bits PROPERTIES
+  PASS_REGULAR_EXPRESSION "--to: Value 4294967298 not in range -1 to 2147483647")
 add_test(NAME cli.run_refuses_an_empty_file
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh "empty.yaml: the file is empty"
                  -- sh -c ": > ${OUT}/empty.yaml && exec ${ECHELON} run ${OUT}/empty.yaml --out ${OUT}/never --in-process")

@@ -177,4 +177,63 @@ TEST(Mcap, RecoveringSomethingElseIsAnInputError) {
   EXPECT_THROW(echelon::mcap::recover(p.string()), echelon::InputError);
 }
 
+// A crash can leave a file's last blocks as zeros: they are no records (opcode 0), and the
+// recovery is that of the file without them.
+TEST(Mcap, ATailOfZerosIsNotTakenForRecords) {
+  const auto full = temp("zeros-full.mcap");
+  write_run(full, 60, small_chunks());
+  const std::string f = slurp(full);
+  const auto cut = temp("zeros-cut.mcap"), zeros = temp("zeros.mcap");
+  spit(cut, f.substr(0, f.size() / 2));
+  spit(zeros, f.substr(0, f.size() / 2) + std::string(4096, '\0'));
+  const auto a = echelon::mcap::recover(cut.string());
+  const auto b = echelon::mcap::recover(zeros.string());
+  EXPECT_EQ(a.kept_bytes, b.kept_bytes);
+  EXPECT_EQ(a.chunks, b.chunks);
+  EXPECT_GT(b.chunks, 0u);
+  EXPECT_EQ(slurp(cut), slurp(zeros));
+}
+
+TEST(Mcap, AFileWithoutAHeaderRecordIsRefused) {
+  const auto full = temp("header-full.mcap");
+  write_run(full, 10, small_chunks());
+  std::string f = slurp(full);
+  f = f.substr(0, f.size() - 20);  // cut: recover() would mend it
+  f[8] = 0x03;                     // but the first record is a Schema, not a Header
+  const auto p = temp("no-header.mcap");
+  spit(p, f);
+  EXPECT_THROW(echelon::mcap::recover(p.string()), echelon::InputError);
+}
+
+// A write error (a full disk) is thrown once; the file is closed then, and every later call
+// writes nothing and throws nothing (the recorder's CSV goes on).
+TEST(Mcap, AWriteErrorIsThrownOnceAndNothingMoreIsWritten) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const auto open_files = [] {
+    return std::distance(fs::directory_iterator("/proc/self/fd"), fs::directory_iterator{});
+  };
+  const auto before = open_files();
+  int thrown = 0;
+  {
+    WriterOptions o;
+    o.chunk_bytes = 200;
+    Writer w("/dev/full", o);
+    const auto s = w.add_schema("echelon.Test", "jsonschema", R"({"type":"object"})");
+    const auto c = w.add_channel(s, "/a", "json");
+    for (int i = 0; i < 1000; ++i) {
+      try {
+        w.write(c, static_cast<std::uint32_t>(i), 1000ULL * i, 1000ULL * i, R"({"i":0})");
+      } catch (const echelon::InputError& e) {
+        ++thrown;
+        EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+      }
+    }
+    EXPECT_TRUE(w.failed());
+    EXPECT_NO_THROW(w.close_chunk());
+    EXPECT_NO_THROW(w.close());
+  }
+  EXPECT_EQ(thrown, 1);
+  EXPECT_EQ(open_files(), before);  // the file was closed
+}
+
 }  // namespace

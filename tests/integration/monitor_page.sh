@@ -45,6 +45,22 @@ other = ask("POST", "/api/formation", {"Content-Type": "application/json", "Orig
 print("rebound host:", rebound, "other origin:", other)
 assert rebound[0] == 403 and "rebound.example" in rebound[1], rebound
 assert other[0] == 403 and "other.example" in other[1], other
+# A page of another site cannot read the API or hold event streams open (<img src=/api/events>),
+# and no more than 4 pages hold a stream (each holds one of the workers of the server).
+cross = ask("GET", "/api/events", {"Sec-Fetch-Site": "cross-site"})
+assert cross[0] == 403 and "cross-site" in cross[1], cross
+streams = []
+for _ in range(4):
+    c = http.client.HTTPConnection(u.hostname, u.port, timeout=10)
+    c.request("GET", "/api/events")
+    r = c.getresponse()
+    assert r.status == 200, r.status
+    streams.append((c, r))
+fifth = ask("GET", "/api/events", {})
+assert fifth[0] == 503 and "pages are open" in fifth[1], fifth
+for c, r in streams:
+    c.close()
+print("cross-site events:", cross[0], "a fifth page:", fifth[0])
 PY
   wait $run
   kill -INT $monitor; rc=0; wait $monitor || rc=$?

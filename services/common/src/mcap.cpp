@@ -227,7 +227,7 @@ Writer::Writer(const std::string& path, WriterOptions options)
   h.str(options_.profile);
   h.str(options_.library);
   const std::string start = std::string(kMagic) + record(kHeader, h.s);
-  write_all(file_, start, path_);
+  emit_raw(start);
   offset_ = start.size();
   data_crc_ = crc32(start);
 }
@@ -241,8 +241,24 @@ Writer::~Writer() {
   }
 }
 
+void Writer::emit_raw(std::string_view bytes) {
+  if (!file_) return;  // failed before: nothing more is written
+  try {
+    write_all(file_, bytes, path_);
+  } catch (...) {
+    fail();
+    throw;
+  }
+}
+
+void Writer::fail() {
+  std::fclose(file_);
+  file_ = nullptr;
+  failed_ = true;
+}
+
 void Writer::emit(const std::string& rec) {
-  write_all(file_, rec, path_);
+  emit_raw(rec);
   data_crc_ = crc32(rec, data_crc_);
   offset_ += rec.size();
 }
@@ -278,6 +294,7 @@ void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64
                    std::uint64_t publish_time_ns, std::string_view data) {
   if (channel_id == 0 || channel_id > channel_records_.size())
     throw std::invalid_argument("mcap: no channel " + std::to_string(channel_id));
+  if (!file_) return;  // failed before (or closed): nothing more is written
   if (!chunk_.empty() && (chunk_.size() >= options_.chunk_bytes ||
                           log_time_ns - std::min(log_time_ns, chunk_start_ns_) >= options_.chunk_span_ns))
     emit_chunk();
@@ -356,13 +373,17 @@ void Writer::emit_chunk() {
   chunk_.clear();
   chunk_index_.clear();
   // A killed recorder keeps every chunk written so far.
-  if (std::fflush(file_) != 0) throw InputError(path_ + ": cannot write the MCAP file");
+  if (file_ && std::fflush(file_) != 0) {
+    fail();
+    throw InputError(path_ + ": cannot write the MCAP file");
+  }
 }
 
 void Writer::close() {
   if (!file_) return;
-  std::FILE* f = file_;
   close_chunk();
+  if (!file_) return;  // the chunk's write failed (and said so)
+  std::FILE* f = file_;
   Summary sm;
   sm.schemas = schema_records_;
   sm.channels = channel_records_;
@@ -376,7 +397,13 @@ void Writer::close() {
   sm.end_ns = end_ns_;
   sm.channel_counts = channel_counts_;
   file_ = nullptr;
-  finish(f, path_, offset_, data_crc_, sm);
+  try {
+    finish(f, path_, offset_, data_crc_, sm);
+  } catch (...) {
+    std::fclose(f);
+    failed_ = true;
+    throw;
+  }
   if (std::fclose(f) != 0) throw InputError(path_ + ": cannot write the MCAP file");
 }
 
@@ -427,10 +454,15 @@ Recovery recover(const std::string& path) {
     pending.reset();
   };
   In file{bytes, kMagic.size()};
+  // The first record is the Header (the writer writes it with the magic, in one write).
+  if (bytes.size() < kMagic.size() + 9 || static_cast<std::uint8_t>(bytes[kMagic.size()]) != kHeader)
+    throw InputError(path + ": no Header record after the magic: not a recording this can mend");
   try {
     while (!torn && file.has(9)) {
       const std::uint64_t at = file.at;
       const auto op = static_cast<std::uint8_t>(file.le(1));
+      // Opcode 0 is no record: a tail of zeros (blocks a crash left unwritten) ends the file.
+      if (op == 0) break;
       const std::uint64_t len = file.le(8);
       if (!file.has(len)) break;  // the record the kill tore
       In body{file.bytes(len)};

@@ -60,7 +60,10 @@ class Writer {
   // Writes the open chunk now (for example before a long pause).
   void close_chunk();
   // The open chunk, the data end, the summary and the footer. Throws on a write error.
+  // A write error (here or in any call before) is thrown once: the file is closed then and
+  // every later call writes nothing (what was written stays, for recover()).
   void close();
+  bool failed() const { return failed_; }
 
   std::uint64_t messages() const { return message_count_; }
   std::uint32_t chunks() const { return static_cast<std::uint32_t>(chunk_indexes_.size()); }
@@ -75,11 +78,14 @@ class Writer {
     std::map<std::uint16_t, std::uint64_t> index_offsets;
   };
   void emit(const std::string& record);  // into the data section
+  void emit_raw(std::string_view bytes);
+  void fail();  // closes the file after a write error
   void emit_chunk();
 
   std::string path_;
   WriterOptions options_;
   std::FILE* file_ = nullptr;
+  bool failed_ = false;
   std::uint64_t offset_ = 0;
   std::uint32_t data_crc_ = 0;
   std::vector<std::string> schema_records_, channel_records_;
