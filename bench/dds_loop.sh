@@ -18,34 +18,11 @@ qos=$root/deploy/qos/loopback.xml
 domain=60
 median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 for n in $sizes; do
-  followers=$((n - 1))
   # A star of followers on a grid behind the leader; 10 s at 50 Hz = 501 ticks (2 s = 101
   # ticks from 48 robots on: a tick takes tens of milliseconds there).
   seconds=10 ticks=501
   if [ "$n" -ge 48 ]; then seconds=2 ticks=101; fi
-  mkdir -p "$work/shapes-$n"
-  {
-    echo "name: grid"
-    echo "description: benchmark grid"
-    echo "slots:"
-    for i in $(seq 1 $followers); do
-      row=$(( (i - 1) / 8 + 1 )) col=$(( (i - 1) % 8 - 4 ))
-      python3 -c "import math; x=-3.5*$row; y=3.5*$col; print('  - {reference: leader, distance_m: %.6f, angle_deg: %.6f}' % (math.hypot(x, y), math.degrees(math.atan2(y, x))))"
-    done
-  } > "$work/shapes-$n/grid.yaml"
-  {
-    echo "name: bench-$n"
-    echo "duration_s: $seconds"
-    echo "seed: 1"
-    echo "timing: {mode: lockstep, control_period_s: 0.02, physics_substeps: 20}"
-    echo "robot_model: $root/config/robots/table1.yaml"
-    echo "controllers: $root/config/controllers.yaml"
-    echo "formation: {shapes_dir: $work/shapes-$n, initial: grid}"
-    echo "leader: {id: 0, path: {geometry: {kind: line, length_m: 100}, speed: [[0, 0], [2, 0.5]]}}"
-    echo "followers:"
-    for i in $(seq 1 $followers); do echo "  - {id: $i, controller: fuzzy}"; done
-    echo "initial_poses: {random: {radius_m: 0.5, min_separation_m: 0.5}}"
-  } > "$work/bench-$n.yaml"
+  "$root/bench/grid_scenario.sh" "$n" "$work" "$seconds" > /dev/null
   : > "$work/raw-$n" ; : > "$work/bys-$n" ; : > "$work/loop-$n"
   for r in $(seq 1 "$rounds"); do
     domain=$((domain + 1))

@@ -182,3 +182,15 @@ add_test(NAME docs.generated_tables_agree_with_a_fresh_run
                  --out ${CMAKE_CURRENT_BINARY_DIR}/docs-fresh)
 set_tests_properties(docs.generated_tables_agree_with_a_fresh_run PROPERTIES
   LABELS report TIMEOUT 900 ENVIRONMENT "ECHELON=$<TARGET_FILE:echelon>")
+
+# DDS Security (docs/security.md): a secure run equals a plain one; only the fleet's own
+# participants join, each doing only what it is granted (a robot that tries more:
+# tests/security/rogue_robot.cpp); nothing in clear on the wire.
+add_executable(rogue_robot security/rogue_robot.cpp)
+target_link_libraries(rogue_robot PRIVATE echelon_dds)
+echelon_dds_test(integration.secure_run_equals_the_plain_run security_lockstep.sh 38)
+echelon_dds_test(integration.secure_fleet_refuses_strangers_and_overreach security_refusals.sh 37
+                 $<TARGET_FILE:rogue_robot>)
+# (A real-time run at 2 x, with its own timing: not for the sanitizer suite.)
+set_tests_properties(integration.secure_fleet_refuses_strangers_and_overreach PROPERTIES LABELS wall_clock)
+echelon_dds_test(integration.secure_run_shows_no_payload_on_the_wire security_wire.sh 36)

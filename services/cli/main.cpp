@@ -2,7 +2,9 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 
 #include "../run/launcher.hpp"
 #include "commands.hpp"
@@ -22,7 +24,17 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
       ->capture_default_str();
-  app.parse_complete_callback([&] { echelon::log::init(log_level, "echelon"); });
+  // DDS Security for every participant of this process and of the services it starts
+  // (docs/security.md): passed on as $ECHELON_SECURITY, which the services read.
+  std::string security;
+  app.add_option("--security", security,
+                 "DDS Security: the folder deploy/security/make-pki.sh made (default: $ECHELON_SECURITY)")
+      ->check(CLI::ExistingDirectory);
+  app.parse_complete_callback([&] {
+    echelon::log::init(log_level, "echelon");
+    if (!security.empty())
+      setenv("ECHELON_SECURITY", std::filesystem::absolute(security).string().c_str(), 1);
+  });
 
   echelon::cli::add_simulate(app);
   echelon::cli::add_validate(app);

@@ -103,9 +103,9 @@ int status(const OperatorOptions& o) {
                      dds::late_participant_id());
   const auto topics = dds::make_topics(p);
   p.reader(topics.world, "echelon.world.realtime", &states);
-  p.reader(topics.torque, "echelon.torque", &torques);
+  p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
   p.reader(topics.plan, "echelon.plan", &plans);
-  p.reader(topics.links, "echelon.link", &link_inbox);
+  p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
   std::map<std::pair<std::uint32_t, std::uint32_t>, msg::LinkStatus> links;
   std::vector<dds::Inbox<msg::LinkStatus>::Item> li;
   struct Row {

@@ -195,9 +195,9 @@ int run(const Options& o) {
   auto& p = client.participant();
   const auto& topics = client.topics();
   p.reader(topics.world, "echelon.world.realtime", &states);
-  p.reader(topics.torque, "echelon.torque.observer", &torques);
+  p.reader(topics.torque, "echelon.torque.observer", &torques, dds::kAllRobotsPartition);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
-  p.reader(topics.links, "echelon.link", &link_inbox);
+  p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
   // With the scenario, every sample is checked as the services check theirs (the robots it
   // names, finite values, torque limits); without, nothing is known to check against and the
   // page is given non-finite values as null, which it does not draw.

@@ -35,9 +35,9 @@ int run_record(const Options& o) {
   const auto topics = dds::make_topics(p);
   auto* world_reader =
       p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
-  p.reader(topics.torque, "echelon.torque", &torques);
+  p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
-  p.reader(topics.links, "echelon.link", &link_inbox);
+  p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
   // With --mcap, what else travels on the bus (requests and answers, the robots' poses).
   dds::Inbox<msg::RobotPose> pose_inbox;
   dds::Inbox<msg::FormationRequest> request_inbox;
@@ -46,11 +46,12 @@ int run_record(const Options& o) {
   dds::Inbox<msg::NetStatus> net_status_inbox;
   std::unique_ptr<McapRecording> mcap;
   if (o.mcap) {
-    p.reader(topics.pose, lockstep ? "echelon.pose.lockstep" : "echelon.pose.realtime", &pose_inbox);
+    p.reader(topics.pose, lockstep ? "echelon.pose.lockstep" : "echelon.pose.realtime", &pose_inbox,
+             dds::kAllRobotsPartition);
     p.reader(topics.request, "echelon.request", &request_inbox);
     p.reader(topics.status, "echelon.request", &status_inbox);
     p.reader(topics.net_request, "echelon.request", &net_request_inbox);
-    p.reader(topics.net_status, "echelon.request", &net_status_inbox);
+    p.reader(topics.net_status, "echelon.request", &net_status_inbox, dds::kAllRobotsPartition);
     const auto path = std::filesystem::path(o.out) / "run.mcap";
     std::filesystem::create_directories(o.out);
     if (o.resume && std::filesystem::exists(path)) {

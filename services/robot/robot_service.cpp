@@ -478,13 +478,16 @@ int run_robot(const Options& o) {
                      "echelon.robot." + std::to_string(o.robot_id), wire,
                      o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
+  // What it says of itself goes in its own partition: the permissions grant that one alone
+  // (docs/security.md); everyone reads every robot's.
+  const std::string own = dds::robot_partition(o.robot_id);
   auto* world_reader =
       p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &loop);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
-  auto* writer = p.writer(topics.torque, "echelon.torque");
+  auto* writer = p.writer(topics.torque, "echelon.torque", nullptr, own);
   const char* pose_profile = lockstep ? "echelon.pose.lockstep" : "echelon.pose.realtime";
-  auto* pose_writer = p.writer(topics.pose, pose_profile);
-  auto* pose_reader = p.reader(topics.pose, pose_profile, &poses);
+  auto* pose_writer = p.writer(topics.pose, pose_profile, nullptr, own);
+  auto* pose_reader = p.reader(topics.pose, pose_profile, &poses, dds::kAllRobotsPartition);
   const int peers = static_cast<int>(sc.run.robots.size()) - 1;
 
   std::vector<formation::Plan> plans;
@@ -516,8 +519,8 @@ int run_robot(const Options& o) {
   if (late && !dds::g_stop)
     log::warn("robot {}: not every peer's pose reader and writer matched within {} s", o.robot_id,
               o.startup_timeout_s);
-  auto* link_writer = p.writer(topics.links, "echelon.link");
-  auto* net_answers = p.writer(topics.net_status, "echelon.request");
+  auto* link_writer = p.writer(topics.links, "echelon.link", nullptr, own);
+  auto* net_answers = p.writer(topics.net_status, "echelon.request", nullptr, own);
   p.reader(topics.net_request, "echelon.request", &net_requests);
   std::vector<dds::Inbox<msg::NetRequest>::Item> net_items;
   auto serve_net = [&] {

@@ -78,7 +78,7 @@ int run(const Options& o) {
                                  operator_client::unique_name("ros2-bridge"), dds::late_participant_id());
   auto& fleet = client.participant();
   fleet.reader(client.topics().world, "echelon.world.realtime", &states);
-  fleet.reader(client.topics().torque, "echelon.torque.observer", &torques);
+  fleet.reader(client.topics().torque, "echelon.torque.observer", &torques, dds::kAllRobotsPartition);
   fleet.reader(client.topics().plan, "echelon.plan", &plan_inbox);
 
   RosSide ros;

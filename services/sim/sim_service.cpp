@@ -223,7 +223,7 @@ int run_sim(const Options& o) {
                      o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
   auto* writer = p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
-  p.reader(topics.torque, "echelon.torque", &torques);
+  p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   // Plans of the supervisor (robot loss, failover): the simulator makes them at the tick the
   // rule fires, so the same tick in every run, and names them in the world sample from then on.

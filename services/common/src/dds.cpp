@@ -1,13 +1,19 @@
 #include "echelon/common/dds.hpp"
 
+#include "echelon/common/error.hpp"
 #include "echelon/common/impaired_transport.hpp"
+#include "echelon/common/log.hpp"
 
 #include <algorithm>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include <csignal>
+#include <filesystem>
 #include <mutex>
+#include <sstream>
 #include <set>
 #include <cstdlib>
 #include <stdexcept>
@@ -38,6 +44,21 @@ std::string stop_reason() {
   return !g_stop ? "finished" : s == kTimeoutSignal ? "timeout" : "interrupted";
 }
 
+std::string security_dir() {
+  const char* env = std::getenv("ECHELON_SECURITY");
+  return env ? env : "";
+}
+
+std::string security_identity(const std::string& participant_name) {
+  static const std::string robot = "echelon.robot.";
+  if (participant_name.rfind(robot, 0) == 0) return "robot_" + participant_name.substr(robot.size());
+  for (const char* service : {"sim", "manager", "recorder"})
+    if (participant_name == std::string("echelon.") + service) return service;
+  return "operator";  // the operator's tools: formation, net, status, monitor, ros2-bridge, probes
+}
+
+std::string robot_partition(std::uint32_t robot_id) { return "robot_" + std::to_string(robot_id); }
+
 std::string profiles_file(const std::string& flag) {
   if (!flag.empty()) return flag;
   if (const char* env = std::getenv("ECHELON_QOS"); env && *env) return env;
@@ -50,8 +71,47 @@ std::uint32_t pick_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) 
 
 namespace {
 
+// DDS Security (docs/security.md): the three builtin plugins, with the identity the
+// participant's name says, from the folder deploy/security/make-pki.sh made.
+void add_security(fdds::DomainParticipantQos& qos, const std::string& dir, const std::string& name) {
+  const std::string who = security_identity(name);
+  const auto file = [&](const std::string& rel) {
+    const auto path = std::filesystem::absolute(std::filesystem::path(dir) / rel);
+    if (!std::filesystem::is_regular_file(path))
+      throw InputError("--security " + dir + ": no " + rel + " (the identity of " + name +
+                       "; deploy/security/make-pki.sh makes it)");
+    return "file://" + path.string();
+  };
+  auto& props = qos.properties().properties();
+  const auto set = [&](const std::string& key, const std::string& value) { props.emplace_back(key, value); };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", file("identity_ca.pem"));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(who + "/cert.pem"));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", file(who + "/key.pem"));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("permissions_ca.pem"));
+  set("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", file(who + "/permissions.p7s"));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  // Over UDP only: with the shared-memory transport, Fast DDS 2.9.1 lost the match of some
+  // pairs of endpoints for good in about a third of the secure starts here (two robots that never
+  // authenticated each other; 7 of 20 runs of the short circle), over UDP none in 8.
+  auto& transports = qos.transport().user_transports;
+  transports.erase(std::remove_if(transports.begin(), transports.end(),
+                                  [](const auto& t) {
+                                    return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) != nullptr;
+                                  }),
+                   transports.end());
+}
+
 // The project's participant profile: never the library's default.
 fdds::DomainParticipantQos participant_qos(const std::string& file, const std::string& name) {
+  // The library's own log, for a diagnosis: ECHELON_FASTDDS_LOG=warning or info (default: its
+  // errors only).
+  if (const char* level = std::getenv("ECHELON_FASTDDS_LOG")) {
+    const std::string l = level;
+    fdds::Log::SetVerbosity(l == "info" ? fdds::Log::Kind::Info : l == "warning" ? fdds::Log::Kind::Warning : fdds::Log::Kind::Error);
+  }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK)
     throw std::runtime_error("dds: cannot load the QoS profiles file " + file);
@@ -60,8 +120,25 @@ fdds::DomainParticipantQos participant_qos(const std::string& file, const std::s
       ReturnCode::RETCODE_OK)
     throw std::runtime_error("dds: " + file + " has no participant profile 'echelon.participant'");
   qos.name(name);
+  if (const std::string dir = security_dir(); !dir.empty()) add_security(qos, dir, name);
   return qos;
 }
+
+// Says so when a participant failed to authenticate: another CA, no security, a bad
+// certificate (a discovered participant is not yet a trusted one).
+class AuthenticationLog : public fdds::DomainParticipantListener {
+ public:
+  void onParticipantAuthentication(fdds::DomainParticipant* p,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    std::ostringstream guid;
+    guid << info.guid;
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT)
+      log::debug("dds: {}: participant {} authenticated", p->get_qos().name().to_string(), guid.str());
+    else
+      log::warn("dds: {}: an unauthorized participant ({}) was refused", p->get_qos().name().to_string(), guid.str());
+  }
+};
+AuthenticationLog g_authentication_log;
 
 class DiscoveryLog : public fdds::DomainParticipantListener {
  public:
@@ -114,15 +191,40 @@ Participant::Participant(std::uint32_t domain, const std::string& file, const st
   fdds::DomainParticipantQos qos = participant_qos(file, name);
   if (wire) impair_transports(qos, std::move(wire));
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
-  participant_ = factory->create_participant(domain, qos);
+  // Only the authentication callback: the other events go to the entities' own listeners.
+  const auto mask = fdds::StatusMask::none();
+  fdds::DomainParticipantListener* listener = security_dir().empty() ? nullptr : &g_authentication_log;
+  participant_ = factory->create_participant(domain, qos, listener, mask);
   if (!participant_ && participant_id >= 0) {  // that id is taken: the first free one then
     qos.wire_protocol().participant_id = -1;
-    participant_ = factory->create_participant(domain, qos);
+    participant_ = factory->create_participant(domain, qos, listener, mask);
   }
-  if (!participant_) throw std::runtime_error("dds: cannot create the participant " + name);
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher_ || !subscriber_) throw std::runtime_error("dds: cannot create publisher/subscriber");
+  if (!participant_)
+    throw std::runtime_error("dds: cannot create the participant " + name +
+                             (security_dir().empty() ? "" : " (with --security " + security_dir() +
+                                                                ": are its certificate and permissions valid, and signed by the folder's CAs?)"));
+}
+
+fdds::Publisher* Participant::publisher(const std::string& partition) {
+  auto& pub = publishers_[partition];
+  if (!pub) {
+    fdds::PublisherQos q = fdds::PUBLISHER_QOS_DEFAULT;
+    if (!partition.empty()) q.partition().push_back(partition.c_str());
+    pub = participant_->create_publisher(q);
+    if (!pub) throw std::runtime_error("dds: cannot create a publisher (partition '" + partition + "')");
+  }
+  return pub;
+}
+
+fdds::Subscriber* Participant::subscriber(const std::string& partition) {
+  auto& sub = subscribers_[partition];
+  if (!sub) {
+    fdds::SubscriberQos q = fdds::SUBSCRIBER_QOS_DEFAULT;
+    if (!partition.empty()) q.partition().push_back(partition.c_str());
+    sub = participant_->create_subscriber(q);
+    if (!sub) throw std::runtime_error("dds: cannot create a subscriber (partition '" + partition + "')");
+  }
+  return sub;
 }
 
 Participant::~Participant() {
@@ -138,18 +240,22 @@ fdds::Topic* Participant::make_topic(const std::string& name, const std::string&
 }
 
 fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& profile,
-                                      fdds::DataWriterListener* listener) {
-  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(topic, profile, listener);
-  if (!w) throw std::runtime_error("dds: no writer profile '" + profile + "' for " +
-                                   topic->get_name());
+                                      fdds::DataWriterListener* listener, const std::string& partition) {
+  fdds::DataWriter* w = publisher(partition)->create_datawriter_with_profile(topic, profile, listener);
+  if (!w)
+    throw std::runtime_error("dds: no writer of " + topic->get_name() + " (profile '" + profile + "'" +
+                             (partition.empty() ? "" : ", partition " + partition) + ")" +
+                             (security_dir().empty() ? "" : ": or the permissions do not grant it"));
   return w;
 }
 
 fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& profile,
-                                      fdds::DataReaderListener* listener) {
-  fdds::DataReader* r = subscriber_->create_datareader_with_profile(topic, profile, listener);
-  if (!r) throw std::runtime_error("dds: no reader profile '" + profile + "' for " +
-                                   topic->get_name());
+                                      fdds::DataReaderListener* listener, const std::string& partition) {
+  fdds::DataReader* r = subscriber(partition)->create_datareader_with_profile(topic, profile, listener);
+  if (!r)
+    throw std::runtime_error("dds: no reader of " + topic->get_name() + " (profile '" + profile + "'" +
+                             (partition.empty() ? "" : ", partition " + partition) + ")" +
+                             (security_dir().empty() ? "" : ": or the permissions do not grant it"));
   return r;
 }
 

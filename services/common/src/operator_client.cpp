@@ -40,7 +40,7 @@ Client::Client(std::uint32_t domain, const std::string& profiles_file,
       formation_writer_(participant_.writer(topics_.request, "echelon.request")),
       net_writer_(participant_.writer(topics_.net_request, "echelon.request")) {
   participant_.reader(topics_.status, "echelon.request", &formation_answers_);
-  participant_.reader(topics_.net_status, "echelon.request", &net_answers_);
+  participant_.reader(topics_.net_status, "echelon.request", &net_answers_, dds::kAllRobotsPartition);
 }
 
 FormationAnswer Client::formation(const std::string& command, const std::string& shape,

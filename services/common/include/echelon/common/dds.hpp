@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -49,6 +50,18 @@ inline constexpr const char* kNetStatusTopic = "echelon/net_status";
 
 // The profiles file: --qos, else $ECHELON_QOS, else the project's deploy/qos/loopback.xml.
 std::string profiles_file(const std::string& flag);
+
+// DDS Security (docs/security.md): the folder of deploy/security/make-pki.sh, from
+// $ECHELON_SECURITY (`echelon --security DIR` sets it, and the services a run starts inherit it);
+// empty: no security. Every participant then authenticates with the identity its name says:
+// sim, manager, recorder, robot_<id>, and operator for the operator's tools.
+std::string security_dir();
+std::string security_identity(const std::string& participant_name);
+
+// The partition a robot writes its own pose, torque and link reports in, and the one every
+// reader of them reads (permissions can tell robots apart by partition, not by key).
+std::string robot_partition(std::uint32_t robot_id);
+inline constexpr const char* kAllRobotsPartition = "robot_*";
 
 // Set by SIGINT, SIGTERM, SIGHUP and SIGALRM (install_stop_handlers); every service loop polls
 // it. g_stop_signal says which came.
@@ -83,19 +96,22 @@ class Participant {
     type.register_type(participant_);
     return make_topic(name, type.get_type_name());
   }
+  // `partition`: the publisher's (or subscriber's) partition; empty: the default one.
   fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
-                           fdds::DataWriterListener* listener = nullptr);
+                           fdds::DataWriterListener* listener = nullptr, const std::string& partition = "");
   fdds::DataReader* reader(fdds::Topic* topic, const std::string& profile,
-                           fdds::DataReaderListener* listener = nullptr);
+                           fdds::DataReaderListener* listener = nullptr, const std::string& partition = "");
 
   // Blocks until `writer` has matched at least `count` readers (false on timeout or stop).
   static bool wait_for_readers(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout);
 
  private:
   fdds::Topic* make_topic(const std::string& name, const std::string& type);
+  fdds::Publisher* publisher(const std::string& partition);
+  fdds::Subscriber* subscriber(const std::string& partition);
   fdds::DomainParticipant* participant_ = nullptr;
-  fdds::Publisher* publisher_ = nullptr;
-  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::Publisher*> publishers_;  // by partition
+  std::map<std::string, fdds::Subscriber*> subscribers_;
 };
 
 // Takes every sample in the listener thread into a queue and wakes the service's loop.

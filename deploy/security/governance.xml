@@ -1,0 +1,37 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- The domain rules of a secure echelon fleet (docs/security.md says why each is chosen).
+     make-pki.sh signs this file with the permissions CA into OUT/governance.p7s.
+     - Only authenticated participants join (allow_unauthenticated_participants false), and
+       each must hold valid permissions to (enable_join_access_control).
+     - Discovery and liveliness traffic is encrypted: who publishes what is not told to the
+       network.
+     - Every topic: reads and writes checked against the permissions, its samples encrypted
+       (data_protection) and its submessages encrypted and authenticated (metadata_protection:
+       sequence numbers, heartbeats and acknowledgements cannot be forged or replayed into a
+       reader).
+     - rtps_protection NONE: whole RTPS messages are not encrypted a second time; the
+       submessage protection above already covers everything but the RTPS header. -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains><id_range><min>0</min><max>232</max></id_range></domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
+      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
+      <topic_access_rules>
+        <topic_rule>
+          <topic_expression>*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>

@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""One participant's permissions document, least privilege (docs/security.md has the table):
+    permissions.py WHO SUBJECT NOT_BEFORE NOT_AFTER > permissions.xml
+WHO is sim, manager, recorder, operator or robot_<id>. A robot writes its pose, torque, link
+reports and link answers only in its own partition (robot_<id>): a keyed topic alone cannot tell
+the permissions which robot's instance a writer writes, a partition can. Everyone else reads those
+topics in partition robot_*."""
+import sys
+from xml.sax.saxutils import escape
+
+who, subject, not_before, not_after = sys.argv[1:5]
+W, T, P, Q, S, R, POSE, L, NQ, NS = ("echelon/world_state", "echelon/wheel_torque", "echelon/formation_plan",
+                                     "echelon/formation_request", "echelon/formation_status",
+                                     "echelon/service_ready", "echelon/robot_pose", "echelon/link_status",
+                                     "echelon/net_request", "echelon/net_status")
+ROBOTS = [T, POSE, L, NS]  # written by a robot, in its own partition
+ROS2 = ["rt/*"]            # the ROS 2 bridge's topics (it runs as the operator)
+
+# (publish, subscribe): lists of (topics, partitions or None)
+if who.startswith("robot_"):
+    rules = ([(ROBOTS, [who]), ([R], None)],
+             [([W, P, NQ], None), ([POSE], ["robot_*"])])
+else:
+    rules = {
+        # The simulator writes the world, and plans too: the plan in force again every second, and
+        # the supervisor's when a leader is lost.
+        "sim": ([([W, P], None)], [([P, R], None), ([T], ["robot_*"])]),
+        "manager": ([([P, S, R], None)], [([P, Q, W], None)]),
+        # The recorder reads everything; it writes only its word that it is ready.
+        "recorder": ([([R], None)], [([W, P, Q, S, NQ], None), (ROBOTS, ["robot_*"])]),
+        # The operator's tools (formation, net, status, monitor, the ROS 2 bridge, the launcher's
+        # probe): requests, and what they show.
+        "operator": ([([Q, NQ] + ROS2, None)], [([W, P, S] + ROS2, None), (ROBOTS, ["robot_*"])]),
+    }[who]
+
+
+def block(kind, entries):
+    out = []
+    for topics, partitions in entries:
+        out.append("      <%s>\n        <topics>%s</topics>" % (kind, "".join("<topic>%s</topic>" % escape(t) for t in topics)))
+        if partitions:
+            out.append("        <partitions>%s</partitions>" % "".join("<partition>%s</partition>" % escape(p) for p in partitions))
+        out.append("      </%s>" % kind)
+    return "\n".join(out)
+
+
+publish, subscribe = rules
+print("""<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="%s">
+      <subject_name>%s</subject_name>
+      <validity><not_before>%s</not_before><not_after>%s</not_after></validity>
+      <allow_rule>
+        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+%s
+%s
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>""" % (escape(who), escape(subject), not_before, not_after, block("publish", publish), block("subscribe", subscribe)))

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Who may join a secure fleet, and what a robot may do in it. A real-time run of the runtime
+# switch (2 x wall clock) with --security; while it goes:
+#   - the operator's identity lists the formations (the control);
+#   - a participant with a certificate of another CA, and one without security, find no
+#     manager: they match nothing; the fleet's participants log them as unauthorized;
+#   - the operator's identity with permissions that expired, or with a certificate that
+#     expired (both signed by the fleet's CAs), is refused when the participant is created;
+#   - a robot holding its own valid certificate (tests/security/rogue_robot.cpp) gets its own
+#     torque and pose writers, and nothing else: no plan, request, answer or world writer, no
+#     writer in another robot's partition (or all of them), no reader of requests. Fast DDS 2.9
+#     lets it create a torque writer in no partition at all: that writer matches no reader of
+#     the fleet (they read in robot_*), while its own torque writer matches the simulator's and
+#     the recorder's.
+# The secure run finishes, every tick recorded.
+set -euo pipefail
+echelon=$1 root=$2 out=$3 domain=$4 rogue=$5
+rm -rf "$out" && mkdir -p "$out"
+"$root/deploy/security/make-pki.sh" "$out/pki" 0 1 2 3 > /dev/null
+"$root/deploy/security/make-pki.sh" "$out/foreign" 0 1 2 3 > /dev/null
+# The operator's identity again, with permissions that expired yesterday (signed by the same CA).
+cp -r "$out/pki" "$out/expired"
+python3 "$root/deploy/security/permissions.py" operator "CN=operator,O=echelon" \
+  "$(date -u -d '-30 days' +%Y-%m-%dT%H:%M:%S)" "$(date -u -d '-1 day' +%Y-%m-%dT%H:%M:%S)" > "$out/expired/operator/permissions.xml"
+openssl smime -sign -text -in "$out/expired/operator/permissions.xml" -out "$out/expired/operator/permissions.p7s" \
+  -signer "$out/pki/permissions_ca.pem" -inkey "$out/pki/private/permissions_ca_key.pem"
+# And the operator's identity with a certificate that expired (valid in January 2025 only),
+# issued by the fleet's own identity CA for the same key and name.
+cp -r "$out/pki" "$out/expired-cert"
+mkdir -p "$out/ca"
+: > "$out/ca/index.txt"
+echo 01 > "$out/ca/serial"
+cat > "$out/ca/ca.cnf" <<CNF
+[ca]
+default_ca = fleet
+[fleet]
+database = $out/ca/index.txt
+serial = $out/ca/serial
+new_certs_dir = $out/ca
+default_md = sha256
+policy = any
+[any]
+commonName = supplied
+organizationName = optional
+CNF
+openssl ca -batch -notext -preserveDN -config "$out/ca/ca.cnf" -cert "$out/pki/identity_ca.pem" \
+  -keyfile "$out/pki/private/identity_ca_key.pem" -in "$out/pki/private/operator.csr" \
+  -startdate 20250101000000Z -enddate 20250201000000Z -out "$out/expired-cert/operator/cert.pem" 2> /dev/null
+sed "s|\.\./\.\./|$root/|g" "$root/tests/data/switch-realtime.yaml" > "$out/switch.yaml"
+ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain ROGUE=$rogue "$root/scripts/netns-run" bash -c '
+  set -euo pipefail
+  source "$ROOT/tests/integration/fleet.sh"
+  "$ECHELON" --security "$OUT/pki" run "$OUT/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
+  run=$!
+  # A secure fleet takes longer to start (every pair of participants authenticates).
+  for _ in $(seq 300); do grep -q "robots up" "$OUT/run.log" && break; sleep 0.1; done
+  "$ECHELON" --security "$OUT/pki" formation list --domain "$DOMAIN" --timeout 5 > "$OUT/own.txt"
+  rc=0; "$ECHELON" --security "$OUT/foreign" formation list --domain "$DOMAIN" --timeout 3 \
+    > "$OUT/foreign.txt" 2>&1 || rc=$?
+  echo "foreign CA: exit $rc" >> "$OUT/foreign.txt"
+  rc=0; "$ECHELON" formation list --domain "$DOMAIN" --timeout 3 > "$OUT/unsecured.txt" 2>&1 || rc=$?
+  echo "no security: exit $rc" >> "$OUT/unsecured.txt"
+  rc=0; "$ECHELON" --security "$OUT/expired" formation list --domain "$DOMAIN" --timeout 3 > "$OUT/expired.txt" 2>&1 || rc=$?
+  echo "expired permissions: exit $rc" >> "$OUT/expired.txt"
+  rc=0; "$ECHELON" --security "$OUT/expired-cert" formation list --domain "$DOMAIN" --timeout 3 > "$OUT/expired-cert.txt" 2>&1 || rc=$?
+  echo "expired certificate: exit $rc" >> "$OUT/expired-cert.txt"
+  ECHELON_SECURITY="$OUT/pki" "$ROGUE" "$DOMAIN" 1 2 > "$OUT/rogue.txt" 2> "$OUT/rogue.log"
+  wait $run
+'
+grep -hv "^\s*$" "$out/own.txt" "$out/foreign.txt" "$out/unsecured.txt" | grep -v "SECURITY\|Function" || true
+grep -h "exit\|cannot create" "$out/expired.txt" "$out/expired-cert.txt"
+grep -q "^accepted: .*wedge" "$out/own.txt"
+grep -q "no formation manager" "$out/foreign.txt" && grep -q "exit 1" "$out/foreign.txt"
+grep -q "no formation manager" "$out/unsecured.txt" && grep -q "exit 1" "$out/unsecured.txt"
+grep -q "cannot create the participant echelon.operator" "$out/expired.txt" && grep -q "exit 1" "$out/expired.txt"
+grep -q "cannot create the participant echelon.operator" "$out/expired-cert.txt" && grep -q "exit 1" "$out/expired-cert.txt"
+openssl x509 -in "$out/expired-cert/operator/cert.pem" -noout -subject -enddate -nameopt RFC2253
+grep -q "unauthorized participant" "$out/run.log"
+expected="own torque writer CREATED
+own pose writer CREATED
+plan writer refused
+formation request writer refused
+formation answer writer refused
+world writer refused
+torque writer of robot 2 refused
+pose writer of robot 2 refused
+torque writer in every robot's partition refused
+torque writer outside any partition CREATED
+formation request reader refused
+own torque writer matched 2 readers
+torque writer outside any partition matched 0 readers"
+# (Fast DDS writes its own log to stdout: its lines are not the tool's.)
+got=$(grep -E "(CREATED|refused|matched [0-9]+ readers)$" "$out/rogue.txt")
+[ "$got" = "$expected" ] || { echo "the rogue robot was let do more (or less) than expected"; diff <(echo "$expected") <(echo "$got"); exit 1; }
+python3 - "$out/run" <<'PY'
+import csv, json, sys
+run = sys.argv[1]
+m = json.load(open(run + "/metrics.json"))
+rows = list(csv.DictReader(open(run + "/trajectory.csv")))
+ticks = {int(r["tick"]) for r in rows}
+print("the secure run ended %s with %d ticks" % (m["ended"], len(ticks)))
+assert m["ended"] == "finished", m["ended"]
+assert ticks == set(range(2001)), "ticks missing"
+PY

@@ -1,0 +1,69 @@
+// A robot's agent gone rogue, holding its own valid certificate (robot_<id> of a folder
+// make-pki.sh made, through $ECHELON_SECURITY): it tries what its permissions do not grant and
+// prints, one line each, whether the middleware let it.
+//   rogue_robot DOMAIN ID OTHER_ID
+// Lines: "<what> refused" or "<what> CREATED", then how many readers the torque writers it got
+// matched. Its own torque and pose writers (granted) are the control: they must be created, and
+// its own torque writer matches the fleet's readers. Nothing is written on any of them.
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "echelon/common/dds.hpp"
+
+namespace edds = echelon::dds;
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: rogue_robot DOMAIN ID OTHER_ID\n");
+    return 2;
+  }
+  const auto domain = static_cast<std::uint32_t>(std::atoi(argv[1]));
+  const auto id = static_cast<std::uint32_t>(std::atoi(argv[2]));
+  const auto other = static_cast<std::uint32_t>(std::atoi(argv[3]));
+  edds::Participant p(domain, edds::profiles_file(""), "echelon.robot." + std::to_string(id), nullptr,
+                     edds::late_participant_id());
+  const auto topics = edds::make_topics(p);
+  const auto attempt = [](const std::string& what, auto&& make) -> void* {
+    try {
+      void* made = make();
+      std::printf("%s CREATED\n", what.c_str());
+      return made;
+    } catch (const std::exception&) {
+      std::printf("%s refused\n", what.c_str());
+      return nullptr;
+    }
+  };
+  const std::string own = edds::robot_partition(id), theirs = edds::robot_partition(other);
+  auto* own_torque = static_cast<edds::fdds::DataWriter*>(
+      attempt("own torque writer", [&] { return p.writer(topics.torque, "echelon.torque", nullptr, own); }));
+  attempt("own pose writer", [&] { return p.writer(topics.pose, "echelon.pose.lockstep", nullptr, own); });
+  attempt("plan writer", [&] { return p.writer(topics.plan, "echelon.plan"); });
+  attempt("formation request writer", [&] { return p.writer(topics.request, "echelon.request"); });
+  attempt("formation answer writer", [&] { return p.writer(topics.status, "echelon.request"); });
+  attempt("world writer", [&] { return p.writer(topics.world, "echelon.world.lockstep"); });
+  attempt("torque writer of robot " + std::to_string(other),
+          [&] { return p.writer(topics.torque, "echelon.torque", nullptr, theirs); });
+  attempt("pose writer of robot " + std::to_string(other),
+          [&] { return p.writer(topics.pose, "echelon.pose.lockstep", nullptr, theirs); });
+  attempt("torque writer in every robot's partition",
+          [&] { return p.writer(topics.torque, "echelon.torque", nullptr, edds::kAllRobotsPartition); });
+  // Fast DDS 2.9 grants a writer with no partition at all when the rule lists partitions: what
+  // matters is that no reader of the fleet is in that partition, so it reaches nobody.
+  auto* no_partition = static_cast<edds::fdds::DataWriter*>(
+      attempt("torque writer outside any partition", [&] { return p.writer(topics.torque, "echelon.torque"); }));
+  attempt("formation request reader", [&] { return p.reader(topics.request, "echelon.request"); });
+  // What the writers that were created matched (the fleet's readers: the simulator's and the
+  // recorder's), after discovery has had its time.
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  for (auto [what, w] : {std::pair{"own torque writer", own_torque}, std::pair{"torque writer outside any partition", no_partition}}) {
+    if (!w) continue;
+    edds::fdds::PublicationMatchedStatus status;
+    w->get_publication_matched_status(status);
+    std::printf("%s matched %d readers\n", what, status.current_count);
+  }
+  return 0;
+}
