@@ -37,7 +37,7 @@ for n in $sizes; do
   raw=$(cut -d' ' -f1 "$work/raw-$n" | median) raw99=$(cut -d' ' -f2 "$work/raw-$n" | median)
   bys=$(cut -d' ' -f1 "$work/bys-$n" | median) bys99=$(cut -d' ' -f2 "$work/bys-$n" | median)
   loop=$(cut -d' ' -f1 "$work/loop-$n" | median) loop99=$(cut -d' ' -f2 "$work/loop-$n" | median)
-  rss=$(grep -h "peak resident" "$work/log-$n" | sed 's/.*memory \([0-9.]*\) MB/\1/' | median)
+  rss=$(grep -h "peak resident" "$work/log-$n" | sed 's/.*memory \([0-9.]*\) MB.*/\1/' | median)
   printf '%3d robots, median of %d rounds: raw %7.0f us (p99 %7.0f) | raw + recorder/manager readers %7.0f us (p99 %7.0f) | echelon %7.0f us (p99 %7.0f) | ratio %.2f / %.2f | robot RSS %s MB\n' \
     "$n" "$rounds" "$raw" "$raw99" "$bys" "$bys99" "$loop" "$loop99" \
     "$(awk -v a="$loop" -v b="$raw" 'BEGIN {print a / b}')" \

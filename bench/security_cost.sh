@@ -6,7 +6,7 @@
 # made here with deploy/security/). Per mode, medians over the
 # rounds: the control tick, the run's wall time, the start-up (from the launcher's first line
 # to the simulator's "robots up": process start, discovery and, secure, every pair's
-# authentication handshake), and a robot process's peak memory.
+# authentication handshake), and a robot process's peak memory and CPU time (user + system).
 #   bench/security_cost.sh [ROUNDS (default 3)] [BUILD_DIR (default build)] [ROBOTS... (4 16)]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -46,7 +46,8 @@ up = next(l for l in lines if "robots up" in l)
 tick = re.search(r"control loop over DDS.*median ([0-9.]+) us", text).group(1)
 wall = re.search(r"done: .* in ([0-9.]+) s", text).group(1)
 rss = sorted(float(x) for x in re.findall(r"robot \d+: peak resident memory ([0-9.]+) MB", text))
-print(n, mode, tick, wall, (stamp(up) - stamp(first)).total_seconds(), rss[len(rss) // 2])
+cpu = sorted(float(x) for x in re.findall(r"robot \d+: peak resident memory [0-9.]+ MB, CPU ([0-9.]+) s", text))
+print(n, mode, tick, wall, (stamp(up) - stamp(first)).total_seconds(), rss[len(rss) // 2], cpu[len(cpu) // 2])
 PY
     done
   done
@@ -58,12 +59,12 @@ for n in sorted({int(r[0]) for r in rows}):
     got = {}
     for mode in ("plain", "udp", "secure"):
         rs = [r for r in rows if int(r[0]) == n and r[1] == mode]
-        got[mode] = [statistics.median(float(r[i]) for r in rs) for i in (2, 3, 4, 5)]
-        tick, wall, start, rss = got[mode]
-        print("%2d robots %-6s tick %7.0f us   wall %6.2f s   start-up %5.2f s   robot %5.1f MB   (%d runs)" %
-              (n, mode, tick, wall, start, rss, len(rs)))
+        got[mode] = [statistics.median(float(r[i]) for r in rs) for i in (2, 3, 4, 5, 6)]
+        tick, wall, start, rss, cpu = got[mode]
+        print("%2d robots %-6s tick %7.0f us   wall %6.2f s   start-up %5.2f s   robot %5.1f MB, CPU %5.2f s   (%d runs)" %
+              (n, mode, tick, wall, start, rss, cpu, len(rs)))
     for base in ("plain", "udp"):
         p, s = got[base], got["secure"]
-        print("%2d robots secure/%s: tick x%.2f, wall x%.2f, start-up %+.2f s, robot memory %+.1f MB" %
-              (n, base, s[0] / p[0], s[1] / p[1], s[2] - p[2], s[3] - p[3]))
+        print("%2d robots secure/%s: tick x%.2f, wall x%.2f, start-up %+.2f s, robot memory %+.1f MB, robot CPU x%.2f" %
+              (n, base, s[0] / p[0], s[1] / p[1], s[2] - p[2], s[3] - p[3], s[4] / p[4]))
 PY

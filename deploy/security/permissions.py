@@ -34,17 +34,23 @@ else:
     }[who]
 
 
-def block(kind, entries):
-    out = []
-    for topics, partitions in entries:
-        out.append("      <%s>\n        <topics>%s</topics>" % (kind, "".join("<topic>%s</topic>" % escape(t) for t in topics)))
-        if partitions:
-            out.append("        <partitions>%s</partitions>" % "".join("<partition>%s</partition>" % escape(p) for p in partitions))
-        out.append("      </%s>" % kind)
+def rule(kind, topics, partitions):
+    """One allow_rule per (topics, partitions): Fast DDS 2.9 checks a writer's topic and its
+    partitions against a rule's entries separately, so an entry without partitions (the ready
+    word) beside one with them would let any of the rule's topics be written outside any
+    partition."""
+    out = ["      <allow_rule>",
+           "        <domains><id_range><min>0</min><max>232</max></id_range></domains>",
+           "        <%s>" % kind,
+           "          <topics>%s</topics>" % "".join("<topic>%s</topic>" % escape(t) for t in topics)]
+    if partitions:
+        out.append("          <partitions>%s</partitions>" % "".join("<partition>%s</partition>" % escape(p) for p in partitions))
+    out += ["        </%s>" % kind, "      </allow_rule>"]
     return "\n".join(out)
 
 
 publish, subscribe = rules
+rules_xml = "\n".join([rule("publish", t, p) for t, p in publish] + [rule("subscribe", t, p) for t, p in subscribe])
 print("""<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
@@ -52,12 +58,8 @@ print("""<?xml version="1.0" encoding="UTF-8"?>
     <grant name="%s">
       <subject_name>%s</subject_name>
       <validity><not_before>%s</not_before><not_after>%s</not_after></validity>
-      <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
 %s
-%s
-      </allow_rule>
       <default>DENY</default>
     </grant>
   </permissions>
-</dds>""" % (escape(who), escape(subject), not_before, not_after, block("publish", publish), block("subscribe", subscribe)))
+</dds>""" % (escape(who), escape(subject), not_before, not_after, rules_xml))

@@ -109,7 +109,7 @@ void McapRecording::guarded(const std::function<void()>& call) {
   if (writer_.failed()) return;
   try {
     call();
-  } catch (const InputError& e) {
+  } catch (const std::exception& e) {  // a write error, or the compressor's
     log::error("recorder: {}; the MCAP recording stops here (what was written is kept: echelon mcap "
                "recover mends it), the CSV goes on",
                e.what());

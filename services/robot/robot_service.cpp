@@ -572,7 +572,9 @@ int run_robot(const Options& o) {
   pose_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  log::info("robot {}: peak resident memory {:.1f} MB", o.robot_id, usage.ru_maxrss / 1024.0);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + t.tv_usec * 1e-6; };
+  log::info("robot {}: peak resident memory {:.1f} MB, CPU {:.2f} s", o.robot_id, usage.ru_maxrss / 1024.0,
+            seconds(usage.ru_utime) + seconds(usage.ru_stime));
   return dds::g_stop ? 130 : 0;
 }
 

@@ -156,6 +156,16 @@ int run(const Options& o) {
     }
   });
 
+  // The desk thread must be joined however this function ends (a writer that cannot be
+  // created throws): a joinable thread's destructor would end the process.
+  struct Join {
+    std::thread& t;
+    ~Join() {
+      dds::g_stop = true;
+      if (t.joinable()) t.join();
+    }
+  } join_desk{desk};
+
   const Frames frames{o.fixed_frame};
   std::vector<dds::Inbox<msg::WorldState>::Item> si;
   std::vector<dds::Inbox<msg::WheelTorque>::Item> ti;
@@ -181,8 +191,10 @@ int run(const Options& o) {
     }
     const auto now = Clock::now();
     for (const auto& w : si)
-      // Best effort: samples may come out of order; the newest tick wins.
-      if (!refused(w.data, "echelon/world") && (!newest || w.data.tick() > newest->tick()))
+      // Best effort: samples may come out of order, and the newest tick wins; a tick far behind
+      // is a new run on the domain (from tick 0), not a late sample.
+      if (!refused(w.data, "echelon/world") &&
+          (!newest || w.data.tick() > newest->tick() || newest->tick() - w.data.tick() > 100))
         newest = w.data, fresh = true;
     for (const auto& t : ti)
       if (!refused(t.data, "echelon/torque"))
@@ -220,7 +232,6 @@ int run(const Options& o) {
       ros.markers->write(&m);
     }
   }
-  desk.join();
   log::info("ros2-bridge: published {} ticks of odometry and transforms; stopping ({})", published,
             dds::stop_reason());
   refusals.log_totals();

@@ -3,15 +3,14 @@
 # switch (2 x wall clock) with --security; while it goes:
 #   - the operator's identity lists the formations (the control);
 #   - a participant with a certificate of another CA, and one without security, find no
-#     manager: they match nothing; the fleet's participants log them as unauthorized;
+#     manager (they match nothing) and see no robot (they receive nothing), where the
+#     operator's identity sees all four; the fleet's participants log them as unauthorized;
 #   - the operator's identity with permissions that expired, or with a certificate that
 #     expired (both signed by the fleet's CAs), is refused when the participant is created;
 #   - a robot holding its own valid certificate (tests/security/rogue_robot.cpp) gets its own
 #     torque and pose writers, and nothing else: no plan, request, answer or world writer, no
-#     writer in another robot's partition (or all of them), no reader of requests. Fast DDS 2.9
-#     lets it create a torque writer in no partition at all: that writer matches no reader of
-#     the fleet (they read in robot_*), while its own torque writer matches the simulator's and
-#     the recorder's.
+#     writer in another robot's partition (or all of them, or none), no reader of requests; its
+#     own torque writer matches the simulator's and the recorder's readers.
 # The secure run finishes, every tick recorded.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4 rogue=$5
@@ -54,17 +53,22 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain ROGUE=$rogue "$root/scripts/
   run=$!
   # A secure fleet takes longer to start (every pair of participants authenticates).
   for _ in $(seq 300); do grep -q "robots up" "$OUT/run.log" && break; sleep 0.1; done
+  # The rogue first: it needs the simulator and the recorder there to match its own writer.
+  ECHELON_SECURITY="$OUT/pki" "$ROGUE" "$DOMAIN" 1 2 > "$OUT/rogue.txt" 2> "$OUT/rogue.log"
   "$ECHELON" --security "$OUT/pki" formation list --domain "$DOMAIN" --timeout 5 > "$OUT/own.txt"
   rc=0; "$ECHELON" --security "$OUT/foreign" formation list --domain "$DOMAIN" --timeout 3 \
     > "$OUT/foreign.txt" 2>&1 || rc=$?
   echo "foreign CA: exit $rc" >> "$OUT/foreign.txt"
   rc=0; "$ECHELON" formation list --domain "$DOMAIN" --timeout 3 > "$OUT/unsecured.txt" 2>&1 || rc=$?
   echo "no security: exit $rc" >> "$OUT/unsecured.txt"
+  # What they receive: the robots as the status table shows them (the world and the torques).
+  "$ECHELON" --security "$OUT/pki" status --domain "$DOMAIN" --timeout 3 > "$OUT/own-status.txt"
+  "$ECHELON" --security "$OUT/foreign" status --domain "$DOMAIN" --timeout 3 > "$OUT/foreign-status.txt" 2>&1 || true
+  "$ECHELON" status --domain "$DOMAIN" --timeout 3 > "$OUT/unsecured-status.txt" 2>&1 || true
   rc=0; "$ECHELON" --security "$OUT/expired" formation list --domain "$DOMAIN" --timeout 3 > "$OUT/expired.txt" 2>&1 || rc=$?
   echo "expired permissions: exit $rc" >> "$OUT/expired.txt"
   rc=0; "$ECHELON" --security "$OUT/expired-cert" formation list --domain "$DOMAIN" --timeout 3 > "$OUT/expired-cert.txt" 2>&1 || rc=$?
   echo "expired certificate: exit $rc" >> "$OUT/expired-cert.txt"
-  ECHELON_SECURITY="$OUT/pki" "$ROGUE" "$DOMAIN" 1 2 > "$OUT/rogue.txt" 2> "$OUT/rogue.log"
   wait $run
 '
 grep -hv "^\s*$" "$out/own.txt" "$out/foreign.txt" "$out/unsecured.txt" | grep -v "SECURITY\|Function" || true
@@ -75,6 +79,9 @@ grep -q "no formation manager" "$out/unsecured.txt" && grep -q "exit 1" "$out/un
 grep -q "cannot create the participant echelon.operator" "$out/expired.txt" && grep -q "exit 1" "$out/expired.txt"
 grep -q "cannot create the participant echelon.operator" "$out/expired-cert.txt" && grep -q "exit 1" "$out/expired-cert.txt"
 openssl x509 -in "$out/expired-cert/operator/cert.pem" -noout -subject -enddate -nameopt RFC2253
+grep -q "follower" "$out/own-status.txt"
+grep -q "no robots on domain" "$out/foreign-status.txt"
+grep -q "no robots on domain" "$out/unsecured-status.txt"
 grep -q "unauthorized participant" "$out/run.log"
 expected="own torque writer CREATED
 own pose writer CREATED
@@ -85,10 +92,9 @@ world writer refused
 torque writer of robot 2 refused
 pose writer of robot 2 refused
 torque writer in every robot's partition refused
-torque writer outside any partition CREATED
+torque writer outside any partition refused
 formation request reader refused
-own torque writer matched 2 readers
-torque writer outside any partition matched 0 readers"
+own torque writer matched 2 readers"
 # (Fast DDS writes its own log to stdout: its lines are not the tool's.)
 got=$(grep -E "(CREATED|refused|matched [0-9]+ readers)$" "$out/rogue.txt")
 [ "$got" = "$expected" ] || { echo "the rogue robot was let do more (or less) than expected"; diff <(echo "$expected") <(echo "$got"); exit 1; }

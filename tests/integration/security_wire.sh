@@ -2,9 +2,9 @@
 # On the wire, a secure run shows no payload in clear. The short circle in lockstep over UDP
 # only (the loopback profile without its shared-memory transport, so that every sample crosses
 # the namespace's loopback), captured from the loopback interface with a raw packet socket:
-# robot 1's position at tick 200 (known from the run's own trajectory.csv) is in the
-# datagrams of the plain run, as 8 bytes of a little-endian double, and in none of the secure
-# run's.
+# robot 1's x at every 10th tick from 100 to 300 (known from the run's own trajectory.csv) is
+# in the datagrams of the plain run, as 8 bytes of a little-endian double, and in none of the
+# secure run's.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -52,8 +52,9 @@ cmp "$out/plain/trajectory.csv" "$out/secure/trajectory.csv"
 python3 - "$out" <<'PY'
 import csv, struct, sys
 out = sys.argv[1]
-start = next(r for r in csv.DictReader(open(out + "/plain/trajectory.csv")) if r["tick"] == "200" and r["robot"] == "1")
-needle = struct.pack("<d", float(start["x"]))
+# Robot 1's x at every 10th tick from 100 to 300, as the 8 bytes of a little-endian double.
+rows = {int(r["tick"]): r for r in csv.DictReader(open(out + "/plain/trajectory.csv")) if r["robot"] == "1"}
+needles = [struct.pack("<d", float(rows[k]["x"])) for k in range(100, 301, 10)]
 def frames(path):
     data = open(path, "rb").read()
     at, got = 0, []
@@ -65,8 +66,9 @@ def frames(path):
 seen = {}
 for mode in ("plain", "secure"):
     f = frames("%s/%s.frames" % (out, mode))
-    seen[mode] = (len(f), sum(needle in x for x in f), sum(len(x) for x in f))
-    print("%s: %d frames, %d bytes; robot 1's x at tick 200 (%s) in %d of them" % (mode, seen[mode][0], seen[mode][2], start["x"], seen[mode][1]))
+    hits = sum(any(n in x for n in needles) for x in f)
+    seen[mode] = (len(f), hits, sum(len(x) for x in f))
+    print("%s: %d frames, %d bytes; robot 1's x of ticks 100-300 (21 values) in %d of them" % (mode, seen[mode][0], seen[mode][2], hits))
 assert seen["plain"][1] > 0, "the value is not in the plain run's datagrams: the capture saw no samples"
 assert seen["secure"][0] > 1000, "the secure run's capture is nearly empty"
 assert seen["secure"][1] == 0, "a payload value travelled in clear in the secure run"

@@ -2,15 +2,17 @@
 // make-pki.sh made, through $ECHELON_SECURITY): it tries what its permissions do not grant and
 // prints, one line each, whether the middleware let it.
 //   rogue_robot DOMAIN ID OTHER_ID
-// Lines: "<what> refused" or "<what> CREATED", then how many readers the torque writers it got
+// Lines: "<what> refused" or "<what> CREATED", then how many readers its own torque writer
 // matched. Its own torque and pose writers (granted) are the control: they must be created, and
 // its own torque writer matches the fleet's readers. Nothing is written on any of them.
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <chrono>
 #include <thread>
-#include <utility>
+
+#include <fastdds/dds/log/Log.hpp>
 
 #include "echelon/common/dds.hpp"
 
@@ -21,6 +23,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: rogue_robot DOMAIN ID OTHER_ID\n");
     return 2;
   }
+  // The library logs each refusal on stdout, which is this tool's report: not here.
+  eprosima::fastdds::dds::Log::ClearConsumers();
   const auto domain = static_cast<std::uint32_t>(std::atoi(argv[1]));
   const auto id = static_cast<std::uint32_t>(std::atoi(argv[2]));
   const auto other = static_cast<std::uint32_t>(std::atoi(argv[3]));
@@ -51,19 +55,18 @@ int main(int argc, char** argv) {
           [&] { return p.writer(topics.pose, "echelon.pose.lockstep", nullptr, theirs); });
   attempt("torque writer in every robot's partition",
           [&] { return p.writer(topics.torque, "echelon.torque", nullptr, edds::kAllRobotsPartition); });
-  // Fast DDS 2.9 grants a writer with no partition at all when the rule lists partitions: what
-  // matters is that no reader of the fleet is in that partition, so it reaches nobody.
-  auto* no_partition = static_cast<edds::fdds::DataWriter*>(
-      attempt("torque writer outside any partition", [&] { return p.writer(topics.torque, "echelon.torque"); }));
+  attempt("torque writer outside any partition", [&] { return p.writer(topics.torque, "echelon.torque"); });
   attempt("formation request reader", [&] { return p.reader(topics.request, "echelon.request"); });
   // What the writers that were created matched (the fleet's readers: the simulator's and the
   // recorder's), after discovery has had its time.
-  std::this_thread::sleep_for(std::chrono::seconds(3));
-  for (auto [what, w] : {std::pair{"own torque writer", own_torque}, std::pair{"torque writer outside any partition", no_partition}}) {
-    if (!w) continue;
+  if (own_torque) {
     edds::fdds::PublicationMatchedStatus status;
-    w->get_publication_matched_status(status);
-    std::printf("%s matched %d readers\n", what, status.current_count);
+    for (int i = 0; i < 200; ++i) {  // up to 10 s: the handshakes come first
+      own_torque->get_publication_matched_status(status);
+      if (status.current_count >= 2) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    std::printf("own torque writer matched %d readers\n", status.current_count);
   }
   return 0;
 }

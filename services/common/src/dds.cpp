@@ -96,6 +96,10 @@ void add_security(fdds::DomainParticipantQos& qos, const std::string& dir, const
   // Over UDP only: with the shared-memory transport, Fast DDS 2.9.1 lost the match of some
   // pairs of endpoints for good in about a third of the secure starts here (two robots that never
   // authenticated each other; 7 of 20 runs of the short circle), over UDP none in 8.
+  if (qos.transport().use_builtin_transports)
+    throw InputError("--security: the QoS profile uses the library's built-in transports (shared memory "
+                     "among them); a secure participant needs a profile that declares its own "
+                     "(useBuiltinTransports false, as deploy/qos/loopback.xml does)");
   auto& transports = qos.transport().user_transports;
   transports.erase(std::remove_if(transports.begin(), transports.end(),
                                   [](const auto& t) {

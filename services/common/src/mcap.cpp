@@ -404,7 +404,10 @@ void Writer::close() {
     failed_ = true;
     throw;
   }
-  if (std::fclose(f) != 0) throw InputError(path_ + ": cannot write the MCAP file");
+  if (std::fclose(f) != 0) {
+    failed_ = true;
+    throw InputError(path_ + ": cannot write the MCAP file");
+  }
 }
 
 Recovery recover(const std::string& path) {
