@@ -18,7 +18,6 @@
 
 #include "echelon.h"
 #include "echelon/embedded.hpp"
-#include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/inbound.hpp"
@@ -230,14 +229,7 @@ int run(const Options& o) {
       states.drain(si, std::chrono::microseconds(0));
       torques.drain(ti, std::chrono::microseconds(0));
       link_inbox.drain(li, std::chrono::microseconds(0));
-      if (bounds) {
-        plans::take(plan_inbox, plans, *bounds, refusals);
-      } else {
-        std::vector<dds::Inbox<msg::FormationPlan>::Item> pi;
-        plan_inbox.drain(pi, std::chrono::microseconds(0));
-        for (const auto& q : pi)
-          if (!formation::plan_with_epoch(plans, q.data.epoch())) plans.push_back(convert::from_msg(q.data));
-      }
+      plans::take(plan_inbox, plans, bounds ? &*bounds : nullptr, refusals);
       const auto now = Clock::now();
       std::lock_guard lock(mutex);
       for (const auto& w : si) {

@@ -9,7 +9,6 @@
 #include <thread>
 
 #include "echelon.h"
-#include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/inbound.hpp"
@@ -181,14 +180,7 @@ int run(const Options& o) {
     si.clear(), ti.clear();
     states.drain(si, std::chrono::milliseconds(20));
     torques.drain(ti, std::chrono::microseconds(0));
-    if (bounds) {
-      plans::take(plan_inbox, plans, *bounds, refusals);
-    } else {
-      std::vector<dds::Inbox<msg::FormationPlan>::Item> pi;
-      plan_inbox.drain(pi, std::chrono::microseconds(0));
-      for (const auto& q : pi)
-        if (!formation::plan_with_epoch(plans, q.data.epoch())) plans.push_back(convert::from_msg(q.data));
-    }
+    plans::take(plan_inbox, plans, bounds ? &*bounds : nullptr, refusals);
     const auto now = Clock::now();
     for (const auto& w : si)
       // Best effort: samples may come out of order, and the newest tick wins; a tick far behind

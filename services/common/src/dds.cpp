@@ -94,8 +94,8 @@ void add_security(fdds::DomainParticipantQos& qos, const std::string& dir, const
   set("dds.sec.access.builtin.Access-Permissions.permissions", file(who + "/permissions.p7s"));
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
   // Over UDP only: with the shared-memory transport, Fast DDS 2.9.1 lost the match of some
-  // pairs of endpoints for good in about a third of the secure starts here (two robots that never
-  // authenticated each other; 7 of 20 runs of the short circle), over UDP none in 8.
+  // pairs of endpoints for good in 9 of 30 secure starts here (two robots that never
+  // authenticated each other), over UDP in none of 14 (docs/security.md).
   if (qos.transport().use_builtin_transports)
     throw InputError("--security: the QoS profile uses the library's built-in transports (shared memory "
                      "among them); a secure participant needs a profile that declares its own "

@@ -8,13 +8,18 @@ namespace echelon::plans {
 
 std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
                  const inbound::Bounds& bounds, inbound::Refusals& refusals) {
+  return take(inbox, plans, &bounds, refusals);
+}
+
+std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
+                 const inbound::Bounds* bounds, inbound::Refusals& refusals) {
   std::vector<dds::Inbox<msg::FormationPlan>::Item> items;
   inbox.drain(items, std::chrono::microseconds(0));
   std::size_t added = 0;
   for (const auto& it : items) {
     if (formation::plan_with_epoch(plans, it.data.epoch())) continue;
     formation::Plan plan = convert::from_msg(it.data);
-    if (const auto problem = formation::check_plan(plan, bounds.robots)) {
+    if (const auto problem = bounds ? formation::check_plan(plan, bounds->robots) : std::nullopt) {
       refusals.add("echelon/plan", "epoch " + std::to_string(it.data.epoch()) + ": " + *problem);
       continue;
     }

@@ -19,6 +19,9 @@ namespace echelon::plans {
 // refused and counted, never taken.
 std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
                  const inbound::Bounds& bounds, inbound::Refusals& refusals);
+// The same for observers that may not know the run: without bounds (null) nothing is checked.
+std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
+                 const inbound::Bounds* bounds, inbound::Refusals& refusals);
 
 // Waits until at least `expected` plans are in (the scenario's schedule); false on timeout or
 // stop.
