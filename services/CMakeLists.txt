@@ -5,6 +5,8 @@ add_library(echelon_common
   common/src/log.cpp
   common/src/csv.cpp
   common/src/scenario.cpp
+  common/src/yaml_reader.cpp
+  common/src/hosts.cpp
   common/src/results.cpp
   common/src/switch_log.cpp
   common/src/checkpoint.cpp
@@ -13,8 +15,10 @@ target_include_directories(echelon_common PUBLIC common/include
                                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# Host profiles (echelon/common/hosts.hpp) are Fast DDS XML written from the project's own.
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 target_link_libraries(echelon_common PUBLIC echelon_formation spdlog::spdlog yaml-cpp
-                                     PRIVATE PkgConfig::ZSTD)
+                                     PRIVATE PkgConfig::ZSTD PkgConfig::TINYXML2)
 
 # Files the executable carries, embedded when configuring: what the recorder writes into its
 # MCAP files as schemas (the IDL, and the JSON schemas of the Foxglove channels in

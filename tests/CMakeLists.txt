@@ -118,6 +118,14 @@ echelon_refused_scenario(integration.malformed_safety_is_refused bad-safety.yaml
   "bad-safety.yaml:21: safety.yield_for_s: must be a finite number"
   "bad-safety.yaml:21: safety.brake_decel_mps2: with brake_yaw_decel_radps2 needs more torque than the motors have")
 
+# A host file that must be refused, every listed message printed; nothing is started.
+function(echelon_refused_hosts name file)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh ${ARGN}
+                   -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/short-circle.yaml
+                   --hosts ${CMAKE_CURRENT_SOURCE_DIR}/data/${file} --out ${CMAKE_CURRENT_BINARY_DIR}/never-hosts)
+endfunction()
+
 echelon_dds_test(integration.runtime_formation_switch_converges runtime_switch.sh 42)
 
 echelon_dds_test(integration.late_robot_receives_the_plan late_joiner.sh 43)
@@ -154,6 +162,21 @@ echelon_dds_test(integration.killed_manager_is_restarted_and_serves_in_real_time
 set_tests_properties(integration.killed_manager_is_restarted_and_serves_in_real_time
                      PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.killed_robot_is_restarted_and_rejoins robot_restart.sh 56)
+# Three hosts as network namespaces the test makes inside its private one (scripts/netns-hosts).
+echelon_dds_test(integration.lockstep_across_hosts_equals_one_host hosts.sh 35 lockstep)
+echelon_dds_test(integration.killed_discovery_server_is_restarted_in_real_time hosts.sh 34 realtime)
+set_tests_properties(integration.killed_discovery_server_is_restarted_in_real_time PROPERTIES LABELS wall_clock)
+echelon_refused_hosts(integration.malformed_host_file_lists_every_problem bad-hosts.yaml
+  "bad-hosts.yaml:1: discovery: must be peers or server"
+  "bad-hosts.yaml:2: colour: unknown key"
+  "bad-hosts.yaml:4: hosts.a.address: '10.77.0.300' is not an IPv4 address of an interface"
+  "bad-hosts.yaml:4: hosts.a.services: unknown service 'physics' (sim, manager, recorder, discovery_server)"
+  "bad-hosts.yaml:5: hosts.b.robots[1]: robot 7 is not a robot of the scenario"
+  "bad-hosts.yaml:6: hosts.c.services: sim is already on host a"
+  "bad-hosts.yaml:6: hosts.c.robots[0]: robot 1 is already on host b"
+  "bad-hosts.yaml:6: hosts.c.exec: must be a list"
+  "hosts: no host runs the manager"
+  "hosts: no host runs robot 3")
 # The README's live session, typed as a user does (real time at 1 x, about 50 s). Run alone: two
 # real-time fleets at once on 2 cores starve each other's control loops (every follower's error
 # in the last 5 s rose past 0.1 m when the monitor's test ran beside it). `echelon status` now

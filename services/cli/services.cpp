@@ -159,6 +159,10 @@ void add_services(CLI::App& app) {
   run->add_option("--domain", r->domain, "DDS domain id (default: picked from the process id)")
       ->check(CLI::Range(1u, dds::kMaxDomain));
   run->add_option("--qos", r->qos, "QoS profiles file");
+  run->add_option("--hosts", r->hosts,
+                  "host file: which service runs on which host, and how (docs/deployment.md)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--in-process");
   run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)")
       ->check(seconds(true));
   run->add_option("--seed", r->seed, "replace the scenario's seed (initial poses, link noise)")

@@ -1,5 +1,6 @@
 #include "launcher.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/prctl.h>
@@ -12,11 +13,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <thread>
 #include <vector>
 
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
+#include "echelon/common/hosts.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
@@ -35,17 +39,42 @@ struct Child {
   pid_t pid = -1;
   int status = -1;
   bool done = false;
-  std::vector<std::string> args;
+  std::vector<std::string> args;  // "echelon" and its arguments, or another program's
   int restarts = 0;
+  std::vector<std::string> prefix;  // the host's exec prefix (ip netns exec NS): empty, here
+  bool echelon = true;              // false: args[0] is a program on the PATH
+  std::string host;                 // its host's name in the host file, if any
+  std::string output;               // a file for its stdout (the discovery server's banner)
 };
 
-pid_t spawn(const std::vector<std::string>& args) {
+// Starts this executable (or another program) with the child's arguments, through its host's
+// exec prefix if it has one; the prefix must run the command in place (exec), so that the
+// process stays this launcher's child.
+pid_t spawn(const Child& c) {
+  std::vector<std::string> line = c.prefix;
+  std::string program = c.echelon ? "/proc/self/exe" : c.args[0];
+  if (!c.prefix.empty()) {
+    program = c.prefix[0];
+    line.push_back(c.echelon ? fs::read_symlink("/proc/self/exe").string() : c.args[0]);
+    line.insert(line.end(), c.args.begin() + 1, c.args.end());
+  } else {
+    line = c.args;
+  }
   std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  for (const auto& a : line) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!c.output.empty()) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, c.output.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    // and it works in that file's folder (a discovery server's backup files go there)
+    posix_spawn_file_actions_addchdir_np(&actions, fs::path(c.output).parent_path().c_str());
+  }
   pid_t pid = -1;
-  if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("cannot start " + args[1]);
+  const bool search = !c.prefix.empty() || !c.echelon;
+  const int failed = (search ? posix_spawnp : posix_spawn)(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (failed) throw std::runtime_error("cannot start " + c.name + " (" + program + ")");
   return pid;
 }
 
@@ -114,10 +143,32 @@ int run(const Options& o) {
   if (o.in_process) return in_process(sc, o.out);
 
   const std::string qos = dds::profiles_file(o.qos);
+  // Spread over hosts, every service gets its host's profile (UDP on its address only) and is
+  // started through its host's exec prefix.
+  std::optional<HostsFile> hosts;
+  std::map<std::string, std::string> host_qos;
+  if (!o.hosts.empty()) {
+    std::vector<std::uint32_t> ids;
+    for (const auto& r : sc.run.robots) ids.push_back(r.id);
+    hosts = load_hosts(o.hosts, ids);
+    if (hosts->discovery == Discovery::kServer && !dds::security_dir().empty())
+      throw InputError(o.hosts + ": discovery: server with --security: Fast DDS 2.9 has no secure "
+                                 "discovery server (it came in 2.10); use discovery: peers");
+    host_qos = write_host_profiles(*hosts, qos, (fs::path(o.out) / "hosts").string());
+  }
+  const auto host_of = [&](const std::string& service, std::uint32_t robot) -> const Host* {
+    if (!hosts) return nullptr;
+    return service == "robot" ? &hosts->host_of_robot(robot) : &hosts->host_of(service);
+  };
+  std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
+  if (hosts) {
+    // The hosts' participants are on the hosts' networks, not necessarily on this one's.
+    log::info("--hosts: domain {} is not probed for another run (two runs on one discovery "
+              "server or domain would mix)", domain);
+  }
   // Two runs on one domain would take each other's plans and ticks: a domain in use is
   // refused (given) or skipped (picked).
-  std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
-  for (int tries = 0;; ++tries) {
+  for (int tries = 0; !hosts; ++tries) {
     // A run is made of echelon's services. Observers take no plan and no tick: a monitor, a
     // ROS 2 bridge or a status probe waiting for the run (or left from the last one) does not
     // make the domain busy, nor does another program's participant (a ROS 2 node reading the
@@ -143,32 +194,57 @@ int run(const Options& o) {
     log::info("domain {} is in use ({}): trying {}", domain, who, domain % dds::kMaxDomain + 1);
     domain = domain % dds::kMaxDomain + 1;
   }
-  auto common = [&](const std::string& service) {
-    return std::vector<std::string>{"echelon",   "--log-level", o.log_level, service,
-                                    "--scenario", resolved,      "--domain",  std::to_string(domain),
-                                    "--qos",      qos};
+  // `service` as the host file names it (recorder) and as the command does (record).
+  const auto common = [&](const std::string& service, const std::string& command, std::uint32_t robot = 0) {
+    const Host* host = host_of(service, robot);
+    Child c;
+    c.args = {"echelon",    "--log-level", o.log_level, command,
+              "--scenario", resolved,      "--domain",  std::to_string(domain),
+              "--qos",      host ? host_qos.at(host->name) : qos};
+    if (host) {
+      c.prefix = host->exec;
+      c.host = host->name;
+    }
+    return c;
   };
-  std::vector<Child> children;
-  auto start = [&](const std::string& name, std::vector<std::string> args) {
-    children.push_back({name, spawn(args), -1, false, args, 0});
+  std::vector<Child> children;  // record, manager, the robots, the simulator
+  const auto start = [&](const std::string& name, Child c) {
+    c.name = name;
+    c.pid = spawn(c);
+    if (!c.host.empty()) log::info("{} on host {}", name, c.host);
+    children.push_back(std::move(c));
   };
   dds::install_stop_handlers();
   name_as_launcher();
   log::info("scenario '{}' over DDS on domain {}: {} robots, {} s ({})", sc.name, domain,
             sc.run.robots.size(), sc.run.duration_s,
             sc.mode == TimingMode::kLockstep ? "lockstep" : "real time");
-  auto record = common("record");
-  record.insert(record.end(), {"--out", o.out});
-  if (o.mcap) record.push_back("--mcap");
-  start("record", record);
-  start("manager", common("manager"));
-  for (const auto& r : sc.run.robots) {
-    auto args = common("robot");
-    args.insert(args.end(), {"--id", std::to_string(r.id)});
-    start("robot " + std::to_string(r.id), args);
+  // The discovery server first: clients that start before it retry until it answers.
+  std::optional<Child> server;
+  if (hosts && hosts->discovery == Discovery::kServer) {
+    const Host& at = hosts->host_of("discovery_server");
+    server.emplace();
+    server->name = "discovery server";
+    server->args = {"fast-discovery-server", "-x", host_qos.at("discovery_server")};
+    server->echelon = false;
+    server->prefix = at.exec;
+    server->host = at.name;
+    server->output = (fs::path(o.out) / "hosts" / "discovery_server.log").string();
+    server->pid = spawn(*server);
+    log::info("discovery server on host {} ({}:{}), pid {}", at.name, at.address, hosts->server_port, server->pid);
   }
-  auto sim = common("sim");
-  sim.insert(sim.end(), {"--checkpoint", o.out});
+  auto record = common("recorder", "record");
+  record.args.insert(record.args.end(), {"--out", o.out});
+  if (o.mcap) record.args.push_back("--mcap");
+  start("record", record);
+  start("manager", common("manager", "manager"));
+  for (const auto& r : sc.run.robots) {
+    auto robot = common("robot", "robot", r.id);
+    robot.args.insert(robot.args.end(), {"--id", std::to_string(r.id)});
+    start("robot " + std::to_string(r.id), robot);
+  }
+  auto sim = common("sim", "sim");
+  sim.args.insert(sim.args.end(), {"--checkpoint", o.out});
   start("sim", sim);
 
   // The run ends when the simulator and the recorder have exited; the others follow.
@@ -177,6 +253,8 @@ int run(const Options& o) {
                         std::chrono::milliseconds(static_cast<long>(limit * 1000));
   bool interrupted = false, timed_out = false;
   constexpr int kRestarts = 3;  // of each service
+  constexpr auto kServerLease = std::chrono::seconds(kDiscoveryServerLeaseS);
+  std::chrono::steady_clock::time_point server_died;
   while (true) {
     reap(children);
     // A service that died while the simulator runs is started again: the recorder resumes the
@@ -199,9 +277,32 @@ int run(const Options& o) {
       // The dead one's shared-memory segments go; the new one takes ports of its own
       // (--resume, dds.hpp).
       std::system("fastdds shm clean >/dev/null 2>&1");
-      auto again = service.args;
-      if (std::find(again.begin(), again.end(), "--resume") == again.end()) again.push_back("--resume");
-      service = {service.name, spawn(again), -1, false, again, service.restarts};
+      if (std::find(service.args.begin(), service.args.end(), "--resume") == service.args.end())
+        service.args.push_back("--resume");
+      service.done = false;
+      service.status = -1;
+      service.pid = spawn(service);
+    }
+    // The discovery server holds nothing of the run's own: the clients tell a new one what they
+    // have. But only once their lease of the old one has run out (4 s, hosts.hpp): a server
+    // back sooner, with the same GUID, renews that lease, and they never tell it anything (a
+    // newcomer would find nobody through it). The others talk directly meanwhile.
+    if (server && !dds::g_stop && !children.back().done) {
+      std::vector<Child> one{*server};
+      if (!one[0].done && reap(one)) {
+        server_died = std::chrono::steady_clock::now();
+        log::warn("the discovery server died (status {}){}", one[0].status,
+                  one[0].restarts < kRestarts ? ": starting it again once the clients' lease of it has run out" : "");
+      }
+      if (one[0].done && one[0].restarts < kRestarts &&
+          std::chrono::steady_clock::now() - server_died > kServerLease + std::chrono::seconds(1)) {
+        ++one[0].restarts;
+        log::warn("the discovery server starts again ({} of {} restarts)", one[0].restarts, kRestarts);
+        one[0].done = false;
+        one[0].status = -1;
+        one[0].pid = spawn(one[0]);
+      }
+      *server = one[0];
     }
     const Child& recorder = children.front();
     const bool core_done = recorder.done && children.back().done;  // record, sim
@@ -239,6 +340,17 @@ int run(const Options& o) {
       c.status = 137;
     }
   if (killed) std::system("fastdds shm clean >/dev/null 2>&1");  // segments of killed processes
+  if (server && !server->done) {  // last: the others may need it to the end
+    kill(server->pid, SIGTERM);
+    std::vector<Child> one{*server};
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    while (!reap(one) && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!one[0].done) {
+      kill(server->pid, SIGKILL);
+      waitpid(server->pid, nullptr, 0);
+    }
+  }
   // Killed for good, the recorder wrote no metrics: they are made here from what it had
   // flushed, marked as such.
   if (const Child& recorder = children.front(); recorder.status != 0 && recorder.status != 130)

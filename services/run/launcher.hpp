@@ -16,6 +16,7 @@ struct Options {
   bool mcap = false;  // the recorder writes run.mcap too
   std::uint32_t domain = 0;  // 0: pick one
   std::string qos;
+  std::string hosts;  // a host file (echelon/common/hosts.hpp): services spread over hosts
   std::string log_level = "info";
   double timeout_s = 0.0;  // 0: duration-based
   std::optional<std::uint64_t> seed;  // replaces the scenario's
