@@ -33,8 +33,9 @@ test_deps() {
   local need=()
   command -v node > /dev/null && command -v npm > /dev/null || need+=(nodejs npm)
   command -v chromium > /dev/null || need+=(chromium)
-  # The ROS 2 bridge's test reads it with Cyclone DDS (tests/ros2).
-  for pkg in cyclonedds-dev cyclonedds-tools; do
+  # The ROS 2 bridge's test reads it with Cyclone DDS (tests/ros2); the container tests start
+  # Debian's Docker engine and drive it with docker-compose, from an image debootstrap makes.
+  for pkg in cyclonedds-dev cyclonedds-tools docker.io docker-compose debootstrap; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
   done
   install_packages "${need[@]}"
@@ -64,6 +65,8 @@ case "${1:-}" in
     ;;
   test)
     deps; test_deps; build
+    # The container image of this build (docs/deployment.md; its base is kept between runs).
+    deploy/image/build.sh "$BUILD_DIR/services/echelon" "$BUILD_DIR/image"
     # The sanitizer build (docs/testing.md): clang with AddressSanitizer, UndefinedBehavior-
     # Sanitizer and libFuzzer's coverage, the fuzz targets linked with libFuzzer. Fast DDS
     # 2.9.1 itself trips the new/delete size check (docs/testing.md); leaks are not what this
@@ -85,7 +88,7 @@ case "${1:-}" in
     # for gone, and a run no longer the in-process one), then the Release suite (its summary
     # closes the output).
     scripts/netns-run ctest --test-dir "$BUILD_DIR-san" --output-on-failure -j 1 \
-      -LE "${ECHELON_SAN_EXCLUDE:-wall_clock|report}"
+      -LE "${ECHELON_SAN_EXCLUDE:-wall_clock|report|containers}"
     unset ASAN_OPTIONS UBSAN_OPTIONS
     scripts/netns-run ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
     ;;

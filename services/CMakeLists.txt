@@ -78,6 +78,8 @@ add_executable(echelon
   cli/services.cpp
   cli/operator.cpp
   cli/mcap.cpp
+  cli/deploy.cpp
+  deploy/compose.cpp
   run/launcher.cpp
   sweep/sweep.cpp
   sim/sim_service.cpp
@@ -95,4 +97,5 @@ find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(echelon PRIVATE echelon_dds echelon_manager echelon_monitor_view echelon_ros2 echelon_common echelon_validation echelon_controllers
                                       CLI11::CLI11 Threads::Threads PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 # echelon sweep draws its heatmaps with the project's tools/plot_sweep.py.
+target_include_directories(echelon PRIVATE deploy)
 target_compile_definitions(echelon PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

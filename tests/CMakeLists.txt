@@ -166,6 +166,14 @@ echelon_dds_test(integration.killed_robot_is_restarted_and_rejoins robot_restart
 echelon_dds_test(integration.lockstep_across_hosts_equals_one_host hosts.sh 35 lockstep)
 echelon_dds_test(integration.killed_discovery_server_is_restarted_in_real_time hosts.sh 34 realtime)
 set_tests_properties(integration.killed_discovery_server_is_restarted_in_real_time PROPERTIES LABELS wall_clock)
+# Containers: a Docker engine each test starts in its private namespace, the image that
+# scripts/setup.sh test builds into the build folder (deploy/image/build.sh, outside the
+# namespace: debootstrap needs the Debian archive). Not under the sanitizers.
+set(ECHELON_IMAGE ${CMAKE_BINARY_DIR}/image/echelon-image.tar)
+echelon_dds_test(integration.containers_in_lockstep_equal_processes containers.sh 33 ${ECHELON_IMAGE} lockstep)
+echelon_dds_test(integration.stopped_robot_container_is_taken_for_lost containers.sh 32 ${ECHELON_IMAGE} realtime)
+set_tests_properties(integration.containers_in_lockstep_equal_processes PROPERTIES LABELS containers)
+set_tests_properties(integration.stopped_robot_container_is_taken_for_lost PROPERTIES LABELS "containers;wall_clock")
 echelon_refused_hosts(integration.malformed_host_file_lists_every_problem bad-hosts.yaml
   "bad-hosts.yaml:1: discovery: must be peers or server"
   "bad-hosts.yaml:2: colour: unknown key"

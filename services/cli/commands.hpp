@@ -17,5 +17,6 @@ void add_fis(CLI::App& app);
 void add_services(CLI::App& app);
 void add_operator(CLI::App& app);
 void add_mcap(CLI::App& app);
+void add_deploy(CLI::App& app);
 
 }  // namespace echelon::cli

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   echelon::cli::add_services(app);
   echelon::cli::add_operator(app);
   echelon::cli::add_mcap(app);
+  echelon::cli::add_deploy(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,194 @@
+#include "compose.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <vector>
+
+#include "echelon/common/dds.hpp"
+#include "echelon/common/error.hpp"
+#include "echelon/common/hosts.hpp"
+#include "echelon/common/log.hpp"
+#include "echelon/common/scenario.hpp"
+
+namespace echelon::deploy {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Where the folder is mounted in every container.
+constexpr const char* kMount = "/echelon";
+
+struct Service {
+  std::string name;     // the compose service: sim, manager, recorder, robot-N, discovery-server
+  std::vector<std::string> command;
+  std::string profile;  // the profiles file, relative to the folder
+  std::string address;  // bridge only
+  bool writes_results = false;
+};
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string list(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + quoted(items[i]);
+  return out + "]";
+}
+
+// The resolved scenario names its rules and formations by absolute paths of this machine: the
+// folder gets copies, named relative to the scenario file (as in the container).
+std::string self_contained(std::string yaml, const std::string& out) {
+  for (const auto& [key, folder] : {std::pair<std::string, std::string>{"rules_dir", "rules"},
+                                    {"shapes_dir", "formations"}}) {
+    // The key in block or flow style, its value a plain or quoted scalar.
+    const std::regex entry("([\\s{,]" + key + ": )(\"(?:[^\"\\\\]|\\\\.)*\"|'[^']*'|[^,}\\n]+)");
+    std::smatch m;
+    if (!std::regex_search(yaml, m, entry))
+      throw InputError("the resolved scenario has no " + key + " (cannot make the deployment folder)");
+    const fs::path from = YAML::Load(m[2].str()).as<std::string>();
+    fs::remove_all(fs::path(out) / folder);
+    fs::copy(from, fs::path(out) / folder, fs::copy_options::recursive);
+    yaml = m.prefix().str() + m[1].str() + folder + m.suffix().str();
+  }
+  return yaml;
+}
+
+}  // namespace
+
+void write_compose(const ComposeOptions& o) {
+  if (o.network != "host" && o.network != "bridge")
+    throw InputError("--network: '" + o.network + "' is not host or bridge");
+  if (o.discovery != "peers" && o.discovery != "server")
+    throw InputError("--discovery: '" + o.discovery + "' is not peers or server");
+  if (o.network == "host" && o.discovery == "server")
+    throw InputError("--discovery server goes with --network bridge (on the host network, every "
+                     "participant finds the others on loopback)");
+  if (!std::regex_match(o.subnet, std::regex("(25[0-5]|2[0-4][0-9]|1?[0-9]?[0-9])(\\.(25[0-5]|2[0-4][0-9]|1?[0-9]?[0-9])){2}")))
+    throw InputError("--subnet: '" + o.subnet + "' is not the first three numbers of an IPv4 /24 (10.78.0)");
+  const Scenario original = load_scenario(o.scenario, o.seed);
+  fs::create_directories(fs::path(o.out) / "results");
+  fs::create_directories(fs::path(o.out) / "qos");
+  const std::string scenario_file = (fs::path(o.out) / "scenario.yaml").string();
+  {
+    std::ofstream f(scenario_file);
+    f << self_contained(original.resolved_yaml, o.out);
+    if (!f) throw InputError(scenario_file + ": cannot write");
+  }
+  const Scenario sc = load_scenario(scenario_file);  // it must load as the containers will
+
+  const std::string mount = kMount;
+  const auto common = [&](const std::string& command) {
+    return std::vector<std::string>{"--log-level", o.log_level, command, "--scenario", mount + "/scenario.yaml",
+                                    "--domain", std::to_string(o.domain)};
+  };
+  std::vector<Service> services;
+  services.push_back({"recorder", common("record"), "", "", true});
+  services.back().command.insert(services.back().command.end(), {"--out", mount + "/results"});
+  if (o.mcap) services.back().command.push_back("--mcap");
+  services.push_back({"manager", common("manager"), "", "", false});
+  for (const auto& r : sc.run.robots) {
+    services.push_back({"robot-" + std::to_string(r.id), common("robot"), "", "", false});
+    services.back().command.insert(services.back().command.end(), {"--id", std::to_string(r.id)});
+  }
+  services.push_back({"sim", common("sim"), "", "", true});
+  services.back().command.insert(services.back().command.end(), {"--checkpoint", mount + "/results"});
+
+  const std::string base = dds::profiles_file(o.qos);
+  if (o.network == "host") {
+    // One profile for all: loopback and shared memory, as on one host (ipc: host below).
+    fs::copy_file(base, fs::path(o.out) / "qos" / "profiles.xml", fs::copy_options::overwrite_existing);
+    for (auto& s : services) s.profile = "qos/profiles.xml";
+  } else {
+    // Each container is a host on the fleet's network: the host profiles of `echelon run
+    // --hosts` (UDP on its own address only), written from a host file of one host each.
+    HostsFile hosts;
+    hosts.file = "echelon deploy compose";
+    hosts.discovery = o.discovery == "server" ? Discovery::kServer : Discovery::kPeers;
+    int last = 1;  // .1 is the network's gateway
+    for (auto& s : services) {
+      s.address = o.subnet + "." + std::to_string(++last);
+      Host h{s.name, s.address, {}, {}, {}};
+      hosts.hosts.push_back(h);
+    }
+    if (hosts.discovery == Discovery::kServer) {
+      Host h{"discovery-server", o.subnet + "." + std::to_string(++last), {}, {"discovery_server"}, {}};
+      hosts.hosts.push_back(h);
+    }
+    for (const auto& [name, file] : write_host_profiles(hosts, base, (fs::path(o.out) / "qos").string()))
+      for (auto& s : services)
+        if (s.name == name) s.profile = "qos/" + fs::path(file).filename().string();
+    if (hosts.discovery == Discovery::kServer) {
+      // (its container runs the server alone, from discovery_server.xml)
+      fs::remove(fs::path(o.out) / "qos" / "discovery-server.xml");
+      services.push_back({"discovery-server", {}, "qos/discovery_server.xml", hosts.hosts.back().address, false});
+    }
+  }
+
+  std::ostringstream y;
+  y << "# Written by echelon deploy compose from " << o.scenario << " (" << o.network << " network"
+    << (o.network == "bridge" ? ", discovery by " + o.discovery : std::string()) << ").\n"
+    << "# docker-compose up (or docker compose up) in this folder; results in results/.\n"
+    << "# The image: deploy/image/build.sh (docs/deployment.md).\n"
+    << "version: \"3.7\"\n"
+    << "services:\n";
+  for (const auto& s : services) {
+    y << "  " << s.name << ":\n"
+      << "    image: " << quoted(o.image) << "\n";
+    if (s.name == "discovery-server") {
+      y << "    entrypoint: [\"fast-discovery-server\"]\n"
+        << "    command: " << list({"-x", mount + "/" + s.profile}) << "\n";
+    } else {
+      auto command = s.command;
+      command.insert(command.end(), {"--qos", mount + "/" + s.profile});
+      y << "    command: " << list(command) << "\n";
+    }
+    y << "    volumes:\n"
+      << "      - \"./scenario.yaml:" << mount << "/scenario.yaml:ro\"\n"
+      << "      - \"./rules:" << mount << "/rules:ro\"\n"
+      << "      - \"./formations:" << mount << "/formations:ro\"\n"
+      << "      - \"./qos:" << mount << "/qos:ro\"\n";
+    if (s.writes_results) y << "      - \"./results:" << mount << "/results\"\n";
+    // A stopped service stops for good: restarts are the launcher's (echelon run), which
+    // adds --resume; compose would start the same command again.
+    y << "    restart: \"no\"\n"
+      << "    stop_grace_period: 10s\n";
+    if (o.network == "host") {
+      // Shared memory between containers needs both the host's network and its IPC namespace
+      // (with the network alone topics are discovered but no data arrives); the segments are
+      // then in the host's /dev/shm (4 MiB per participant, deploy/qos/loopback.xml).
+      y << "    network_mode: host\n"
+        << "    ipc: host\n";
+    } else {
+      y << "    networks:\n"
+        << "      fleet:\n"
+        << "        ipv4_address: " << s.address << "\n";
+    }
+  }
+  if (o.network == "bridge") {
+    y << "networks:\n"
+      << "  fleet:\n"
+      << "    driver: bridge\n"
+      << "    ipam:\n"
+      << "      config:\n"
+      << "        - subnet: " << o.subnet << ".0/24\n";
+  }
+  const std::string compose = (fs::path(o.out) / "docker-compose.yml").string();
+  std::ofstream f(compose);
+  f << y.str();
+  if (!f) throw InputError(compose + ": cannot write");
+  log::info("{}: {} containers ({} network); docker-compose up in {}", compose, services.size(),
+            o.network, o.out);
+}
+
+}  // namespace echelon::deploy
