@@ -30,3 +30,8 @@ target_compile_definitions(bench_checkpoint PRIVATE ECHELON_SOURCE_DIR="${PROJEC
 add_executable(bench_safety bench_safety.cpp)
 target_link_libraries(bench_safety PRIVATE echelon_formation benchmark::benchmark)
 target_compile_definitions(bench_safety PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# Discovery of N robot-like participants, simple (initial peers) or through a discovery server
+# (bench/discovery.sh).
+add_executable(bench_discovery bench_discovery.cpp)
+target_link_libraries(bench_discovery PRIVATE echelon_dds)

@@ -31,9 +31,16 @@ void add_deploy(CLI::App& app) {
   compose->add_option("--qos", o->qos, "the profiles the containers' are made from");
   compose->add_option("--seed", o->seed, "replace the scenario's seed");
   compose->add_flag("--mcap", o->mcap, "the recorder also writes run.mcap");
+  compose->add_option("--security", o->security,
+                      "DDS Security: a folder of deploy/security/make-pki.sh; each container mounts "
+                      "its own identity only")
+      ->check(CLI::ExistingDirectory);
   compose->add_option("--services-log-level", o->log_level, "the containers' --log-level")
       ->capture_default_str();
-  compose->callback([o] { deploy::write_compose(*o); });
+  compose->callback([o] {
+    if (o->security.empty()) o->security = dds::security_dir();  // echelon --security DIR deploy ...
+    deploy::write_compose(*o);
+  });
 }
 
 }  // namespace echelon::cli

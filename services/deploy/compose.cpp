@@ -76,6 +76,14 @@ void write_compose(const ComposeOptions& o) {
                      "participant finds the others on loopback)");
   if (!std::regex_match(o.subnet, std::regex("(25[0-5]|2[0-4][0-9]|1?[0-9]?[0-9])(\\.(25[0-5]|2[0-4][0-9]|1?[0-9]?[0-9])){2}")))
     throw InputError("--subnet: '" + o.subnet + "' is not the first three numbers of an IPv4 /24 (10.78.0)");
+  if (!o.security.empty() && o.discovery == "server")
+    throw InputError("--security with --discovery server: Fast DDS 2.9 has no secure discovery "
+                     "server (it came in 2.10); use --discovery peers");
+  const fs::path security = o.security.empty() ? fs::path() : fs::absolute(o.security).lexically_normal();
+  if (!security.empty())
+    for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"})
+      if (!fs::is_regular_file(security / f))
+        throw InputError("--security " + o.security + ": no " + f + " (deploy/security/make-pki.sh makes it)");
   const Scenario original = load_scenario(o.scenario, o.seed);
   fs::create_directories(fs::path(o.out) / "results");
   fs::create_directories(fs::path(o.out) / "qos");
@@ -159,6 +167,18 @@ void write_compose(const ComposeOptions& o) {
       << "      - \"./formations:" << mount << "/formations:ro\"\n"
       << "      - \"./qos:" << mount << "/qos:ro\"\n";
     if (s.writes_results) y << "      - \"./results:" << mount << "/results\"\n";
+    if (!security.empty() && s.name != "discovery-server") {
+      // Its own key and nobody else's (the identity its participant's name maps to).
+      const std::string participant = s.name.rfind("robot-", 0) == 0 ? "echelon.robot." + s.name.substr(6) : "echelon." + s.name;
+      const std::string who = dds::security_identity(participant);
+      if (!fs::is_directory(security / who))
+        throw InputError("--security " + o.security + ": no identity " + who + " (make-pki.sh OUT with the robot ids)");
+      for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"})
+        y << "      - \"" << (security / f).string() << ":" << mount << "/security/" << f << ":ro\"\n";
+      y << "      - \"" << (security / who).string() << ":" << mount << "/security/" << who << ":ro\"\n"
+        << "    environment:\n"
+        << "      ECHELON_SECURITY: " << mount << "/security\n";
+    }
     // A stopped service stops for good: restarts are the launcher's (echelon run), which
     // adds --resume; compose would start the same command again.
     y << "    restart: \"no\"\n"

@@ -21,6 +21,8 @@ struct ComposeOptions {
   std::string qos;  // the profiles the containers' are made from (default: the project's)
   std::string log_level = "info";
   bool mcap = false;
+  std::string security;  // a folder of deploy/security/make-pki.sh: each container mounts the
+                         // CAs, the governance and its own identity only
   std::optional<std::uint64_t> seed;
 };
 

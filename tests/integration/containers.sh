@@ -5,7 +5,8 @@
 #   containers.sh ECHELON ROOT OUT DOMAIN IMAGE_TAR lockstep|realtime
 #  lockstep: the short circle, one container per service, on the host's network and IPC
 #    (loopback and shared memory) and on a network of their own (an address each, UDP only,
-#    discovery through a discovery server container), gives the plain multi-process run's
+#    discovery through a discovery server container; and the same with DDS Security, each
+#    container holding its own identity only), gives the plain multi-process run's
 #    trajectory.csv byte for byte.
 #  realtime: the line-to-wedge switch at 2x on the host network; `docker-compose stop` of robot
 #    3's container 8 s in: the simulator takes it for lost and the supervisor re-plans without
@@ -39,12 +40,21 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain IMAGE=$image MODE=$mode "$ro
       --image echelon:test --domain "$DOMAIN"
     "$ECHELON" --log-level warn deploy compose "$ROOT/tests/data/short-circle.yaml" --out "$OUT/bridge" \
       --image echelon:test --domain "$DOMAIN" --network bridge --discovery server
+    "$ROOT/deploy/security/make-pki.sh" "$OUT/pki" 0 1 2 3 > /dev/null
+    "$ECHELON" --log-level warn deploy compose "$ROOT/tests/data/short-circle.yaml" --out "$OUT/secure" \
+      --image echelon:test --domain "$DOMAIN" --network bridge --security "$OUT/pki"
     up "$OUT/host"
     up "$OUT/bridge"
+    up "$OUT/secure"
     "$ECHELON" --log-level warn run "$OUT/host/scenario.yaml" --out "$OUT/plain" --domain "$DOMAIN"
     cmp "$OUT/host/results/trajectory.csv" "$OUT/plain/trajectory.csv"
     cmp "$OUT/bridge/results/trajectory.csv" "$OUT/plain/trajectory.csv"
-    echo "containers (host network, own network with a discovery server) = processes: $(wc -l < "$OUT/plain/trajectory.csv") lines"
+    cmp "$OUT/secure/results/trajectory.csv" "$OUT/plain/trajectory.csv"
+    echo "containers (host network; own network with a discovery server; own network with DDS Security) = processes: $(wc -l < "$OUT/plain/trajectory.csv") lines"
+    # A secure container holds its own key and no other: robot 2 mounts robot_2 alone.
+    grep -q "pki/robot_2:/echelon/security/robot_2:ro" "$OUT/secure/docker-compose.yml"
+    [ "$(grep -c "/security/robot_2:ro" "$OUT/secure/docker-compose.yml")" = 1 ]
+    ! grep -q "unauthorized" "$OUT/secure.log"
     grep -q "ipc: host" "$OUT/host/docker-compose.yml"
     grep -q "ipv4_address: 10.78.0." "$OUT/bridge/docker-compose.yml"
   else

@@ -4,7 +4,8 @@
 # the manager, the recorder (and the discovery server), host b robots 0-1, host c robots 2-3;
 # every participant is on UDP over its host's address only, no shared memory.
 #  hosts.sh ECHELON ROOT OUT DOMAIN lockstep|realtime
-#  1. (lockstep) Lockstep across the hosts, discovering by initial peers and through a discovery server,
+#  1. (lockstep) Lockstep across the hosts, discovering by initial peers, through a discovery
+#     server, and by initial peers with DDS Security (echelon --security),
 #     gives the single-host run's trajectory.csv byte for byte, and the data did cross the
 #     hosts' links.
 #  2. (realtime) Real time through the discovery server, which is SIGKILLed 2 s in: the launcher starts
@@ -41,10 +42,15 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain MODE=$mode "$root/scripts/ne
   b1=$(rx b)
   "$ECHELON" --log-level warn run "$ROOT/tests/data/short-circle.yaml" --hosts "$OUT/server.yaml" \
     --out "$OUT/server" --domain "$DOMAIN"
+  "$ROOT/deploy/security/make-pki.sh" "$OUT/pki" 0 1 2 3 > /dev/null
+  "$ECHELON" --log-level warn --security "$OUT/pki" run "$ROOT/tests/data/short-circle.yaml" \
+    --hosts "$OUT/peers.yaml" --out "$OUT/secure" --domain "$DOMAIN" 2> "$OUT/secure.log"
+  ! grep -q unauthorized "$OUT/secure.log"
   "$ECHELON" --log-level warn run "$ROOT/tests/data/short-circle.yaml" --out "$OUT/single" --domain "$DOMAIN"
   cmp "$OUT/peers/trajectory.csv" "$OUT/single/trajectory.csv"
   cmp "$OUT/server/trajectory.csv" "$OUT/single/trajectory.csv"
-  echo "lockstep over three hosts (peers, server) = one host: $(wc -l < "$OUT/single/trajectory.csv") lines"
+  cmp "$OUT/secure/trajectory.csv" "$OUT/single/trajectory.csv"
+  echo "lockstep over three hosts (peers, server, peers with DDS Security) = one host: $(wc -l < "$OUT/single/trajectory.csv") lines"
   # 401 ticks of four robots: host b received the world of every tick and the poses of robots 2 and 3.
   echo "host b received $((b1 - b0)) bytes during the peers run"
   [ $((b1 - b0)) -gt 1000000 ] || { echo "too little crossed to host b"; exit 1; }
