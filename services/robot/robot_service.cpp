@@ -101,7 +101,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       std::vector<dds::GuidPrefix> prefixes;                 // the writers' participants
       const std::int64_t now = wall_ns();
       while (reader->take_next_sample(&m, &info) == dds::ReturnCode::RETCODE_OK)
-        if (info.valid_data && m.robot_id() != loop_.o_.robot_id) {
+        if (info.valid_data && m.robot_id() != loop_.o_.robot_id && dds::admitted(m, info.publication_handle)) {
           if (const auto problem = inbound::check(m, loop_.bounds_)) {
             loop_.refusals_.add("echelon/robot_pose", "from robot " + std::to_string(m.robot_id()) + ": " + *problem);
             continue;

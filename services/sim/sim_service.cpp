@@ -58,7 +58,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
     dds::fdds::SampleInfo info;
     std::lock_guard<std::mutex> lock(mutex_);
     while (reader->take_next_sample(&t, &info) == dds::ReturnCode::RETCODE_OK) {
-      if (!info.valid_data) continue;
+      if (!info.valid_data || !dds::admitted(t, info.publication_handle)) continue;
       const auto it = index_.find(t.robot_id());
       if (it == index_.end()) continue;  // a stranger on our domain
       const std::size_t i = it->second;

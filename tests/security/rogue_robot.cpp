@@ -18,6 +18,24 @@
 
 namespace edds = echelon::dds;
 
+namespace {
+
+// Writes, for a second, 50 full-torque commands that say they are robot `other`'s.
+void forge_torques(edds::fdds::DataWriter* torque, std::uint32_t other) {
+  for (std::uint64_t tick = 1; tick <= 50; ++tick) {
+    echelon::msg::WheelTorque t;
+    t.robot_id(other);
+    t.tick(tick * 2000);
+    t.tau_l(5.0);
+    t.tau_r(-5.0);
+    torque->write(&t);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::printf("forged torques of robot %u written\n", other);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   if (argc != 4) {
     std::fprintf(stderr, "usage: rogue_robot DOMAIN ID OTHER_ID\n");
@@ -67,6 +85,9 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     std::printf("own torque writer matched %d readers\n", status.current_count);
+    // A granted writer, forged contents: torques in its own partition that claim to be robot
+    // OTHER's. The fleet must drop them (the simulator and the recorder log it).
+    forge_torques(own_torque, other);
   }
   return 0;
 }

@@ -13,6 +13,7 @@
 #include <csignal>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <set>
 #include <cstdlib>
@@ -141,7 +142,59 @@ class AuthenticationLog : public fdds::DomainParticipantListener {
     else
       log::warn("dds: {}: an unauthorized participant ({}) was refused", p->get_qos().name().to_string(), guid.str());
   }
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
 };
+// The robot each discovered writer speaks for: the robot_<id> of its partition (security only:
+// the listener below is set on secure participants).
+class WriterRobots {
+ public:
+  void discovered(const eprosima::fastrtps::rtps::GUID_t& guid, const std::vector<std::string>& partitions) {
+    std::optional<std::uint32_t> robot;
+    for (const auto& name : partitions)
+      if (name.rfind("robot_", 0) == 0 && name.find_first_not_of("0123456789", 6) == std::string::npos && name.size() > 6)
+        robot = static_cast<std::uint32_t>(std::stoul(name.substr(6)));
+    std::lock_guard<std::mutex> lock(mutex_);
+    robot_of_[guid] = robot;
+  }
+  bool admits(const fdds::InstanceHandle_t& writer, std::uint32_t claimed) {
+    eprosima::fastrtps::rtps::GUID_t guid;
+    eprosima::fastrtps::rtps::iHandle2GUID(guid, writer);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = robot_of_.find(guid);
+    // A writer not discovered yet: a sample can come in before the discovery callback has run
+    // (dropping it would lose a lockstep tick). A forger's writer is discovered like any other,
+    // and checked from then on.
+    if (it == robot_of_.end() || it->second == claimed) return true;
+    ++forged_;
+    if (warned_.insert(guid).second) {
+      std::ostringstream who;
+      who << guid;
+      log::warn("dds: dropped a sample for robot {} from writer {} ({}): a robot speaks only in its "
+                "own partition (counted; logged once per writer)", claimed, who.str(),
+                it->second ? "in robot_" + std::to_string(*it->second) : "in no robot's partition");
+    }
+    return false;
+  }
+  std::uint64_t forged() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return forged_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::optional<std::uint32_t>> robot_of_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> warned_;
+  std::uint64_t forged_ = 0;
+};
+WriterRobots g_writer_robots;
+
+void AuthenticationLog::on_publisher_discovery(fdds::DomainParticipant*,
+                                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+  if (info.status != Status::DISCOVERED_WRITER && info.status != Status::CHANGED_QOS_WRITER) return;
+  g_writer_robots.discovered(info.info.guid(), info.info.m_qos.m_partition.names());
+}
+
 AuthenticationLog g_authentication_log;
 
 class DiscoveryLog : public fdds::DomainParticipantListener {
@@ -163,6 +216,13 @@ class DiscoveryLog : public fdds::DomainParticipantListener {
 };
 
 }  // namespace
+
+bool sent_by_robot(const fdds::InstanceHandle_t& writer, std::uint32_t claimed_robot) {
+  static const bool secure = !security_dir().empty();
+  return !secure || g_writer_robots.admits(writer, claimed_robot);
+}
+
+std::uint64_t forged_samples() { return g_writer_robots.forged(); }
 
 std::set<std::string> participants_on(std::uint32_t domain, const std::string& file,
                                       std::chrono::milliseconds listen,

@@ -14,6 +14,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "echelon.h"
 #include "echelon/common/guarded_type.hpp"
 
 #include <atomic>
@@ -114,6 +115,22 @@ class Participant {
   std::map<std::string, fdds::Subscriber*> subscribers_;
 };
 
+// Whose a sample is. Under DDS Security a robot's writers are in its own partition (its
+// permissions grant no other), so a sample is its robot's only when the id it carries is its
+// writer's partition's: a robot holding a valid certificate could otherwise speak for another
+// inside its own partition. Without security this is not checked (partitions are a convention
+// there, not a guarantee). A sample that fails is dropped and its writer logged once.
+bool sent_by_robot(const fdds::InstanceHandle_t& writer, std::uint32_t claimed_robot);
+// The samples that say which robot they are of (and so whose writer must be in its partition).
+inline bool admitted(const msg::RobotPose& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
+inline bool admitted(const msg::WheelTorque& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
+inline bool admitted(const msg::LinkStatus& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.to_id()); }  // the receiving robot reports
+inline bool admitted(const msg::NetStatus& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
+template <class T>
+bool admitted(const T&, const fdds::InstanceHandle_t&) { return true; }
+// How many samples sent_by_robot has dropped in this process.
+std::uint64_t forged_samples();
+
 // Takes every sample in the listener thread into a queue and wakes the service's loop.
 template <class T>
 class Inbox : public fdds::DataReaderListener {
@@ -128,7 +145,7 @@ class Inbox : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     std::vector<Item> got;
     while (reader->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK)
-      if (info.valid_data) got.push_back({sample, info.publication_handle});
+      if (info.valid_data && admitted(sample, info.publication_handle)) got.push_back({sample, info.publication_handle});
     if (got.empty()) return;
     {
       std::lock_guard<std::mutex> lock(mutex_);
