@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <regex>
+#include <tuple>
 #include <sstream>
 #include <vector>
 
@@ -47,21 +49,41 @@ std::string list(const std::vector<std::string>& items) {
 }
 
 // The resolved scenario names its rules and formations by absolute paths of this machine: the
-// folder gets copies, named relative to the scenario file (as in the container).
-std::string self_contained(std::string yaml, const std::string& out) {
-  for (const auto& [key, folder] : {std::pair<std::string, std::string>{"rules_dir", "rules"},
-                                    {"shapes_dir", "formations"}}) {
-    // The key in block or flow style, its value a plain or quoted scalar.
-    const std::regex entry("([\\s{,]" + key + ": )(\"(?:[^\"\\\\]|\\\\.)*\"|'[^']*'|[^,}\\n]+)");
-    std::smatch m;
-    if (!std::regex_search(yaml, m, entry))
-      throw InputError("the resolved scenario has no " + key + " (cannot make the deployment folder)");
-    const fs::path from = YAML::Load(m[2].str()).as<std::string>();
-    fs::remove_all(fs::path(out) / folder);
-    fs::copy(from, fs::path(out) / folder, fs::copy_options::recursive);
-    yaml = m.prefix().str() + m[1].str() + folder + m.suffix().str();
+// folder gets copies, named relative to the scenario file (as in the container). Edited as a
+// tree (yaml-cpp keeps every scalar's text, so the numbers reload to the same bits).
+std::string self_contained(const std::string& yaml, const std::string& source, const std::string& out) {
+  YAML::Node root = YAML::Load(yaml);
+  struct Copy {
+    YAML::Node entry;
+    fs::path from, to;
+    const char* folder;
+  };
+  std::vector<Copy> copies;
+  for (const auto& [section, key, folder] : {std::tuple<const char*, const char*, const char*>{"controllers", "rules_dir", "rules"},
+                                             {"formation", "shapes_dir", "formations"}}) {
+    YAML::Node entry = root[section][key];
+    if (!entry.IsScalar())
+      throw InputError(source + ": the resolved scenario has no " + section + "." + key + " (cannot make the deployment folder)");
+    copies.push_back({entry, fs::weakly_canonical(entry.as<std::string>()), fs::weakly_canonical(fs::path(out) / folder), folder});
   }
-  return yaml;
+  // Every check before anything is written: the copy replaces the folder, so never the source
+  // itself, nor a folder holding it.
+  const auto inside = [](const fs::path& a, const fs::path& b) {
+    const auto [end, _] = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
+    return end == b.end();
+  };
+  for (const auto& c : copies)
+    if (inside(c.from, c.to) || inside(c.to, c.from))
+      throw InputError("--out " + out + ": its " + c.folder + "/ would replace the scenario's own " + c.from.string() + ": give another folder");
+  fs::create_directories(out);
+  for (auto& c : copies) {
+    fs::remove_all(c.to);
+    fs::copy(c.from, c.to, fs::copy_options::recursive);
+    c.entry = c.folder;
+  }
+  YAML::Emitter text;
+  text << root;
+  return std::string("# resolved from ") + source + ", for a compose folder\n" + text.c_str() + "\n";
 }
 
 }  // namespace
@@ -85,12 +107,15 @@ void write_compose(const ComposeOptions& o) {
       if (!fs::is_regular_file(security / f))
         throw InputError("--security " + o.security + ": no " + f + " (deploy/security/make-pki.sh makes it)");
   const Scenario original = load_scenario(o.scenario, o.seed);
+  const std::string scenario_file = (fs::path(o.out) / "scenario.yaml").string();
+  if (fs::exists(scenario_file) && fs::equivalent(scenario_file, o.scenario))
+    throw InputError("--out " + o.out + ": its scenario.yaml is the scenario given: give another folder");
+  const std::string text = self_contained(original.resolved_yaml, o.scenario, o.out);
   fs::create_directories(fs::path(o.out) / "results");
   fs::create_directories(fs::path(o.out) / "qos");
-  const std::string scenario_file = (fs::path(o.out) / "scenario.yaml").string();
   {
     std::ofstream f(scenario_file);
-    f << self_contained(original.resolved_yaml, o.out);
+    f << text;
     if (!f) throw InputError(scenario_file + ": cannot write");
   }
   const Scenario sc = load_scenario(scenario_file);  // it must load as the containers will

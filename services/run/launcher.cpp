@@ -125,7 +125,11 @@ bool launcher_gone() {
 
 void name_as_launcher() { setenv(kLauncherPidVariable, std::to_string(getpid()).c_str(), 1); }
 
-int run(const Options& o) {
+int run(const Options& given) {
+  // Absolute: the discovery server runs in its log's folder (its backup files go there), and
+  // the paths handed to children must not depend on where they run.
+  Options o = given;
+  if (!o.out.empty()) o.out = fs::absolute(o.out).lexically_normal().string();
   // Resolve once (random poses drawn with the seed), write it, and run from what was written:
   // every process, and an in-process rerun, reads the same file.
   const Scenario original = load_scenario(o.scenario, o.seed);
@@ -225,7 +229,8 @@ int run(const Options& o) {
     const Host& at = hosts->host_of("discovery_server");
     server.emplace();
     server->name = "discovery server";
-    server->args = {"fast-discovery-server", "-x", host_qos.at("discovery_server")};
+    // (setpriv: it dies with the launcher, as the echelon services do by die_with_launcher)
+    server->args = {"setpriv", "--pdeathsig", "TERM", "fast-discovery-server", "-x", host_qos.at("discovery_server")};
     server->echelon = false;
     server->prefix = at.exec;
     server->host = at.name;

@@ -383,6 +383,8 @@ int run_sim(const Options& o) {
   for (std::size_t i = 0; i < n; ++i)
     if (const auto r = torques.refused(i))
       log::warn("robot {}: {} torque command(s) refused over the run", robots[i].id, r);
+  if (const auto forged = dds::forged_samples())
+    log::warn("{} sample(s) speaking for another robot than their writer's were dropped over the run", forged);
   refusals.log_totals();
   if (loop_us.size() > 10) {
     std::sort(loop_us.begin(), loop_us.end());

@@ -9,7 +9,7 @@
 #    container holding its own identity only), gives the plain multi-process run's
 #    trajectory.csv byte for byte.
 #  realtime: the line-to-wedge switch at 2x on the host network; `docker-compose stop` of robot
-#    3's container 8 s in: the simulator takes it for lost and the supervisor re-plans without
+#    3's container 4 s after the first tick: the simulator takes it for lost and the supervisor re-plans without
 #    it, the run goes to its end, and followers 1 and 2 hold the formation.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4 image=$5 mode=$6
@@ -54,7 +54,7 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain IMAGE=$image MODE=$mode "$ro
     # A secure container holds its own key and no other: robot 2 mounts robot_2 alone.
     grep -q "pki/robot_2:/echelon/security/robot_2:ro" "$OUT/secure/docker-compose.yml"
     [ "$(grep -c "/security/robot_2:ro" "$OUT/secure/docker-compose.yml")" = 1 ]
-    ! grep -q "unauthorized" "$OUT/secure.log"
+    if grep unauthorized "$OUT/secure.log"; then echo "a participant of the secure containers was refused"; exit 1; fi
     grep -q "ipc: host" "$OUT/host/docker-compose.yml"
     grep -q "ipv4_address: 10.78.0." "$OUT/bridge/docker-compose.yml"
   else

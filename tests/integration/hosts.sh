@@ -23,8 +23,8 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain MODE=$mode "$root/scripts/ne
   set -euo pipefail
   source "$ROOT/tests/integration/fleet.sh"
   ns=echelon$$-   # named namespaces are seen machine-wide: a name of this run only
+  trap "\"$ROOT/scripts/netns-hosts\" down \"$ns\" a b c" EXIT  # (set first: a partial up is undone too)
   "$ROOT/scripts/netns-hosts" up "$ns" a b c
-  trap "\"$ROOT/scripts/netns-hosts\" down \"$ns\" a b c" EXIT
   hosts() {  # hosts DISCOVERY SERVICES-OF-A
     printf "discovery: %s\nhosts:\n" "$1"
     printf "  a: {address: 10.77.0.1, services: [%s], exec: [ip, netns, exec, %sa]}\n" "$2" "$ns"
@@ -45,7 +45,7 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain MODE=$mode "$root/scripts/ne
   "$ROOT/deploy/security/make-pki.sh" "$OUT/pki" 0 1 2 3 > /dev/null
   "$ECHELON" --log-level warn --security "$OUT/pki" run "$ROOT/tests/data/short-circle.yaml" \
     --hosts "$OUT/peers.yaml" --out "$OUT/secure" --domain "$DOMAIN" 2> "$OUT/secure.log"
-  ! grep -q unauthorized "$OUT/secure.log"
+  if grep unauthorized "$OUT/secure.log"; then echo "a participant of the secure run was refused"; exit 1; fi
   "$ECHELON" --log-level warn run "$ROOT/tests/data/short-circle.yaml" --out "$OUT/single" --domain "$DOMAIN"
   cmp "$OUT/peers/trajectory.csv" "$OUT/single/trajectory.csv"
   cmp "$OUT/server/trajectory.csv" "$OUT/single/trajectory.csv"
@@ -55,7 +55,7 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain MODE=$mode "$root/scripts/ne
   echo "host b received $((b1 - b0)) bytes during the peers run"
   [ $((b1 - b0)) -gt 1000000 ] || { echo "too little crossed to host b"; exit 1; }
   grep -q "<address>10.77.0.2</address>" "$OUT/peers/hosts/b.xml"
-  ! grep -q "SHM\|127.0.0.1" "$OUT/peers/hosts/b.xml"
+  if grep -n "SHM\|127.0.0.1" "$OUT/peers/hosts/b.xml"; then echo "the profile of host b names loopback or shared memory"; exit 1; fi
   exit 0
   fi
 

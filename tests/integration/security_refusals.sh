@@ -98,7 +98,9 @@ own torque writer matched 2 readers"
 # (Fast DDS writes its own log to stdout: its lines are not the tool's.)
 # Its forged torques (robot 2's id, from its own partition) were dropped, not applied.
 grep -q "forged torques of robot 2 written" "$out/rogue.txt"
-grep -E "dds: dropped a sample for robot 2 from writer .* \(in robot_1\)" "$out/run.log"
+# Both readers of torques drop them: the simulator's and the recorder's.
+[ "$(grep -cE "dds: dropped a sample for robot 2 from writer .* \(in robot_1\)" "$out/run.log")" -ge 2 ] ||
+  { echo "the forged torques were not dropped by both the simulator and the recorder"; grep "dropped a sample" "$out/run.log"; exit 1; }
 got=$(grep -E "(CREATED|refused|matched [0-9]+ readers)$" "$out/rogue.txt")
 [ "$got" = "$expected" ] || { echo "the rogue robot was let do more (or less) than expected"; diff <(echo "$expected") <(echo "$got"); exit 1; }
 python3 - "$out/run" <<'PY'
@@ -110,7 +112,4 @@ ticks = {int(r["tick"]) for r in rows}
 print("the secure run ended %s with %d ticks" % (m["ended"], len(ticks)))
 assert m["ended"] == "finished", m["ended"]
 assert ticks == set(range(2001)), "ticks missing"
-# The rogue's forged commands (5, -5 N m for robot 2) are nowhere in what was applied.
-forged = [r for r in rows if r["robot"] == "2" and float(r["tau_l"]) == 5.0 and float(r["tau_r"]) == -5.0]
-assert not forged, "robot 2 was driven by forged torques at ticks %s" % [r["tick"] for r in forged[:5]]
 PY

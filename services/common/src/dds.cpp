@@ -5,6 +5,7 @@
 #include "echelon/common/log.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -148,11 +149,22 @@ class AuthenticationLog : public fdds::DomainParticipantListener {
 // the listener below is set on secure participants).
 class WriterRobots {
  public:
+  // Runs on the library's discovery thread, before access control has checked the writer's
+  // partitions: whatever a peer names there must not throw. A robot's writer is in exactly one
+  // partition robot_<id> (a 32-bit id); anything else speaks for no robot.
   void discovered(const eprosima::fastrtps::rtps::GUID_t& guid, const std::vector<std::string>& partitions) {
     std::optional<std::uint32_t> robot;
-    for (const auto& name : partitions)
-      if (name.rfind("robot_", 0) == 0 && name.find_first_not_of("0123456789", 6) == std::string::npos && name.size() > 6)
-        robot = static_cast<std::uint32_t>(std::stoul(name.substr(6)));
+    int robot_partitions = 0;
+    for (const auto& name : partitions) {
+      if (name.rfind("robot_", 0) != 0) continue;
+      ++robot_partitions;
+      std::uint32_t id = 0;
+      const char* first = name.data() + 6;
+      const char* last = name.data() + name.size();
+      const auto [end, error] = std::from_chars(first, last, id);
+      if (first != last && error == std::errc() && end == last) robot = id;
+    }
+    if (robot_partitions != 1) robot.reset();
     std::lock_guard<std::mutex> lock(mutex_);
     robot_of_[guid] = robot;
   }
@@ -192,7 +204,11 @@ void AuthenticationLog::on_publisher_discovery(fdds::DomainParticipant*,
                                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
   if (info.status != Status::DISCOVERED_WRITER && info.status != Status::CHANGED_QOS_WRITER) return;
-  g_writer_robots.discovered(info.info.guid(), info.info.m_qos.m_partition.names());
+  try {
+    g_writer_robots.discovered(info.info.guid(), info.info.m_qos.m_partition.names());
+  } catch (const std::exception& e) {  // (out of memory: never into the library's thread)
+    log::error("dds: a discovered writer's partitions could not be recorded: {}", e.what());
+  }
 }
 
 AuthenticationLog g_authentication_log;

@@ -87,7 +87,9 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
       r.only(n, key, {"address", "services", "robots", "exec"});
       h.address = r.text(n, key, "address");
       in_addr parsed{};
-      if (!h.address.empty()) {
+      if (h.address.empty() && n["address"].IsDefined()) {
+        r.problem(n["address"], key + ".address", "must be an IPv4 address");
+      } else if (!h.address.empty()) {
         if (inet_pton(AF_INET, h.address.c_str(), &parsed) != 1 || parsed.s_addr == 0)
           r.problem(n["address"], key + ".address", "'" + h.address + "' is not an IPv4 address of an interface");
         else if (const auto [at, fresh] = address_host.emplace(h.address, h.name); !fresh)
@@ -181,6 +183,17 @@ void uses_host_transport(XMLDocument& doc, XMLElement* rtps) {
   rtps->InsertAfterChild(user, builtin);
 }
 
+void strip_comments(tinyxml2::XMLNode* node) {
+  for (tinyxml2::XMLNode* child = node->FirstChild(); child;) {
+    tinyxml2::XMLNode* next = child->NextSibling();
+    if (child->ToComment())
+      node->DeleteChild(child);
+    else
+      strip_comments(child);
+    child = next;
+  }
+}
+
 void save(XMLDocument& doc, const std::string& file) {
   if (doc.SaveFile(file.c_str()) != tinyxml2::XML_SUCCESS) throw InputError(file + ": cannot write");
 }
@@ -204,6 +217,8 @@ std::map<std::string, std::string> write_host_profiles(const HostsFile& hosts,
     XMLElement* rtps = participant ? participant->FirstChildElement("rtps") : nullptr;
     if (!rtps) throw InputError(base + ": no <participant profile_name=\"echelon.participant\"> with <rtps> to adapt to host " + h.name);
 
+    // The base's comments describe the base (loopback, shared memory): not this host's file.
+    strip_comments(&doc);
     // The base's transports go (loopback and shared memory); the host's UDP comes instead.
     if (XMLElement* old = profiles->FirstChildElement("transport_descriptors")) profiles->DeleteChild(old);
     XMLElement* descriptors = doc.NewElement("transport_descriptors");
