@@ -78,19 +78,21 @@ pid_t spawn(const Child& c) {
   return pid;
 }
 
-// Reaps children that have exited; true when all of `which` are done.
+// Reaps a child that has exited; true once it is done.
+bool reap(Child& c) {
+  if (c.done) return true;
+  int status = 0;
+  if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+    c.done = true;
+    c.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  return c.done;
+}
+
+// Reaps children that have exited; true when all are done.
 bool reap(std::vector<Child>& children) {
   bool all = true;
-  for (auto& c : children) {
-    if (c.done) continue;
-    int status = 0;
-    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
-      c.done = true;
-      c.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    } else {
-      all = false;
-    }
-  }
+  for (auto& c : children) all = reap(c) && all;
   return all;
 }
 
@@ -293,21 +295,19 @@ int run(const Options& given) {
     // back sooner, with the same GUID, renews that lease, and they never tell it anything (a
     // newcomer would find nobody through it). The others talk directly meanwhile.
     if (server && !dds::g_stop && !children.back().done) {
-      std::vector<Child> one{*server};
-      if (!one[0].done && reap(one)) {
+      if (!server->done && reap(*server)) {
         server_died = std::chrono::steady_clock::now();
-        log::warn("the discovery server died (status {}){}", one[0].status,
-                  one[0].restarts < kRestarts ? ": starting it again once the clients' lease of it has run out" : "");
+        log::warn("the discovery server died (status {}){}", server->status,
+                  server->restarts < kRestarts ? ": starting it again once the clients' lease of it has run out" : "");
       }
-      if (one[0].done && one[0].restarts < kRestarts &&
+      if (server->done && server->restarts < kRestarts &&
           std::chrono::steady_clock::now() - server_died > kServerLease + std::chrono::seconds(1)) {
-        ++one[0].restarts;
-        log::warn("the discovery server starts again ({} of {} restarts)", one[0].restarts, kRestarts);
-        one[0].done = false;
-        one[0].status = -1;
-        one[0].pid = spawn(one[0]);
+        ++server->restarts;
+        log::warn("the discovery server starts again ({} of {} restarts)", server->restarts, kRestarts);
+        server->done = false;
+        server->status = -1;
+        server->pid = spawn(*server);
       }
-      *server = one[0];
     }
     const Child& recorder = children.front();
     const bool core_done = recorder.done && children.back().done;  // record, sim
@@ -345,17 +345,17 @@ int run(const Options& given) {
       c.status = 137;
     }
   if (killed) std::system("fastdds shm clean >/dev/null 2>&1");  // segments of killed processes
-  if (server && !server->done) {  // last: the others may need it to the end
+  if (server && !reap(*server)) {  // last: the others may need it to the end
     kill(server->pid, SIGTERM);
-    std::vector<Child> one{*server};
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-    while (!reap(one) && std::chrono::steady_clock::now() < until)
+    while (!reap(*server) && std::chrono::steady_clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (!one[0].done) {
+    if (!server->done) {
       kill(server->pid, SIGKILL);
       waitpid(server->pid, nullptr, 0);
     }
   }
+
   // Killed for good, the recorder wrote no metrics: they are made here from what it had
   // flushed, marked as such.
   if (const Child& recorder = children.front(); recorder.status != 0 && recorder.status != 130)
