@@ -6,7 +6,8 @@
 # made here with deploy/security/). Per mode, medians over the
 # rounds: the control tick, the run's wall time, the start-up (from the launcher's first line
 # to the simulator's "robots up": process start, discovery and, secure, every pair's
-# authentication handshake), and a robot process's peak memory and CPU time (user + system).
+# authentication handshake), and the peak memory and CPU time (user + system) of a robot process
+# (the median robot's) and of the simulator, the manager and the recorder.
 #   bench/security_cost.sh [ROUNDS (default 3)] [BUILD_DIR (default build)] [ROBOTS... (4 16)]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -47,7 +48,12 @@ tick = re.search(r"control loop over DDS.*median ([0-9.]+) us", text).group(1)
 wall = re.search(r"done: .* in ([0-9.]+) s", text).group(1)
 rss = sorted(float(x) for x in re.findall(r"robot \d+: peak resident memory ([0-9.]+) MB", text))
 cpu = sorted(float(x) for x in re.findall(r"robot \d+: peak resident memory [0-9.]+ MB, CPU ([0-9.]+) s", text))
-print(n, mode, tick, wall, (stamp(up) - stamp(first)).total_seconds(), rss[len(rss) // 2], cpu[len(cpu) // 2])
+# The services' own: memory and CPU of the simulator, the manager and the recorder.
+svc = []
+for who in ("simulator", "manager", "recorder"):
+    mem, sec = re.search(who + r": peak resident memory ([0-9.]+) MB, CPU ([0-9.]+) s", text).groups()
+    svc += [mem, sec]
+print(n, mode, tick, wall, (stamp(up) - stamp(first)).total_seconds(), rss[len(rss) // 2], cpu[len(cpu) // 2], *svc)
 PY
     done
   done
@@ -59,10 +65,11 @@ for n in sorted({int(r[0]) for r in rows}):
     got = {}
     for mode in ("plain", "udp", "secure"):
         rs = [r for r in rows if int(r[0]) == n and r[1] == mode]
-        got[mode] = [statistics.median(float(r[i]) for r in rs) for i in (2, 3, 4, 5, 6)]
-        tick, wall, start, rss, cpu = got[mode]
-        print("%2d robots %-6s tick %7.0f us   wall %6.2f s   start-up %5.2f s   robot %5.1f MB, CPU %5.2f s   (%d runs)" %
-              (n, mode, tick, wall, start, rss, cpu, len(rs)))
+        got[mode] = [statistics.median(float(r[i]) for r in rs) for i in range(2, 13)]
+        tick, wall, start, rss, cpu, sim_mb, sim_s, man_mb, man_s, rec_mb, rec_s = got[mode]
+        print("%2d robots %-6s tick %7.0f us   wall %6.2f s   start-up %5.2f s   robot %5.1f MB, CPU %5.2f s   "
+              "simulator %5.1f MB, %5.2f s   manager %5.1f MB, %5.2f s   recorder %5.1f MB, %5.2f s   (%d runs)" %
+              (n, mode, tick, wall, start, rss, cpu, sim_mb, sim_s, man_mb, man_s, rec_mb, rec_s, len(rs)))
     for base in ("plain", "udp"):
         p, s = got[base], got["secure"]
         print("%2d robots secure/%s: tick x%.2f, wall x%.2f, start-up %+.2f s, robot memory %+.1f MB, robot CPU x%.2f" %

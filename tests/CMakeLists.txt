@@ -31,7 +31,7 @@ target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_
 echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp
               common/test_failover.cpp common/test_inbound.cpp common/test_checkpoint.cpp
               common/test_safety_runs.cpp common/test_mcap.cpp
-              common/test_fleet_view.cpp common/test_ros2_messages.cpp)
+              common/test_fleet_view.cpp common/test_ros2_messages.cpp common/test_ready.cpp)
 target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager echelon_monitor_view echelon_ros2
                                           nlohmann_json::nlohmann_json)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -149,6 +149,11 @@ set_tests_properties(integration.monitor_page_in_a_browser PROPERTIES LABELS wal
 # The ROS 2 bridge, read and driven by Cyclone DDS with ROS 2's names and types (tests/ros2).
 add_subdirectory(ros2)
 echelon_dds_test(integration.ros2_bridge_is_read_by_cyclone ros2_bridge.sh 39 "${ECHELON_ROS2_READER}")
+# A secure fleet on domain 93, and the bridge's ROS side plain on domain 193 (--ros-domain,
+# --ros-plain).
+echelon_dds_test(integration.secure_fleet_is_read_by_plain_ros2_through_the_bridge ros2_bridge.sh 93
+                 "${ECHELON_ROS2_READER}" secure)
+set_tests_properties(integration.secure_fleet_is_read_by_plain_ros2_through_the_bridge PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.killed_leader_is_replaced_within_a_second leader_failure.sh 52 lockstep)
 # Real time under the sanitizers: a CI run had the three live agents wait 15 s for the
 # supervisor's plan after the SIGKILL (the simulator now sends the plan in force again every
@@ -214,14 +219,23 @@ add_test(NAME docs.generated_tables_agree_with_a_fresh_run
 set_tests_properties(docs.generated_tables_agree_with_a_fresh_run PROPERTIES
   LABELS report TIMEOUT 900 ENVIRONMENT "ECHELON=$<TARGET_FILE:echelon>")
 
+# How the recorder ends a real-time recording: the simulator's last word, or its death
+# (tests/tools/scripted_sim.cpp stands in for it).
+add_executable(scripted_sim tools/scripted_sim.cpp)
+target_link_libraries(scripted_sim PRIVATE echelon_dds echelon_common)
+echelon_dds_test(integration.recorder_ends_on_the_simulators_last_word recorder_end.sh 48
+                 $<TARGET_FILE:scripted_sim>)
+
 # DDS Security (docs/security.md): a secure run equals a plain one; only the fleet's own
 # participants join, each doing only what it is granted (a robot that tries more:
 # tests/security/rogue_robot.cpp); nothing in clear on the wire.
 add_executable(rogue_robot security/rogue_robot.cpp)
 target_link_libraries(rogue_robot PRIVATE echelon_dds)
+# Preloaded into the rogue robot: a library that does not check its own writers.
+add_library(unchecked_access MODULE security/unchecked_access.cpp)
 echelon_dds_test(integration.secure_run_equals_the_plain_run security_lockstep.sh 38)
 echelon_dds_test(integration.secure_fleet_refuses_strangers_and_overreach security_refusals.sh 37
-                 $<TARGET_FILE:rogue_robot>)
+                 $<TARGET_FILE:rogue_robot> $<TARGET_FILE:unchecked_access>)
 # (A real-time run at 2 x, with its own timing: not for the sanitizer suite.)
 set_tests_properties(integration.secure_fleet_refuses_strangers_and_overreach PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.secure_run_shows_no_payload_on_the_wire security_wire.sh 36)

@@ -14,20 +14,23 @@ W, T, P, Q, S, R, POSE, L, NQ, NS = ("echelon/world_state", "echelon/wheel_torqu
                                      "echelon/service_ready", "echelon/robot_pose", "echelon/link_status",
                                      "echelon/net_request", "echelon/net_status")
 ROBOTS = [T, POSE, L, NS]  # written by a robot, in its own partition
+EVERY = ["*"]              # the readers of the ready words read every speaker's partition
 ROS2 = ["rt/*"]            # the ROS 2 bridge's topics (it runs as the operator)
 
 # (publish, subscribe): lists of (topics, partitions or None)
 if who.startswith("robot_"):
-    rules = ([(ROBOTS, [who]), ([R], None)],
+    rules = ([(ROBOTS + [R], [who])],
              [([W, P, NQ], None), ([POSE], ["robot_*"])])
 else:
     rules = {
         # The simulator writes the world, and plans too: the plan in force again every second, and
         # the supervisor's when a leader is lost.
-        "sim": ([([W, P], None)], [([P, R], None), ([T], ["robot_*"])]),
-        "manager": ([([P, S, R], None)], [([P, Q, W], None)]),
+        # Its words (ready.hpp: that it ran to the end) in its own partition, as every service's.
+        "sim": ([([W, P], None), ([R], ["service_sim"])], [([P], None), ([T], ["robot_*"]), ([R], EVERY)]),
+        "manager": ([([P, S], None), ([R], ["service_manager"])], [([P, Q, W], None)]),
         # The recorder reads everything; it writes only its word that it is ready.
-        "recorder": ([([R], None)], [([W, P, Q, S, NQ], None), (ROBOTS, ["robot_*"])]),
+        "recorder": ([([R], ["service_recorder"])],
+                     [([W, P, Q, S, NQ], None), (ROBOTS, ["robot_*"]), ([R], EVERY)]),
         # The operator's tools (formation, net, status, monitor, the ROS 2 bridge, the launcher's
         # probe): requests, and what they show.
         "operator": ([([Q, NQ] + ROS2, None)], [([W, P, S] + ROS2, None), (ROBOTS, ["robot_*"])]),

@@ -128,6 +128,9 @@ void add_services(CLI::App& app) {
       ->check(CLI::Range(0u, dds::kMaxDomain));
   bridge->add_option("--ros-domain", b->ros_domain, "ROS 2's domain (ROS_DOMAIN_ID; default: the fleet's)")
       ->check(CLI::Range(0, static_cast<int>(dds::kMaxDomain)));
+  bridge->add_flag("--ros-plain", b->ros_plain,
+                   "with --security and --ros-domain: the ROS 2 side without security, for ROS 2 nodes "
+                   "outside the fleet's PKI (they read the fleet in clear and may request switches)");
   bridge->add_option("--scenario", b->scenario,
                      "the run's scenario (outlines, the leader's path, the checks of samples)")
       ->check(CLI::ExistingFile);

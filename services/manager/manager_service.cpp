@@ -113,6 +113,7 @@ int run_manager(const Options& o) {
     }
     items.clear();
   }
+  log::resources("manager");
   return dds::g_stop ? 130 : 0;
 }
 

@@ -38,6 +38,9 @@ int run_record(const Options& o) {
   p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
+  // The simulator's word that it ran to the end (ready.hpp).
+  dds::Inbox<msg::ServiceReady> word_inbox;
+  p.reader(topics.ready, "echelon.ready", &word_inbox, dds::kEveryPartition);
   // With --mcap, what else travels on the bus (requests and answers, the robots' poses).
   dds::Inbox<msg::RobotPose> pose_inbox;
   dds::Inbox<msg::FormationRequest> request_inbox;
@@ -227,18 +230,23 @@ int run_record(const Options& o) {
     log::error("recorder: the simulator's world writer did not appear within {} s",
                o.startup_timeout_s);
   bool sim_seen = false, sim_lost = false;
+  // The simulator said it ran to the end: once it is gone, the ticks still missing were
+  // dropped on the way (real time, best effort), not lost with it.
+  bool sim_finished = false;
+  std::vector<dds::Inbox<msg::ServiceReady>::Item> words;
   // Since when the simulator's writer is unmatched (none: it is there).
   bool gone = false;
   std::chrono::steady_clock::time_point gone_since{};
-  const std::uint64_t end_slack = lockstep ? 0 : static_cast<std::uint64_t>(std::llround(1.0 / period));
   while (heard && !dds::g_stop && next <= final_tick) {
-    // The simulator's state writer went away: nothing more will come (in real time, states
-    // may have been dropped on the way, so the last ticks can stay incomplete).
+    // The simulator's state writer went away: nothing more will come.
     if (states.matched() > 0) sim_seen = true;
     const bool sim_gone = sim_seen && states.matched() == 0;
     // Poll rather than wake on every sample: the recorder is not in the control loop, and a
     // wake-up per tick would take CPU from the processes that are.
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    word_inbox.drain(words, std::chrono::microseconds(0));
+    for (const auto& w : words) sim_finished = sim_finished || w.data.name() == ready::kSimFinished;
+    words.clear();
     states.drain(s_items, std::chrono::microseconds(0));
     for (auto& it : s_items)
       if (const auto problem = inbound::check(it.data, bounds)) {
@@ -274,15 +282,21 @@ int run_record(const Options& o) {
       gone = true;
       gone_since = std::chrono::steady_clock::now();
       if (mcap) mcap->flush();
-      if (next + end_slack <= final_tick)
+      if (!sim_finished)
         log::warn("recorder: the simulator went away at tick {} of {}: waiting up to {} s for it to "
                   "come back", next, final_tick, o.sim_grace_s);
     }
     if (!sim_gone) gone = false;
-    // Gone at the end (in real time the last states may have been dropped), or not back in time.
-    if (sim_gone && (next + end_slack > final_tick ||
-                     std::chrono::steady_clock::now() - gone_since > std::chrono::duration<double>(o.sim_grace_s))) {
+    // Gone after its last word, or gone and not back in time (a restarted simulator resumes).
+    if (sim_gone && (sim_finished || std::chrono::steady_clock::now() - gone_since >
+                                         std::chrono::duration<double>(o.sim_grace_s))) {
       flush(true);  // what was queued when it left has just been taken in: write it all
+      if (next <= final_tick && sim_finished) {
+        log::warn("recorder: the simulator finished; the world samples of its last {} tick(s) "
+                  "were dropped on the way", final_tick + 1 - next);
+        skipped += final_tick + 1 - next;
+        next = final_tick + 1;
+      }
       sim_lost = next <= final_tick;
       if (sim_lost) log::error("recorder: the simulator went away at tick {} of {}", next, final_tick);
       break;
@@ -320,6 +334,7 @@ int run_record(const Options& o) {
     log::warn("recorder: {} of {} ticks had no world sample (dropped on the way)", skipped,
               next);
   log::info("recorded {} rows ({} ticks) in {}", trajectory.rows(), next - skipped, o.out);
+  log::resources("recorder");
   return dds::g_stop ? 130 : (heard ? 0 : 1);
 }
 

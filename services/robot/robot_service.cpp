@@ -1,7 +1,6 @@
 // echelon robot --id N: one robot's agent. Its role and reference robot come from the formation
 // plan in force; a leader tracks the scenario's path, a follower runs its controller on its own
 // state and its reference robot's. Missing or stale data brakes the robot and is reported.
-#include <sys/resource.h>
 
 #include <atomic>
 #include <chrono>
@@ -570,11 +569,7 @@ int run_robot(const Options& o) {
   // Let the last torques and poses be acknowledged before the writers go away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   pose_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + t.tv_usec * 1e-6; };
-  log::info("robot {}: peak resident memory {:.1f} MB, CPU {:.2f} s", o.robot_id, usage.ru_maxrss / 1024.0,
-            seconds(usage.ru_utime) + seconds(usage.ru_stime));
+  log::resources("robot " + std::to_string(o.robot_id));
   return dds::g_stop ? 130 : 0;
 }
 

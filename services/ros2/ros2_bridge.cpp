@@ -82,9 +82,19 @@ int run(const Options& o) {
 
   RosSide ros;
   const std::uint32_t ros_domain = o.ros_domain < 0 ? o.domain : static_cast<std::uint32_t>(o.ros_domain);
+  // A fleet under DDS Security has a secure ROS side too, unless told otherwise: plain ROS 2
+  // nodes (not enrolled in the fleet's PKI) then read nothing. --ros-plain gives them a domain
+  // of their own without security: whatever runs there reads the fleet in clear and may request
+  // switches, which the bridge forwards with the operator's identity.
+  if (o.ros_plain && ros_domain == o.domain)
+    throw InputError("--ros-plain needs --ros-domain, another domain than the fleet's " + std::to_string(o.domain) +
+                     " (a participant is secure or plain, and the fleet's domain is secure)");
   if (ros_domain != o.domain)
     ros.own = std::make_unique<dds::Participant>(ros_domain, profiles, "echelon.ros2_bridge", nullptr,
-                                                 dds::late_participant_id());
+                                                 dds::late_participant_id(), o.ros_plain);
+  if (o.ros_plain && !dds::security_dir().empty())
+    log::warn("ros2-bridge: the ROS 2 side (domain {}) is without DDS Security (--ros-plain): anything on "
+              "that domain reads the fleet in clear and may request formation switches", ros_domain);
   ros.p = ros.own ? ros.own.get() : &fleet;
   ros.tf = ros.p->writer(ros.p->topic<tf2_msgs::msg::TFMessagePubSubType>(kTfTopic), "echelon.ros2.tf");
   ros.clock = ros.p->writer(ros.p->topic<rosgraph_msgs::msg::ClockPubSubType>(kClockTopic), "echelon.ros2");

@@ -14,6 +14,7 @@ namespace echelon::ros2 {
 struct Options {
   std::uint32_t domain = 0;   // the fleet's
   int ros_domain = -1;        // ROS 2's (ROS_DOMAIN_ID); -1: the fleet's
+  bool ros_plain = false;     // the ROS 2 side without DDS Security (on a domain of its own)
   std::string qos;
   std::string scenario;       // optional: outlines, the leader's path, the checks of samples
   double max_rate_hz = 50;    // odometry, transforms and clock at most this often (wall clock)

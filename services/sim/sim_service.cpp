@@ -228,7 +228,8 @@ int run_sim(const Options& o) {
   // Plans of the supervisor (robot loss, failover): the simulator makes them at the tick the
   // rule fires, so the same tick in every run, and names them in the world sample from then on.
   auto* plan_writer = p.writer(topics.plan, "echelon.plan");
-  p.reader(topics.ready, "echelon.ready", &ready_inbox);
+  p.reader(topics.ready, "echelon.ready", &ready_inbox, dds::kEveryPartition);
+  auto* finished_word = ready::speaker(p, topics, ready::kSimFinished);
 
   // Start when every robot, the recorder and the manager listen (states are volatile: a reader
   // that matches late misses tick 0), and every robot's torque writer is up.
@@ -375,8 +376,13 @@ int run_sim(const Options& o) {
     }
   }
   // Let every reader (the recorder above all) acknowledge the last states before the writer
-  // goes away.
+  // goes away; then say that this was the end (acknowledged too: it must be in before the
+  // recorder sees the simulator go).
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  if (!dds::g_stop) {
+    ready::say(finished_word, ready::kSimFinished);
+    finished_word->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  }
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   log::info("done: {:.0f} s simulated in {:.2f} s ({:.0f} x real time)", sc.run.duration_s, wall,
             sc.run.duration_s / wall);
@@ -384,7 +390,7 @@ int run_sim(const Options& o) {
     if (const auto r = torques.refused(i))
       log::warn("robot {}: {} torque command(s) refused over the run", robots[i].id, r);
   if (const auto forged = dds::forged_samples())
-    log::warn("{} sample(s) speaking for another robot than their writer's were dropped over the run", forged);
+    log::warn("{} sample(s) speaking for another participant than their writer were dropped over the run", forged);
   refusals.log_totals();
   if (loop_us.size() > 10) {
     std::sort(loop_us.begin(), loop_us.end());
@@ -392,6 +398,7 @@ int run_sim(const Options& o) {
     log::info("control loop over DDS, {} robots, {} ticks: median {:.1f} us, p99 {:.1f} us", n,
               loop_us.size(), at(0.5), at(0.99));
   }
+  log::resources("simulator");
   return dds::g_stop ? 130 : 0;
 }
 

@@ -7,28 +7,43 @@
 # wedge (accepted; the run's followers switch to it). Every pose received must be the run's own
 # (trajectory.csv at the stamp's tick, to the last bit), every transform its odometry's.
 # Cyclone is configured with the file docs/ros2.md gives ROS 2 users (deploy/ros2/cyclonedds.xml).
+# With `secure`, the fleet and the bridge's fleet side run under DDS Security, and the bridge's
+# ROS side is plain on a domain of its own (--ros-domain DOMAIN+100 --ros-plain): ROS 2 nodes
+# outside the fleet's PKI read it, and their requests still switch the fleet.
 set -euo pipefail
-echelon=$1 root=$2 out=$3 domain=$4 reader=$5
+echelon=$1 root=$2 out=$3 domain=$4 reader=$5 mode=${6:-plain}
 case "$reader" in missing:*) echo "${reader#missing:}"; exit 1 ;; esac
 rm -rf "$out" && mkdir -p "$out/ros2"
-# Real time at 4 x: 40 s of sim in 10 s.
-sed -E 's/realtime_factor: [0-9.]+/realtime_factor: 4/' "$root/tests/data/switch-realtime.yaml" |
+# Real time at 4 x: 40 s of sim in 10 s (secure: at 2 x, its tick costs twice the CPU).
+factor=4 security=() ros_domain=$domain bridge_ros=()
+if [ "$mode" = secure ]; then
+  factor=2 ros_domain=$((domain + 100))
+  "$root/deploy/security/make-pki.sh" "$out/pki" 0 1 2 3 > /dev/null
+  security=(--security "$out/pki") bridge_ros=(--ros-domain "$ros_domain" --ros-plain)
+fi
+sed -E "s/realtime_factor: [0-9.]+/realtime_factor: $factor/" "$root/tests/data/switch-realtime.yaml" |
   sed "s|\.\./\.\./|$root/|g" > "$out/switch.yaml"
-ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain READER=$reader "$root/scripts/netns-run" bash -c '
+ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain READER=$reader ROS_DOMAIN=$ros_domain \
+  SECURITY="${security[*]}" BRIDGE_ROS="${bridge_ros[*]}" "$root/scripts/netns-run" bash -c '
   set -euo pipefail
   source "$ROOT/tests/integration/fleet.sh"
-  "$ECHELON" ros2-bridge --domain "$DOMAIN" --scenario "$OUT/switch.yaml" 2> "$OUT/bridge.log" &
+  # (No path in them has a space: the test folders.)
+  "$ECHELON" $SECURITY ros2-bridge --domain "$DOMAIN" $BRIDGE_ROS --scenario "$OUT/switch.yaml" 2> "$OUT/bridge.log" &
   bridge=$!
   trap "kill $bridge 2> /dev/null || true" EXIT
   wait_for_line "ros2-bridge: fleet on domain" "$OUT/bridge.log"
-  "$ECHELON" run "$OUT/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
+  "$ECHELON" $SECURITY run "$OUT/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" 2> "$OUT/run.log" &
   run=$!
-  CYCLONEDDS_URI="file://$ROOT/deploy/ros2/cyclonedds.xml" "$READER" "$DOMAIN" 4 "$OUT/ros2" "not a shape!" no-such-shape wedge
+  CYCLONEDDS_URI="file://$ROOT/deploy/ros2/cyclonedds.xml" "$READER" "$ROS_DOMAIN" 4 "$OUT/ros2" "not a shape!" no-such-shape wedge
   wait $run
   kill -INT $bridge; rc=0; wait $bridge || rc=$?
   [ $rc = 130 ] || { echo "the bridge exited $rc on SIGINT"; exit 1; }
 '
 grep -q "planned transition into .wedge." "$out/run.log"
+if [ "$mode" = secure ]; then
+  grep -q "ROS 2 side (domain $ros_domain) is without DDS Security" "$out/bridge.log"
+  grep -q "fleet on domain $domain, ROS 2 on domain $ros_domain" "$out/bridge.log"
+fi
 grep -q "request 1 (not a shape!): refused (shape:" "$out/bridge.log"
 /usr/bin/python3 - "$out" <<'PY'
 import csv, math, sys

@@ -1,20 +1,30 @@
 // A robot's agent gone rogue, holding its own valid certificate (robot_<id> of a folder
 // make-pki.sh made, through $ECHELON_SECURITY): it tries what its permissions do not grant and
 // prints, one line each, whether the middleware let it.
-//   rogue_robot DOMAIN ID OTHER_ID
+//   rogue_robot DOMAIN ID OTHER_ID [unchecked]
+// `unchecked`: its library does not check its own writers (LD_PRELOAD of
+// tests/security/unchecked_access.cpp, as a patched library): every writer is created, and it
+// prints how many of the fleet's readers each one it was not granted matched (the fleet must
+// refuse them all: none), then writes torques with robot OTHER's id on the one in OTHER's
+// partition.
 // Lines: "<what> refused" or "<what> CREATED", then how many readers its own torque writer
-// matched. Its own torque and pose writers (granted) are the control: they must be created, and
-// its own torque writer matches the fleet's readers. Nothing is written on any of them.
+// matched. Its own torque, pose and ready word writers (granted) are the control: they must be
+// created, and its own torque writer matches the fleet's readers. On those it writes what it may
+// not say: torques with another robot's id, and another participant's words.
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
 #include <chrono>
 #include <thread>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <fastdds/dds/log/Log.hpp>
 
 #include "echelon/common/dds.hpp"
+#include "echelon/common/log.hpp"
 
 namespace edds = echelon::dds;
 
@@ -34,25 +44,44 @@ void forge_torques(edds::fdds::DataWriter* torque, std::uint32_t other) {
   std::printf("forged torques of robot %u written\n", other);
 }
 
+// Says, from its own partition, the words of the recorder, of robot `other` and of the
+// simulator's end (ready.hpp): the fleet must drop them.
+void forge_words(edds::fdds::DataWriter* words, std::uint32_t other) {
+  for (const std::string& name : {std::string("echelon.recorder"), "echelon.robot." + std::to_string(other),
+                                  std::string("echelon.sim.finished")}) {
+    echelon::msg::ServiceReady m;
+    m.name(name);
+    words->write(&m);
+  }
+  std::printf("forged words written\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: rogue_robot DOMAIN ID OTHER_ID\n");
+  const bool unchecked = argc == 5 && std::string(argv[4]) == "unchecked";
+  if (argc != 4 && !unchecked) {
+    std::fprintf(stderr, "usage: rogue_robot DOMAIN ID OTHER_ID [unchecked]\n");
     return 2;
   }
-  // The library logs each refusal on stdout, which is this tool's report: not here.
+  // The library logs each refusal on stdout, which is this tool's report: not here; echelon's
+  // own log (the participants it refuses) goes to stderr.
   eprosima::fastdds::dds::Log::ClearConsumers();
+  echelon::log::init("warn", "rogue");
   const auto domain = static_cast<std::uint32_t>(std::atoi(argv[1]));
   const auto id = static_cast<std::uint32_t>(std::atoi(argv[2]));
   const auto other = static_cast<std::uint32_t>(std::atoi(argv[3]));
   edds::Participant p(domain, edds::profiles_file(""), "echelon.robot." + std::to_string(id), nullptr,
                      edds::late_participant_id());
   const auto topics = edds::make_topics(p);
-  const auto attempt = [](const std::string& what, auto&& make) -> void* {
+  // The writers made that its permissions do not grant (unchecked only).
+  std::vector<std::pair<std::string, edds::fdds::DataWriter*>> overreach;
+  const auto attempt = [&](const std::string& what, auto&& make) -> void* {
     try {
       void* made = make();
       std::printf("%s CREATED\n", what.c_str());
+      if constexpr (std::is_same_v<decltype(make()), edds::fdds::DataWriter*>)
+        if (what.rfind("own ", 0) != 0) overreach.emplace_back(what, static_cast<edds::fdds::DataWriter*>(made));
       return made;
     } catch (const std::exception&) {
       std::printf("%s refused\n", what.c_str());
@@ -74,7 +103,16 @@ int main(int argc, char** argv) {
   attempt("torque writer in every robot's partition",
           [&] { return p.writer(topics.torque, "echelon.torque", nullptr, edds::kAllRobotsPartition); });
   attempt("torque writer outside any partition", [&] { return p.writer(topics.torque, "echelon.torque"); });
-  attempt("formation request reader", [&] { return p.reader(topics.request, "echelon.request"); });
+  // (Unchecked, it comes after the count: it would match its own request writer.)
+  const auto request_reader = [&] {
+    attempt("formation request reader", [&] { return p.reader(topics.request, "echelon.request"); });
+  };
+  if (!unchecked) request_reader();
+  auto* own_words = static_cast<edds::fdds::DataWriter*>(
+      attempt("own ready word writer", [&] { return p.writer(topics.ready, "echelon.ready", nullptr, own); }));
+  attempt("ready word writer of the recorder",
+          [&] { return p.writer(topics.ready, "echelon.ready", nullptr, edds::service_partition("recorder")); });
+  attempt("ready word writer outside any partition", [&] { return p.writer(topics.ready, "echelon.ready"); });
   // What the writers that were created matched (the fleet's readers: the simulator's and the
   // recorder's), after discovery has had its time.
   if (own_torque) {
@@ -85,9 +123,23 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     std::printf("own torque writer matched %d readers\n", status.current_count);
+    if (unchecked) {
+      // The fleet's readers have met its writers by now (its own was matched): one more second
+      // for the rest of discovery, then what each writer it was not granted matched.
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      for (const auto& [what, writer] : overreach) {
+        writer->get_publication_matched_status(status);
+        std::printf("unchecked %s matched %d readers\n", what.c_str(), status.current_count);
+      }
+      request_reader();
+      for (const auto& [what, writer] : overreach)
+        if (what == "torque writer of robot " + std::to_string(other)) forge_torques(writer, other);
+      return 0;
+    }
     // A granted writer, forged contents: torques in its own partition that claim to be robot
     // OTHER's. The fleet must drop them (the simulator and the recorder log it).
     forge_torques(own_torque, other);
   }
+  if (own_words) forge_words(own_words, other);
   return 0;
 }

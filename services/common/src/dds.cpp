@@ -5,7 +5,6 @@
 #include "echelon/common/log.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -61,6 +60,8 @@ std::string security_identity(const std::string& participant_name) {
 
 std::string robot_partition(std::uint32_t robot_id) { return "robot_" + std::to_string(robot_id); }
 
+std::string service_partition(const std::string& service) { return "service_" + service; }
+
 std::string profiles_file(const std::string& flag) {
   if (!flag.empty()) return flag;
   if (const char* env = std::getenv("ECHELON_QOS"); env && *env) return env;
@@ -111,7 +112,7 @@ void add_security(fdds::DomainParticipantQos& qos, const std::string& dir, const
 }
 
 // The project's participant profile: never the library's default.
-fdds::DomainParticipantQos participant_qos(const std::string& file, const std::string& name) {
+fdds::DomainParticipantQos participant_qos(const std::string& file, const std::string& name, bool plain = false) {
   // The library's own log, for a diagnosis: ECHELON_FASTDDS_LOG=warning or info (default: its
   // errors only).
   if (const char* level = std::getenv("ECHELON_FASTDDS_LOG")) {
@@ -126,7 +127,7 @@ fdds::DomainParticipantQos participant_qos(const std::string& file, const std::s
       ReturnCode::RETCODE_OK)
     throw std::runtime_error("dds: " + file + " has no participant profile 'echelon.participant'");
   qos.name(name);
-  if (const std::string dir = security_dir(); !dir.empty()) add_security(qos, dir, name);
+  if (const std::string dir = security_dir(); !dir.empty() && !plain) add_security(qos, dir, name);
   return qos;
 }
 
@@ -145,45 +146,42 @@ class AuthenticationLog : public fdds::DomainParticipantListener {
   }
   void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
 };
-// The robot each discovered writer speaks for: the robot_<id> of its partition (security only:
-// the listener below is set on secure participants).
-class WriterRobots {
+// Whom each discovered writer speaks for: its partition of its own (robot_<id>, service_<name>;
+// security only: the listener below is set on secure participants).
+class WriterOwners {
  public:
   // Runs on the library's discovery thread, before access control has checked the writer's
-  // partitions: whatever a peer names there must not throw. A robot's writer is in exactly one
-  // partition robot_<id> (a 32-bit id); anything else speaks for no robot.
+  // partitions: whatever a peer names there must not throw. A writer of what a participant says
+  // of itself is in exactly one such partition; anything else speaks for no one.
   void discovered(const eprosima::fastrtps::rtps::GUID_t& guid, const std::vector<std::string>& partitions) {
-    std::optional<std::uint32_t> robot;
-    int robot_partitions = 0;
-    for (const auto& name : partitions) {
-      if (name.rfind("robot_", 0) != 0) continue;
-      ++robot_partitions;
-      std::uint32_t id = 0;
-      const char* first = name.data() + 6;
-      const char* last = name.data() + name.size();
-      const auto [end, error] = std::from_chars(first, last, id);
-      if (first != last && error == std::errc() && end == last) robot = id;
-    }
-    if (robot_partitions != 1) robot.reset();
+    std::optional<std::string> owner;
+    int own = 0;
+    for (const auto& name : partitions)
+      if (name.rfind("robot_", 0) == 0 || name.rfind("service_", 0) == 0) {
+        ++own;
+        owner = name;
+      }
+    if (own != 1) owner.reset();
     std::lock_guard<std::mutex> lock(mutex_);
-    robot_of_[guid] = robot;
+    owner_of_[guid] = std::move(owner);
   }
-  bool admits(const fdds::InstanceHandle_t& writer, std::uint32_t claimed) {
+  bool admits(const fdds::InstanceHandle_t& writer, const std::string& claimed, const char* what,
+              const std::string& claim) {
     eprosima::fastrtps::rtps::GUID_t guid;
     eprosima::fastrtps::rtps::iHandle2GUID(guid, writer);
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = robot_of_.find(guid);
+    const auto it = owner_of_.find(guid);
     // A writer not discovered yet: a sample can come in before the discovery callback has run
     // (dropping it would lose a lockstep tick). A forger's writer is discovered like any other,
     // and checked from then on.
-    if (it == robot_of_.end() || it->second == claimed) return true;
+    if (it == owner_of_.end() || it->second == claimed) return true;
     ++forged_;
     if (warned_.insert(guid).second) {
       std::ostringstream who;
       who << guid;
-      log::warn("dds: dropped a sample for robot {} from writer {} ({}): a robot speaks only in its "
-                "own partition (counted; logged once per writer)", claimed, who.str(),
-                it->second ? "in robot_" + std::to_string(*it->second) : "in no robot's partition");
+      log::warn("dds: dropped {} {} from writer {} ({}): a participant speaks only for itself, in "
+                "its own partition (counted; logged once per writer)", what, claim, who.str(),
+                it->second ? "in " + *it->second : "in no partition of its own");
     }
     return false;
   }
@@ -194,18 +192,18 @@ class WriterRobots {
 
  private:
   std::mutex mutex_;
-  std::map<eprosima::fastrtps::rtps::GUID_t, std::optional<std::uint32_t>> robot_of_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::optional<std::string>> owner_of_;
   std::set<eprosima::fastrtps::rtps::GUID_t> warned_;
   std::uint64_t forged_ = 0;
 };
-WriterRobots g_writer_robots;
+WriterOwners g_writer_owners;
 
 void AuthenticationLog::on_publisher_discovery(fdds::DomainParticipant*,
                                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
   if (info.status != Status::DISCOVERED_WRITER && info.status != Status::CHANGED_QOS_WRITER) return;
   try {
-    g_writer_robots.discovered(info.info.guid(), info.info.m_qos.m_partition.names());
+    g_writer_owners.discovered(info.info.guid(), info.info.m_qos.m_partition.names());
   } catch (const std::exception& e) {  // (out of memory: never into the library's thread)
     log::error("dds: a discovered writer's partitions could not be recorded: {}", e.what());
   }
@@ -213,37 +211,54 @@ void AuthenticationLog::on_publisher_discovery(fdds::DomainParticipant*,
 
 AuthenticationLog g_authentication_log;
 
+// The names of the participants a probe hears. Fast DDS reports a participant when its first
+// announcement comes, before any authentication: under security only those that then
+// authenticate (with the fleet's CAs) count, so that a stranger cannot make a domain look busy by
+// its name alone.
 class DiscoveryLog : public fdds::DomainParticipantListener {
  public:
+  explicit DiscoveryLog(bool secure) : secure_(secure) {}
   void on_participant_discovery(fdds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    names_.insert(info.info.m_participantName.to_string());
+    name_of_[info.info.m_guid] = info.info.m_participantName.to_string();
+  }
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    authenticated_.insert(info.guid);
   }
   std::set<std::string> names() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return names_;
+    std::set<std::string> names;
+    for (const auto& [guid, name] : name_of_)
+      if (!secure_ || authenticated_.count(guid)) names.insert(name);
+    return names;
   }
 
  private:
+  const bool secure_;
   std::mutex mutex_;
-  std::set<std::string> names_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::string> name_of_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> authenticated_;
 };
 
 }  // namespace
 
-bool sent_by_robot(const fdds::InstanceHandle_t& writer, std::uint32_t claimed_robot) {
+bool sent_from(const fdds::InstanceHandle_t& writer, const std::string& owner_partition, const char* what,
+               const std::string& claim) {
   static const bool secure = !security_dir().empty();
-  return !secure || g_writer_robots.admits(writer, claimed_robot);
+  return !secure || g_writer_owners.admits(writer, owner_partition, what, claim);
 }
 
-std::uint64_t forged_samples() { return g_writer_robots.forged(); }
+std::uint64_t forged_samples() { return g_writer_owners.forged(); }
 
 std::set<std::string> participants_on(std::uint32_t domain, const std::string& file,
                                       std::chrono::milliseconds listen,
                                       const std::function<bool(const std::string&)>& enough) {
-  DiscoveryLog log;  // outlives the participant
+  DiscoveryLog log(!security_dir().empty());  // outlives the participant
   fdds::DomainParticipantQos qos = participant_qos(file, "echelon.probe");
   qos.wire_protocol().participant_id = late_participant_id();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -266,14 +281,14 @@ std::set<std::string> participants_on(std::uint32_t domain, const std::string& f
 }
 
 Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name,
-                         std::shared_ptr<WireImpairment> wire, int participant_id) {
+                         std::shared_ptr<WireImpairment> wire, int participant_id, bool plain) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos qos = participant_qos(file, name);
+  fdds::DomainParticipantQos qos = participant_qos(file, name, plain);
   if (wire) impair_transports(qos, std::move(wire));
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   // Only the authentication callback: the other events go to the entities' own listeners.
   const auto mask = fdds::StatusMask::none();
-  fdds::DomainParticipantListener* listener = security_dir().empty() ? nullptr : &g_authentication_log;
+  fdds::DomainParticipantListener* listener = security_dir().empty() || plain ? nullptr : &g_authentication_log;
   participant_ = factory->create_participant(domain, qos, listener, mask);
   if (!participant_ && participant_id >= 0) {  // that id is taken: the first free one then
     qos.wire_protocol().participant_id = -1;

@@ -1,5 +1,7 @@
 #include "echelon/common/ready.hpp"
 
+#include <charconv>
+#include <stdexcept>
 #include <thread>
 
 #include "echelonPubSubTypes.h"
@@ -18,11 +20,36 @@ bool wait_for_writers(dds::fdds::DataReader* reader, int count, std::chrono::mil
   return false;
 }
 
-void announce(dds::Participant& p, const dds::Topics& topics, const std::string& name) {
-  auto* writer = p.writer(topics.ready, "echelon.ready");
+std::optional<std::string> partition_of(const std::string& name) {
+  static const std::string prefix = "echelon.", robot = "echelon.robot.";
+  if (name.rfind(robot, 0) == 0) {
+    std::uint32_t id = 0;
+    const char* first = name.data() + robot.size();
+    const char* last = name.data() + name.size();
+    const auto [end, error] = std::from_chars(first, last, id);
+    if (first == last || error != std::errc() || end != last) return std::nullopt;
+    return dds::robot_partition(id);
+  }
+  if (name.rfind(prefix, 0) != 0) return std::nullopt;
+  const std::string service = name.substr(prefix.size(), name.find('.', prefix.size()) - prefix.size());
+  if (service.empty()) return std::nullopt;
+  return dds::service_partition(service);
+}
+
+dds::fdds::DataWriter* speaker(dds::Participant& p, const dds::Topics& topics, const std::string& name) {
+  const auto partition = partition_of(name);
+  if (!partition) throw std::invalid_argument("ready: " + name + " names no robot or service");
+  return p.writer(topics.ready, "echelon.ready", nullptr, *partition);
+}
+
+void say(dds::fdds::DataWriter* speaker, const std::string& name) {
   msg::ServiceReady m;
   m.name(name);
-  writer->write(&m);
+  speaker->write(&m);
+}
+
+void announce(dds::Participant& p, const dds::Topics& topics, const std::string& name) {
+  say(speaker(p, topics, name), name);
 }
 
 bool wait_for(dds::Inbox<msg::ServiceReady>& inbox, std::size_t expected,
@@ -42,3 +69,13 @@ bool wait_for(dds::Inbox<msg::ServiceReady>& inbox, std::size_t expected,
 }
 
 }  // namespace echelon::ready
+
+namespace echelon::dds {
+
+bool admitted(const msg::ServiceReady& s, const fdds::InstanceHandle_t& w) {
+  const std::string name = s.name().to_string();
+  // A name of no robot or service is nobody's: under security it is dropped like a forgery.
+  return sent_from(w, ready::partition_of(name).value_or(""), "the word", "'" + name + "'");
+}
+
+}  // namespace echelon::dds

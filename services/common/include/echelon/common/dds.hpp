@@ -63,6 +63,10 @@ std::string security_identity(const std::string& participant_name);
 // reader of them reads (permissions can tell robots apart by partition, not by key).
 std::string robot_partition(std::uint32_t robot_id);
 inline constexpr const char* kAllRobotsPartition = "robot_*";
+// The partition a service (sim, manager, recorder) writes its words on echelon/service_ready
+// in; the readers of that topic read every partition (kEveryPartition).
+std::string service_partition(const std::string& service);
+inline constexpr const char* kEveryPartition = "*";
 
 // Set by SIGINT, SIGTERM, SIGHUP and SIGALRM (install_stop_handlers); every service loop polls
 // it. g_stop_signal says which came.
@@ -85,8 +89,10 @@ class Participant {
   // so its ports) instead of the first free one: a service restarted in place of a killed one
   // must not take the dead one's ports, which the others still write to until its lease runs
   // out (seen: a restarted recorder that never received the plans).
+  // `plain`: without DDS Security even when the fleet has it (the ROS 2 bridge's ROS side with
+  // --ros-plain, on a domain of its own).
   Participant(std::uint32_t domain, const std::string& profiles_file, const std::string& name,
-              std::shared_ptr<WireImpairment> wire = nullptr, int participant_id = -1);
+              std::shared_ptr<WireImpairment> wire = nullptr, int participant_id = -1, bool plain = false);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -115,20 +121,27 @@ class Participant {
   std::map<std::string, fdds::Subscriber*> subscribers_;
 };
 
-// Whose a sample is. Under DDS Security a robot's writers are in its own partition (its
-// permissions grant no other), so a sample is its robot's only when the id it carries is its
-// writer's partition's: a robot holding a valid certificate could otherwise speak for another
-// inside its own partition. Without security this is not checked (partitions are a convention
-// there, not a guarantee). A sample that fails is dropped and its writer logged once.
-bool sent_by_robot(const fdds::InstanceHandle_t& writer, std::uint32_t claimed_robot);
-// The samples that say which robot they are of (and so whose writer must be in its partition).
+// Whose a sample is. Under DDS Security a participant's writers of what it says of itself are
+// in its own partition (robot_<id>, service_<name>; its permissions grant no other), so a sample
+// is its robot's (or service's) only when the id or name it carries is its writer's partition's:
+// a robot holding a valid certificate could otherwise speak for another inside its own
+// partition. Without security this is not checked (partitions are a convention there, not a
+// guarantee). A sample that fails is dropped and its writer logged once.
+// (`what` and `claim` only name the sample in the log: "a sample for robot", "2".)
+bool sent_from(const fdds::InstanceHandle_t& writer, const std::string& owner_partition, const char* what,
+               const std::string& claim);
+inline bool sent_by_robot(const fdds::InstanceHandle_t& writer, std::uint32_t claimed_robot) {
+  return sent_from(writer, robot_partition(claimed_robot), "a sample for robot", std::to_string(claimed_robot));
+}
+// The samples that say whose they are.
 inline bool admitted(const msg::RobotPose& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
 inline bool admitted(const msg::WheelTorque& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
 inline bool admitted(const msg::LinkStatus& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.to_id()); }  // the receiving robot reports
 inline bool admitted(const msg::NetStatus& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
+bool admitted(const msg::ServiceReady& s, const fdds::InstanceHandle_t& w);  // ready.cpp
 template <class T>
 bool admitted(const T&, const fdds::InstanceHandle_t&) { return true; }
-// How many samples sent_by_robot has dropped in this process.
+// How many samples sent_from has dropped in this process.
 std::uint64_t forged_samples();
 
 // Takes every sample in the listener thread into a queue and wakes the service's loop.
@@ -223,7 +236,8 @@ int late_participant_id();
 
 // The names of the participants heard on `domain` within `listen` (from a short-lived probe of
 // the project's profile): another run on the domain shows up here. The probe stops early once
-// it has heard a participant whose name is `enough`.
+// it has heard a participant whose name is `enough`. Under security, only participants that
+// authenticated with the fleet's CAs: anyone can announce a name.
 std::set<std::string> participants_on(std::uint32_t domain, const std::string& profiles_file,
                                       std::chrono::milliseconds listen,
                                       const std::function<bool(const std::string&)>& enough = {});
