@@ -36,6 +36,12 @@ target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_man
                                           nlohmann_json::nlohmann_json)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# What a test killed at its timeout leaves: nothing (scripts/netns-run's private mounts).
+add_test(NAME scripts.killed_netns_run_leaves_no_namespace
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/netns_cleanup.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/netns_cleanup)
+set_tests_properties(scripts.killed_netns_run_leaves_no_namespace PROPERTIES TIMEOUT 60)
+
 add_test(NAME structure.pure_cores
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_pure_cores.sh ${PROJECT_SOURCE_DIR})
 
