@@ -194,6 +194,7 @@ echelon_refused_hosts(integration.malformed_host_file_lists_every_problem bad-ho
   "bad-hosts.yaml:6: hosts.c.services: sim is already on host a"
   "bad-hosts.yaml:6: hosts.c.robots[0]: robot 1 is already on host b"
   "bad-hosts.yaml:6: hosts.c.exec: must be a list"
+  "bad-hosts.yaml:7: discovery_port: must be a whole number from 1024 to 65535"
   "hosts: no host runs the manager"
   "hosts: no host runs robot 3")
 # The README's live session, typed as a user does (real time at 1 x, about 50 s). Run alone: two

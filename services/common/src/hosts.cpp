@@ -4,6 +4,7 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <regex>
 
@@ -60,8 +61,12 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
     out.discovery = Discovery::kServer;
   else if (discovery != "peers")
     r.problem(root["discovery"], "discovery", "must be peers or server");
-  out.server_port = static_cast<std::uint16_t>(r.whole(root, "", "discovery_port", 65535, 11811));
-  if (out.server_port < 1024) r.problem(root["discovery_port"], "discovery_port", "must be from 1024 to 65535");
+  // (One check, one message: a port that is not a number is reported as such, and only once.)
+  const double port = r.any(root, "", "discovery_port", 11811);
+  if (!(port >= 1024 && port <= 65535 && port == std::floor(port)))
+    r.problem(root["discovery_port"], "discovery_port", "must be a whole number from 1024 to 65535");
+  else
+    out.server_port = static_cast<std::uint16_t>(port);
 
   const YAML::Node hosts = r.child(root, "", "hosts", true);
   if (hosts.IsDefined() && (!hosts.IsMap() || hosts.size() == 0))
