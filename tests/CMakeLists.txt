@@ -173,6 +173,9 @@ echelon_dds_test(integration.killed_manager_is_restarted_and_serves_in_real_time
 set_tests_properties(integration.killed_manager_is_restarted_and_serves_in_real_time
                      PROPERTIES LABELS wall_clock)
 echelon_dds_test(integration.killed_robot_is_restarted_and_rejoins robot_restart.sh 56)
+# The same with two agents in the killed process (echelon robots, --robots-per-process 2).
+echelon_dds_test(integration.killed_process_of_two_robots_is_restarted_and_both_rejoin robot_restart.sh 94 shared)
+set_tests_properties(integration.killed_process_of_two_robots_is_restarted_and_both_rejoin PROPERTIES LABELS wall_clock)
 # Three hosts as network namespaces the test makes inside its private one (scripts/netns-hosts).
 echelon_dds_test(integration.lockstep_across_hosts_equals_one_host hosts.sh 35 lockstep)
 echelon_dds_test(integration.killed_discovery_server_is_restarted_in_real_time hosts.sh 34 realtime)

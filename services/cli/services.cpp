@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
+#include "echelon/common/log.hpp"
 #include "echelon/common/service.hpp"
 #include "../monitor/monitor_service.hpp"
 #include "../ros2/ros2_bridge.hpp"
@@ -69,6 +70,25 @@ void add_services(CLI::App& app) {
   robot->callback([o] {
     dds::install_stop_handlers();
     set_exit_status(service::run_robot(*o));
+    log::resources("robot " + std::to_string(o->robot_id));
+  });
+
+  auto ids = std::make_shared<std::string>();
+  auto* robots = app.add_subcommand(
+      "robots", "Service: several robots' agents in one process, each its own DDS participant");
+  common_options(robots, *o);
+  robots->add_option("--ids", *ids, "robot ids: 0-3,7")->required();
+  robots->add_flag("--resume", o->resume, "restarted agents: join the running domain on ports of their own");
+  robots->add_option("--torque-readers", o->torque_readers,
+                     "readers of each robot's torques to wait for before the first tick")
+      ->capture_default_str();
+  robots->add_option("--dead-after", o->dead_robot_timeout_s,
+                     "lockstep: a peer's pose is waited for half this long before it is taken as gone")
+      ->capture_default_str();
+  robots->callback([o, ids] {
+    dds::install_stop_handlers();
+    set_exit_status(service::run_robots(*o, service::parse_ids(*ids)));
+    log::resources("robots " + *ids);
   });
 
   auto* manager = app.add_subcommand("manager", "Service: the formation manager");
@@ -166,6 +186,10 @@ void add_services(CLI::App& app) {
                   "host file: which service runs on which host, and how (docs/deployment.md)")
       ->check(CLI::ExistingFile)
       ->excludes("--in-process");
+  run->add_option("--robots-per-process", r->robots_per_process,
+                  "robots' agents per process (echelon robots; default 1: a process per robot)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)")
       ->check(seconds(true));
   run->add_option("--seed", r->seed, "replace the scenario's seed (initial poses, link noise)")

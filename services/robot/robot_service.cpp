@@ -2,7 +2,9 @@
 // plan in force; a leader tracks the scenario's path, a follower runs its controller on its own
 // state and its reference robot's. Missing or stale data brakes the robot and is reported.
 
+#include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "echelon.h"
@@ -475,7 +478,7 @@ int run_robot(const Options& o) {
   // Restarted: ports of its own, not the dead agent's (dds.hpp).
   dds::Participant p(o.domain, dds::profiles_file(o.qos),
                      "echelon.robot." + std::to_string(o.robot_id), wire,
-                     o.resume ? dds::late_participant_id() : -1);
+                     o.resume ? dds::late_participant_id(o.agent_index) : -1);
   const auto topics = dds::make_topics(p);
   // What it says of itself goes in its own partition: the permissions grant that one alone
   // (docs/security.md); everyone reads every robot's.
@@ -569,8 +572,64 @@ int run_robot(const Options& o) {
   // Let the last torques and poses be acknowledged before the writers go away.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   pose_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  log::resources("robot " + std::to_string(o.robot_id));
   return dds::g_stop ? 130 : 0;
+}
+
+std::vector<std::uint32_t> parse_ids(const std::string& list) {
+  std::vector<std::uint32_t> ids;
+  std::set<std::uint32_t> seen;
+  const auto number = [&](const std::string& text) {
+    std::uint32_t v = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size())
+      throw InputError("--ids " + list + ": '" + text + "' is not a robot id");
+    return v;
+  };
+  std::size_t at = 0;
+  while (at <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    const std::string item = list.substr(at, comma - at);
+    const std::size_t dash = item.find('-');
+    const std::uint32_t first = number(item.substr(0, dash));
+    const std::uint32_t last = dash == std::string::npos ? first : number(item.substr(dash + 1));
+    if (last < first) throw InputError("--ids " + list + ": " + item + " is a reversed range");
+    for (std::uint64_t id = first; id <= last; ++id) {
+      if (!seen.insert(static_cast<std::uint32_t>(id)).second)
+        throw InputError("--ids " + list + ": robot " + std::to_string(id) + " is named twice");
+      ids.push_back(static_cast<std::uint32_t>(id));
+    }
+    at = comma + 1;
+  }
+  return ids;
+}
+
+int run_robots(const Options& o, const std::vector<std::uint32_t>& ids) {
+  // Every id is checked before any agent starts: a bad one is the command's error, not one
+  // thread's.
+  const Scenario sc = load_scenario(o.scenario);
+  for (const auto id : ids)
+    if (std::none_of(sc.run.agents.begin(), sc.run.agents.end(), [&](const auto& a) { return a.id == id; }))
+      throw InputError("robot " + std::to_string(id) + " is not in " + o.scenario);
+  std::vector<int> status(ids.size(), 0);
+  std::vector<std::thread> agents;
+  agents.reserve(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    agents.emplace_back([&, i] {
+      Options one = o;
+      one.robot_id = ids[i];
+      one.agent_index = static_cast<int>(i);
+      try {
+        status[i] = run_robot(one);
+      } catch (const std::exception& e) {
+        log::error("robot {}: {}", ids[i], e.what());
+        status[i] = 1;
+      }
+    });
+  for (auto& a : agents) a.join();
+  if (dds::g_stop) return 130;
+  for (const int s : status)
+    if (s != 0) return s;
+  return 0;
 }
 
 }  // namespace echelon::service

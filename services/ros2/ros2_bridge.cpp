@@ -91,7 +91,7 @@ int run(const Options& o) {
                      " (a participant is secure or plain, and the fleet's domain is secure)");
   if (ros_domain != o.domain)
     ros.own = std::make_unique<dds::Participant>(ros_domain, profiles, "echelon.ros2_bridge", nullptr,
-                                                 dds::late_participant_id(), o.ros_plain);
+                                                 dds::late_participant_id(1), o.ros_plain);
   if (o.ros_plain && !dds::security_dir().empty())
     log::warn("ros2-bridge: the ROS 2 side (domain {}) is without DDS Security (--ros-plain): anything on "
               "that domain reads the fleet in clear and may request formation switches", ros_domain);

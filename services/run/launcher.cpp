@@ -245,10 +245,31 @@ int run(const Options& given) {
   if (o.mcap) record.args.push_back("--mcap");
   start("record", record);
   start("manager", common("manager", "manager"));
+  // The robots' agents, --robots-per-process to a process (in the scenario's order), never
+  // two hosts' in one.
+  std::vector<std::vector<std::uint32_t>> groups;
+  std::map<std::string, std::size_t> filling;  // host -> its group still filling
   for (const auto& r : sc.run.robots) {
-    auto robot = common("robot", "robot", r.id);
-    robot.args.insert(robot.args.end(), {"--id", std::to_string(r.id)});
-    start("robot " + std::to_string(r.id), robot);
+    const std::string host = hosts ? hosts->host_of_robot(r.id).name : "";
+    const auto it = filling.find(host);
+    if (it == filling.end() || groups[it->second].size() >= static_cast<std::size_t>(o.robots_per_process)) {
+      groups.emplace_back();
+      filling[host] = groups.size() - 1;
+    }
+    groups[filling[host]].push_back(r.id);
+  }
+  for (const auto& group : groups) {
+    if (group.size() == 1) {
+      auto robot = common("robot", "robot", group[0]);
+      robot.args.insert(robot.args.end(), {"--id", std::to_string(group[0])});
+      start("robot " + std::to_string(group[0]), robot);
+      continue;
+    }
+    std::string ids;
+    for (const auto id : group) ids += (ids.empty() ? "" : ",") + std::to_string(id);
+    auto robots = common("robot", "robots", group[0]);
+    robots.args.insert(robots.args.end(), {"--ids", ids});
+    start("robots " + ids, robots);
   }
   auto sim = common("sim", "sim");
   sim.args.insert(sim.args.end(), {"--checkpoint", o.out});

@@ -19,6 +19,7 @@ struct Options {
   std::string hosts;  // a host file (echelon/common/hosts.hpp): services spread over hosts
   std::string log_level = "info";
   double timeout_s = 0.0;  // 0: duration-based
+  int robots_per_process = 1;  // agents per robot process (echelon robots), never across hosts
   std::optional<std::uint64_t> seed;  // replaces the scenario's
 };
 

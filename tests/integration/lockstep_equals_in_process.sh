@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A lockstep run over DDS (separate processes) and the in-process run of the same resolved
 # scenario must give byte-identical trajectories (a circle, the planned line-to-column switch,
-# a planned switch over a lossy, delayed network, and a failover). Runs in its own network
+# a planned switch over a lossy, delayed network, and a failover; the circle also with several
+# robots' agents in one process). Runs in its own network
 # namespace and domain.
 set -euo pipefail
 echelon=$1 root=$2 out=$3 domain=$4
@@ -19,6 +20,12 @@ if awk -F, 'NR > 1 && $16 != 0 { bad++ } END { exit !bad }' "$out/dds/trajectory
   exit 1
 fi
 echo "identical: $rows lines"
+# Agents sharing processes (echelon robots: robots 0-2 in one process, robot 3 in another),
+# each still its own participant: the same bytes.
+"$root/scripts/netns-run" "$echelon" --log-level warn run "$out/dds/scenario.yaml" --out "$out/shared" \
+  --domain "$domain" --robots-per-process 3
+cmp "$out/dds/trajectory.csv" "$out/shared/trajectory.csv"
+echo "identical with three agents to a process"
 # Runs SCENARIO over DDS (lockstep) and its resolved copy in process; the trajectories must be
 # the same bytes (cmp fails the script otherwise: set -e).
 same_run() {

@@ -68,7 +68,7 @@ std::string profiles_file(const std::string& flag) {
   return ECHELON_DEFAULT_QOS;
 }
 
-int late_participant_id() { return 50 + static_cast<int>(::getpid() % 40); }
+int late_participant_id(int nth) { return 50 + static_cast<int>((::getpid() % 40 + nth) % 50); }
 
 std::uint32_t pick_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) % 200; }
 
@@ -120,8 +120,19 @@ fdds::DomainParticipantQos participant_qos(const std::string& file, const std::s
     fdds::Log::SetVerbosity(l == "info" ? fdds::Log::Kind::Info : l == "warning" ? fdds::Log::Kind::Warning : fdds::Log::Kind::Error);
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK)
-    throw std::runtime_error("dds: cannot load the QoS profiles file " + file);
+  // Each file once per process: loading it again rewrites the library's table of profiles,
+  // which the other participants of the process (echelon robots) read as they make their
+  // readers and writers (seen: a profile's type "not registered", and a crash).
+  {
+    static std::mutex loading;
+    static std::set<std::string> loaded;
+    std::lock_guard<std::mutex> lock(loading);
+    if (!loaded.count(file)) {
+      if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK)
+        throw std::runtime_error("dds: cannot load the QoS profiles file " + file);
+      loaded.insert(file);
+    }
+  }
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile("echelon.participant", qos) !=
       ReturnCode::RETCODE_OK)
@@ -282,6 +293,10 @@ std::set<std::string> participants_on(std::uint32_t domain, const std::string& f
 
 Participant::Participant(std::uint32_t domain, const std::string& file, const std::string& name,
                          std::shared_ptr<WireImpairment> wire, int participant_id, bool plain) {
+  // Several agents of one process (echelon robots) create theirs at once; the library's XML
+  // profiles, loaded again for each, are not made for that.
+  static std::mutex creating;
+  std::lock_guard<std::mutex> lock(creating);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = participant_qos(file, name, plain);
   if (wire) impair_transports(qos, std::move(wire));

@@ -232,7 +232,11 @@ constexpr std::uint32_t kMaxDomain = 232;
 // never takes the ports of one that was killed and is still written to until its lease runs
 // out (seen: a restarted recorder that never got its plans; a status probe, 2 s after a
 // SIGKILL, that found no robot). Within the 100 ports the initial peers are probed on.
-int late_participant_id();
+// `nth`: the nth of several in one process (echelon robots --resume), each an id of its own: a
+// participant id taken in the process fails the creation, and in Fast DDS 2.9.1 a later
+// participant's reader of that process then crashed (a pure virtual call in
+// DataReaderImpl::enable).
+int late_participant_id(int nth = 0);
 
 // The names of the participants heard on `domain` within `listen` (from a short-lived probe of
 // the project's profile): another run on the domain shows up here. The probe stops early once

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace echelon::service {
 
@@ -24,10 +25,18 @@ struct Options {
   int extra_state_readers = 2;         // sim: state readers besides the robots (recorder, manager)
   double startup_timeout_s = 30.0;     // discovery
   double dead_robot_timeout_s = 5.0;   // lockstep: a robot (sim) or a peer's pose (robot) silent this long is dead
+  int agent_index = 0;                 // robot: its place among the agents of its process (run_robots)
 };
 
 int run_sim(const Options& o);
 int run_robot(const Options& o);
+// Several robots' agents in one process (echelon robots --ids), each still its own
+// DomainParticipant on a thread of its own, so that a large fleet need not be a process per
+// robot; o.robot_id is not used. Exits with the first failing agent's status (130 when
+// stopped).
+int run_robots(const Options& o, const std::vector<std::uint32_t>& ids);
+// "0-3,7" -> 0 1 2 3 7; throws InputError naming the problem (an id twice, a reversed range).
+std::vector<std::uint32_t> parse_ids(const std::string& list);
 int run_manager(const Options& o);
 int run_record(const Options& o);
 
