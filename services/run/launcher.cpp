@@ -250,9 +250,12 @@ int run(const Options& given) {
   std::vector<std::vector<std::uint32_t>> groups;
   std::map<std::string, std::size_t> filling;  // host -> its group still filling
   for (const auto& r : sc.run.robots) {
-    const std::string host = hosts ? hosts->host_of_robot(r.id).name : "";
+    const Host* at = hosts ? &hosts->host_of_robot(r.id) : nullptr;
+    const std::string host = at ? at->name : "";
+    // (A host's own robots_per_process, else the run's.)
+    const int per_process = at && at->robots_per_process > 0 ? at->robots_per_process : o.robots_per_process;
     const auto it = filling.find(host);
-    if (it == filling.end() || groups[it->second].size() >= static_cast<std::size_t>(o.robots_per_process)) {
+    if (it == filling.end() || groups[it->second].size() >= static_cast<std::size_t>(per_process)) {
       groups.emplace_back();
       filling[host] = groups.size() - 1;
     }

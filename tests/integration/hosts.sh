@@ -25,14 +25,15 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain MODE=$mode "$root/scripts/ne
   ns=echelon$$-   # named namespaces are seen machine-wide: a name of this run only
   trap "\"$ROOT/scripts/netns-hosts\" down \"$ns\" a b c" EXIT  # (set first: a partial up is undone too)
   "$ROOT/scripts/netns-hosts" up "$ns" a b c
-  hosts() {  # hosts DISCOVERY SERVICES-OF-A
+  hosts() {  # hosts DISCOVERY SERVICES-OF-A [MORE-OF-B]
     printf "discovery: %s\nhosts:\n" "$1"
     printf "  a: {address: 10.77.0.1, services: [%s], exec: [ip, netns, exec, %sa]}\n" "$2" "$ns"
-    printf "  b: {address: 10.77.0.2, robots: [0, 1], exec: [ip, netns, exec, %sb]}\n" "$ns"
+    printf "  b: {address: 10.77.0.2, robots: [0, 1], %sexec: [ip, netns, exec, %sb]}\n" "${3:-}" "$ns"
     printf "  c: {address: 10.77.0.3, robots: [2, 3], exec: [ip, netns, exec, %sc]}\n" "$ns"
   }
   hosts peers "sim, manager, recorder" > "$OUT/peers.yaml"
-  hosts server "sim, manager, recorder, discovery_server" > "$OUT/server.yaml"
+  # (With a server, host b runs its two robots as agents of one process.)
+  hosts server "sim, manager, recorder, discovery_server" "robots_per_process: 2, " > "$OUT/server.yaml"
   rx() { ip -n "$ns$1" -s -j link show eth0 | python3 -c "import json,sys; print(json.load(sys.stdin)[0][\"stats64\"][\"rx\"][\"bytes\"])"; }
 
   if [ "$MODE" = lockstep ]; then
@@ -40,8 +41,9 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain MODE=$mode "$root/scripts/ne
   "$ECHELON" --log-level warn run "$ROOT/tests/data/short-circle.yaml" --hosts "$OUT/peers.yaml" \
     --out "$OUT/peers" --domain "$DOMAIN"
   b1=$(rx b)
-  "$ECHELON" --log-level warn run "$ROOT/tests/data/short-circle.yaml" --hosts "$OUT/server.yaml" \
-    --out "$OUT/server" --domain "$DOMAIN"
+  "$ECHELON" --log-level info run "$ROOT/tests/data/short-circle.yaml" --hosts "$OUT/server.yaml" \
+    --out "$OUT/server" --domain "$DOMAIN" 2> "$OUT/server.log"
+  grep -q "robots 0,1 on host b" "$OUT/server.log" || { echo "host b did not run its robots in one process"; exit 1; }
   "$ROOT/deploy/security/make-pki.sh" "$OUT/pki" 0 1 2 3 > /dev/null
   "$ECHELON" --log-level warn --security "$OUT/pki" run "$ROOT/tests/data/short-circle.yaml" \
     --hosts "$OUT/peers.yaml" --out "$OUT/secure" --domain "$DOMAIN" 2> "$OUT/secure.log"

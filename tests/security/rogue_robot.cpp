@@ -47,13 +47,22 @@ void forge_torques(edds::fdds::DataWriter* torque, std::uint32_t other) {
 // Says, from its own partition, the words of the recorder, of robot `other` and of the
 // simulator's end (ready.hpp): the fleet must drop them.
 void forge_words(edds::fdds::DataWriter* words, std::uint32_t other) {
+  // Both readers of words (the simulator's and the recorder's) matched first, and the words
+  // acknowledged before the participant goes: once, the recorder never got them.
+  edds::fdds::PublicationMatchedStatus status;
+  for (int i = 0; i < 100; ++i) {
+    words->get_publication_matched_status(status);
+    if (status.current_count >= 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   for (const std::string& name : {std::string("echelon.recorder"), "echelon.robot." + std::to_string(other),
                                   std::string("echelon.sim.finished")}) {
     echelon::msg::ServiceReady m;
     m.name(name);
     words->write(&m);
   }
-  std::printf("forged words written\n");
+  words->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
+  std::printf("forged words written (to %d readers)\n", status.current_count);
 }
 
 }  // namespace

@@ -86,10 +86,17 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
       else if (h.name == "discovery_server")
         r.problem(kv.first, key, "is the name of the server's own profile: choose another");
       if (!n.IsMap()) {
-        r.problem(n, key, "must be a mapping (address, services, robots, exec)");
+        r.problem(n, key, "must be a mapping (address, services, robots, robots_per_process, exec)");
         continue;
       }
-      r.only(n, key, {"address", "services", "robots", "exec"});
+      r.only(n, key, {"address", "services", "robots", "robots_per_process", "exec"});
+      if (n["robots_per_process"].IsDefined()) {
+        const double k = r.any(n, key, "robots_per_process", 1);
+        if (!(k >= 1 && k <= 1024 && k == std::floor(k)))
+          r.problem(n["robots_per_process"], key + ".robots_per_process", "must be a whole number from 1 to 1024");
+        else
+          h.robots_per_process = static_cast<int>(k);
+      }
       h.address = r.text(n, key, "address");
       in_addr parsed{};
       if (h.address.empty() && n["address"].IsDefined()) {

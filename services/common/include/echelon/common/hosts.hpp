@@ -20,6 +20,7 @@ struct Host {
                                   // the launcher's child (ip netns exec NS); empty: here
   std::vector<std::string> services;  // of sim, manager, recorder, discovery_server
   std::vector<std::uint32_t> robots;
+  int robots_per_process = 0;  // its robots' agents to a process (echelon robots); 0: the run's
 };
 
 struct HostsFile {
