@@ -1,8 +1,13 @@
 // The model agrees with an independent multi-body robot in MuJoCo (the paper's Section 3).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <stdexcept>
+
 #include "echelon/validation/cases.hpp"
 #include "echelon/validation/mujoco_robot.hpp"
+
+#include <mujoco/mujoco.h>
 
 namespace echelon::validation {
 namespace {
@@ -52,6 +57,27 @@ TEST(MujocoAgreement, PaperLagrangianDeviatesMoreThanFirstPrinciples) {
   };
   EXPECT_GT(deviation(sim::ModelVariant::kPaperEq5),
             5.0 * deviation(sim::ModelVariant::kFirstPrinciples));
+}
+
+TEST(MujocoAgreement, AReferenceRunThatMujocoWarnsAboutIsRefused) {
+  // Every agreement above is checked on runs that raised no MuJoCo warning (run_mujoco_open_loop
+  // throws otherwise). The check itself: a NaN command is MuJoCo's "bad ctrl". (MuJoCo would
+  // also print it and write MUJOCO_LOG.TXT: not from a test.)
+  void (*const printing)(const char*) = mju_user_warning;
+  mju_user_warning = [](const char*) {};
+  const sim::RobotParams params = sim::RobotParams::table1();
+  const auto options = MujocoOptions::defaults(ContactApproach::kIndirect);
+  MujocoRobot robot(params, options, sim::InputMode::kTorque);
+  robot.settle(0.1);
+  EXPECT_EQ(robot.warnings(), 0);
+  robot.set_torque({std::nan(""), 0.0});
+  robot.step();
+  EXPECT_GT(robot.warnings(), 0);
+  EXPECT_EQ(robot.first_warning(), "bad ctrl");
+  sim::OpenLoopInput input;
+  input.torque.rows = {{0.0, {std::nan(""), 0.0}}};
+  EXPECT_THROW(run_mujoco_open_loop(params, options, input, 0.1, 0.01), std::runtime_error);
+  mju_user_warning = printing;
 }
 
 }  // namespace

@@ -102,16 +102,17 @@ MujocoRobot::MujocoRobot(const sim::RobotParams& params, const MujocoOptions& op
     : impl_(std::make_unique<Impl>()) {
   impl_->params = params;
   const std::string xml = robot_mjcf(params, options, mode);
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
+  // (On the heap: MuJoCo 2.2's mjVFS is about 2 MB of fixed arrays.)
+  const auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
   const char* file = "echelon_robot.xml";
-  if (mj_makeEmptyFileVFS(&vfs, file, static_cast<int>(xml.size())) != 0)
+  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(xml.size())) != 0)
     throw std::runtime_error("mujoco: cannot allocate the virtual model file");
-  const int index = mj_findFileVFS(&vfs, file);
-  std::memcpy(vfs.filedata[index], xml.data(), xml.size());
+  const int index = mj_findFileVFS(vfs.get(), file);
+  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
   char error[1000] = "";
-  impl_->model = mj_loadXML(file, &vfs, error, sizeof(error));
-  mj_deleteVFS(&vfs);
+  impl_->model = mj_loadXML(file, vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
   if (impl_->model == nullptr) throw std::runtime_error(std::string("mujoco: ") + error);
   impl_->data = mj_makeData(impl_->model);
   auto joint = [&](const char* name, int& qpos, int& qvel) {
@@ -197,6 +198,22 @@ sim::TrajectorySample MujocoRobot::sample() const {
           impl_->data->qvel[impl_->right_qvel]};
 }
 
+int MujocoRobot::warnings() const {
+  int n = 0;
+  for (int i = 0; i < mjNWARNING; ++i) n += impl_->data->warning[i].number;
+  return n;
+}
+
+std::string MujocoRobot::first_warning() const {
+  // mjtWarning's order (mjdata.h, MuJoCo 2.2).
+  static const char* const kNames[mjNWARNING] = {"inertia", "contact buffer full", "constraint buffer full",
+                                                 "vertex buffer full", "bad qpos", "bad qvel",
+                                                 "bad qacc (NaN or huge)", "bad ctrl"};
+  for (int i = 0; i < mjNWARNING; ++i)
+    if (impl_->data->warning[i].number > 0) return kNames[i];
+  return "";
+}
+
 sim::OpenLoopResult run_mujoco_open_loop(const sim::RobotParams& params,
                                          const MujocoOptions& options,
                                          const sim::OpenLoopInput& input, double duration_s,
@@ -220,6 +237,9 @@ sim::OpenLoopResult run_mujoco_open_loop(const sim::RobotParams& params,
       result.samples.back().t_s = static_cast<double>(k + 1) * dt;
     }
   }
+  if (const int n = robot.warnings())
+    throw std::runtime_error("mujoco: " + std::to_string(n) + " warning(s) (" + robot.first_warning() +
+                             ") in the reference run: not a reference");
   return result;
 }
 

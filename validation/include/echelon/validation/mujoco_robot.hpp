@@ -58,6 +58,10 @@ class MujocoRobot {
 
   double time_s() const;  // since settle()
   sim::TrajectorySample sample() const;
+  // MuJoCo's warnings so far (its counters: NaN or huge accelerations, contact buffer full,
+  // ...), and the first kind raised ("" when none). A reference that raised one is not valid.
+  int warnings() const;
+  std::string first_warning() const;
 
  private:
   struct Impl;
@@ -65,6 +69,8 @@ class MujocoRobot {
 };
 
 // The MuJoCo counterpart of sim::run_open_loop: same input, sampled at the same instants.
+// Throws std::runtime_error when MuJoCo raised a warning on the way (the run is then no
+// reference for anything).
 sim::OpenLoopResult run_mujoco_open_loop(const sim::RobotParams& params,
                                          const MujocoOptions& options,
                                          const sim::OpenLoopInput& input, double duration_s,
