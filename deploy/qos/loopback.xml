@@ -342,12 +342,15 @@
       <times><heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="echelon.ready">
+      <!-- 8 per instance (a word's name is its key): a forged word with a service's name
+           must not push the real one out before the listener has taken it (and dropped the
+           forgery, docs/security.md). -->
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
+          <max_samples>8192</max_samples>
           <max_instances>1024</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples_per_instance>8</max_samples_per_instance>
           <allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>

@@ -189,7 +189,7 @@ void add_services(CLI::App& app) {
   run->add_option("--robots-per-process", r->robots_per_process,
                   "robots' agents per process (echelon robots; default 1: a process per robot)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, service::kMaxAgentsPerProcess));
   run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)")
       ->check(seconds(true));
   run->add_option("--seed", r->seed, "replace the scenario's seed (initial poses, link noise)")

@@ -282,16 +282,17 @@ int run_record(const Options& o) {
       gone = true;
       gone_since = std::chrono::steady_clock::now();
       if (mcap) mcap->flush();
-      if (!sim_finished)
+      if (!sim_finished || lockstep)
         log::warn("recorder: the simulator went away at tick {} of {}: waiting up to {} s for it to "
                   "come back", next, final_tick, o.sim_grace_s);
     }
     if (!sim_gone) gone = false;
     // Gone after its last word, or gone and not back in time (a restarted simulator resumes).
-    if (sim_gone && (sim_finished || std::chrono::steady_clock::now() - gone_since >
+    if (sim_gone && ((sim_finished && !lockstep) || std::chrono::steady_clock::now() - gone_since >
                                          std::chrono::duration<double>(o.sim_grace_s))) {
       flush(true);  // what was queued when it left has just been taken in: write it all
-      if (next <= final_tick && sim_finished) {
+      // (Real time only: in lockstep every world sample is reliable, and one missing is a fault.)
+      if (next <= final_tick && sim_finished && !lockstep) {
         log::warn("recorder: the simulator finished; the world samples of its last {} tick(s) "
                   "were dropped on the way", final_tick + 1 - next);
         skipped += final_tick + 1 - next;

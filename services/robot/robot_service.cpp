@@ -13,6 +13,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <system_error>
 #include <thread>
 
 #include "echelon.h"
@@ -593,6 +594,10 @@ std::vector<std::uint32_t> parse_ids(const std::string& list) {
     const std::uint32_t first = number(item.substr(0, dash));
     const std::uint32_t last = dash == std::string::npos ? first : number(item.substr(dash + 1));
     if (last < first) throw InputError("--ids " + list + ": " + item + " is a reversed range");
+    // (Checked before anything is made of it: 0-4294967295 would be billions of agents.)
+    if (ids.size() + (last - first) >= kMaxAgentsPerProcess)
+      throw InputError("--ids " + list + ": more than " + std::to_string(kMaxAgentsPerProcess) +
+                       " robots for one process");
     for (std::uint64_t id = first; id <= last; ++id) {
       if (!seen.insert(static_cast<std::uint32_t>(id)).second)
         throw InputError("--ids " + list + ": robot " + std::to_string(id) + " is named twice");
@@ -611,25 +616,37 @@ int run_robots(const Options& o, const std::vector<std::uint32_t>& ids) {
     if (std::none_of(sc.run.agents.begin(), sc.run.agents.end(), [&](const auto& a) { return a.id == id; }))
       throw InputError("robot " + std::to_string(id) + " is not in " + o.scenario);
   std::vector<int> status(ids.size(), 0);
+  // An agent that fails (not stopped) stops the others of its process: the launcher then starts
+  // the process again whole, as it would a process of one robot (the others resume).
+  std::atomic<int> failed{0};
   std::vector<std::thread> agents;
   agents.reserve(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    agents.emplace_back([&, i] {
-      Options one = o;
-      one.robot_id = ids[i];
-      one.agent_index = static_cast<int>(i);
-      try {
-        status[i] = run_robot(one);
-      } catch (const std::exception& e) {
-        log::error("robot {}: {}", ids[i], e.what());
-        status[i] = 1;
-      }
-    });
+  const auto agent = [&](std::size_t i) {
+    Options one = o;
+    one.robot_id = ids[i];
+    one.agent_index = static_cast<int>(i);
+    try {
+      status[i] = run_robot(one);
+    } catch (const std::exception& e) {
+      log::error("robot {}: {}", ids[i], e.what());
+      status[i] = 1;
+    }
+    int none = 0;
+    if (status[i] != 0 && status[i] != 130 && failed.compare_exchange_strong(none, status[i])) {
+      log::error("robot {} failed (status {}): stopping the other agents of its process", ids[i], status[i]);
+      dds::g_stop = true;
+    }
+  };
+  try {
+    for (std::size_t i = 0; i < ids.size(); ++i) agents.emplace_back(agent, i);
+  } catch (const std::system_error& e) {  // no thread to be had: stop the ones started
+    log::error("robots {}: cannot start an agent's thread: {}", ids.front(), e.what());
+    failed = 1;
+    dds::g_stop = true;
+  }
   for (auto& a : agents) a.join();
-  if (dds::g_stop) return 130;
-  for (const int s : status)
-    if (s != 0) return s;
-  return 0;
+  if (failed) return failed;
+  return dds::g_stop ? 130 : 0;
 }
 
 }  // namespace echelon::service

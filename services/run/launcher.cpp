@@ -186,7 +186,10 @@ int run(const Options& given) {
     const auto of_a_run = [&](const std::string& name) {
       return name.rfind("echelon.", 0) == 0 && !observers.count(name);
     };
-    auto heard = dds::participants_on(domain, qos, std::chrono::milliseconds(1500), of_a_run);
+    // (Secure: 5 s, since only a participant that authenticated counts, and a handshake under
+    // load takes seconds.)
+    const auto listen = std::chrono::milliseconds(dds::security_dir().empty() ? 1500 : 5000);
+    auto heard = dds::participants_on(domain, qos, listen, of_a_run);
     std::set<std::string> others;
     for (const auto& n : heard)
       if (of_a_run(n)) others.insert(n);

@@ -270,9 +270,12 @@ int run_sim(const Options& o) {
   // (Resumed: what the services said of the dead simulator's writer is still on the topic and
   // tells nothing of this one's; it gives their readers a moment instead, and in lockstep the
   // reliable world writer resends what a reader that did not know it yet dropped.)
-  std::set<std::string> ready_names;
+  // Only the names of this run's services count: any other (a word of another form, or one
+  // nobody would say) cannot make up for one missing.
+  std::set<std::string> ready_names, expected_names{"echelon.manager", "echelon.recorder"};
+  for (const auto& r : robots) expected_names.insert("echelon.robot." + std::to_string(r.id));
   if (o.resume) std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  else if (!ready::wait_for(ready_inbox, static_cast<std::size_t>(readers), timeout, ready_names)) {
+  else if (!ready::wait_for(ready_inbox, static_cast<std::size_t>(readers), timeout, ready_names, expected_names)) {
     std::string who;
     for (const auto& s : ready_names) who += (who.empty() ? "" : ", ") + s;
     log::error("only {} of the {} expected services said they hear the simulator within {} s ({})",

@@ -83,3 +83,16 @@ add_test(NAME cli.fis_check_refuses_unordered_and_nan_terms
                  "bad-terms.fll:7: term 'flat': a Ramp's start and end must differ"
                  "bad-terms.fll:10: term 'a': the constant must be finite"
                  -- ${ECHELON} fis check ${DATA}/bad-terms.fll)
+# echelon robots: a list of ids is checked before any agent starts (a range of billions is an
+# error, not billions of agents; a robot the scenario lacks is named).
+foreach(ids_case "0-4294967295|more than 50 robots for one process"
+                 "3-1|3-1 is a reversed range" "1,1|robot 1 is named twice" "1-|'' is not a robot id"
+                 "0,9|robot 9 is not in")
+  string(REPLACE "|" ";" parts "${ids_case}")
+  list(GET parts 0 ids)
+  list(GET parts 1 message)
+  string(MAKE_C_IDENTIFIER "${ids}" name)
+  add_test(NAME cli.robots_refuses_ids_${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh "${message}"
+                   -- ${ECHELON} robots --ids ${ids} --scenario ${DATA}/short-circle.yaml --domain 99)
+endforeach()

@@ -15,7 +15,8 @@ env -u ECHELON_IN_NETNS setsid "$root/scripts/netns-run" bash -c \
 leader=$!
 for _ in $(seq 100); do [ -s "$out/inside.txt" ] && break; sleep 0.1; done
 echo "inside:"; cat "$out/inside.txt"
-grep -q "^${prefix}a" "$out/inside.txt" && grep -q "^${prefix}b" "$out/inside.txt"
+grep -q "^${prefix}a" "$out/inside.txt"
+grep -q "^${prefix}b" "$out/inside.txt"
 kill -9 -- -"$leader"
 wait "$leader" 2> /dev/null || true
 # The kernel frees the namespaces once their last process is gone.

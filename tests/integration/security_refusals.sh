@@ -59,6 +59,7 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain ROGUE=$rogue UNCHECKED=$unch
   # participant that authenticates counts).
   "$ECHELON" sim --scenario "$OUT/switch.yaml" --domain "$DOMAIN" --startup-timeout 120 2> "$OUT/stranger.log" &
   stranger=$!
+  trap "kill $stranger 2> /dev/null || true" EXIT
   sleep 1
   "$ECHELON" --security "$OUT/pki" run "$OUT/switch.yaml" --out "$OUT/run" --domain "$DOMAIN" > "$OUT/run.out" 2> "$OUT/run.log" &
   run=$!
@@ -85,7 +86,6 @@ ECHELON=$echelon ROOT=$root OUT=$out DOMAIN=$domain ROGUE=$rogue UNCHECKED=$unch
   rc=0; "$ECHELON" --security "$OUT/expired-cert" formation list --domain "$DOMAIN" --timeout 3 > "$OUT/expired-cert.txt" 2>&1 || rc=$?
   echo "expired certificate: exit $rc" >> "$OUT/expired-cert.txt"
   wait $run
-  kill $stranger
 '
 grep -hv "^\s*$" "$out/own.txt" "$out/foreign.txt" "$out/unsecured.txt" | grep -v "SECURITY\|Function" || true
 grep -h "exit\|cannot create" "$out/expired.txt" "$out/expired-cert.txt"
@@ -125,6 +125,11 @@ grep -q "forged torques of robot 2 written" "$out/rogue.txt"
 grep -q "forged words written" "$out/rogue.txt"
 [ "$(grep -cE "dds: dropped the word .* from writer .* \(in robot_1\)" "$out/run.log")" -ge 2 ] ||
   { echo "the forged words were not dropped by both the simulator and the recorder"; grep "dropped the word" "$out/run.log"; exit 1; }
+# Each reader logs a forging writer once; the simulator counts every sample dropped: the 50
+# torques and the 3 words.
+grep -E "[0-9]+ sample\(s\) speaking for another participant" "$out/run.log"
+forged=$(grep -oE "[0-9]+ sample\(s\) speaking for another participant" "$out/run.log" | grep -oE "^[0-9]+")
+[ "$forged" -ge 53 ] || { echo "the simulator dropped $forged forged samples, not the 53 written"; exit 1; }
 got=$(grep -E "(CREATED|refused|matched [0-9]+ readers)$" "$out/rogue.txt")
 [ "$got" = "$expected" ] || { echo "the rogue robot was let do more (or less) than expected"; diff <(echo "$expected") <(echo "$got"); exit 1; }
 # The patched rogue got every writer from its own library, and none of them matched a reader of

@@ -133,9 +133,9 @@ int main(int argc, char** argv) {
     }
     std::printf("own torque writer matched %d readers\n", status.current_count);
     if (unchecked) {
-      // The fleet's readers have met its writers by now (its own was matched): one more second
-      // for the rest of discovery, then what each writer it was not granted matched.
-      std::this_thread::sleep_for(std::chrono::seconds(1));
+      // The fleet's readers have met its writers by now (its own was matched): three more
+      // seconds for the rest of discovery, then what each writer it was not granted matched.
+      std::this_thread::sleep_for(std::chrono::seconds(3));
       for (const auto& [what, writer] : overreach) {
         writer->get_publication_matched_status(status);
         std::printf("unchecked %s matched %d readers\n", what.c_str(), status.current_count);

@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "echelon/common/error.hpp"
+#include "echelon/common/service.hpp"
 #include "yaml_reader.hpp"
 
 namespace echelon {
@@ -92,8 +93,9 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
       r.only(n, key, {"address", "services", "robots", "robots_per_process", "exec"});
       if (n["robots_per_process"].IsDefined()) {
         const double k = r.any(n, key, "robots_per_process", 1);
-        if (!(k >= 1 && k <= 1024 && k == std::floor(k)))
-          r.problem(n["robots_per_process"], key + ".robots_per_process", "must be a whole number from 1 to 1024");
+        if (!(k >= 1 && k <= service::kMaxAgentsPerProcess && k == std::floor(k)))
+          r.problem(n["robots_per_process"], key + ".robots_per_process",
+                    "must be a whole number from 1 to " + std::to_string(service::kMaxAgentsPerProcess));
         else
           h.robots_per_process = static_cast<int>(k);
       }

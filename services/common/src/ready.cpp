@@ -28,6 +28,9 @@ std::optional<std::string> partition_of(const std::string& name) {
     const char* last = name.data() + name.size();
     const auto [end, error] = std::from_chars(first, last, id);
     if (first == last || error != std::errc() || end != last) return std::nullopt;
+    // Only the id as the robot's own name spells it: echelon.robot.01 would be another name for
+    // robot 1, and count as another service ready.
+    if (std::to_string(id) != name.substr(robot.size())) return std::nullopt;
     return dds::robot_partition(id);
   }
   if (name.rfind(prefix, 0) != 0) return std::nullopt;
@@ -53,7 +56,8 @@ void announce(dds::Participant& p, const dds::Topics& topics, const std::string&
 }
 
 bool wait_for(dds::Inbox<msg::ServiceReady>& inbox, std::size_t expected,
-              std::chrono::milliseconds timeout, std::set<std::string>& names) {
+              std::chrono::milliseconds timeout, std::set<std::string>& names,
+              const std::set<std::string>& of) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   std::vector<dds::Inbox<msg::ServiceReady>::Item> items;
   while (names.size() < expected && !dds::g_stop.load()) {
@@ -62,7 +66,8 @@ bool wait_for(dds::Inbox<msg::ServiceReady>& inbox, std::size_t expected,
     inbox.drain(items, std::chrono::duration_cast<std::chrono::microseconds>(
                            std::min<std::chrono::steady_clock::duration>(end - now,
                                                                          std::chrono::milliseconds(50))));
-    for (const auto& it : items) names.insert(it.data.name().to_string());
+    for (const auto& it : items)
+      if (of.empty() || of.count(it.data.name().to_string())) names.insert(it.data.name().to_string());
     items.clear();
   }
   return names.size() >= expected;

@@ -40,8 +40,10 @@ void say(dds::fdds::DataWriter* speaker, const std::string& name);
 void announce(dds::Participant& p, const dds::Topics& topics, const std::string& name);
 
 // Collects ServiceReady announcements until `expected` distinct names are in; false on
-// timeout or stop. `names` holds who did announce (for the error message).
+// timeout or stop. `names` holds who did announce (for the error message). `of`: the names
+// that count (any other is ignored); empty: every name.
 bool wait_for(dds::Inbox<msg::ServiceReady>& inbox, std::size_t expected,
-              std::chrono::milliseconds timeout, std::set<std::string>& names);
+              std::chrono::milliseconds timeout, std::set<std::string>& names,
+              const std::set<std::string>& of = {});
 
 }  // namespace echelon::ready

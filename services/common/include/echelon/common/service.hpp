@@ -35,6 +35,9 @@ int run_robot(const Options& o);
 // robot; o.robot_id is not used. Exits with the first failing agent's status (130 when
 // stopped).
 int run_robots(const Options& o, const std::vector<std::uint32_t>& ids);
+// At most this many agents to a process: the participant ids a process's resuming agents take
+// (late_participant_id, 50 of them) must not repeat within it.
+inline constexpr int kMaxAgentsPerProcess = 50;
 // "0-3,7" -> 0 1 2 3 7; throws InputError naming the problem (an id twice, a reversed range).
 std::vector<std::uint32_t> parse_ids(const std::string& list);
 int run_manager(const Options& o);
