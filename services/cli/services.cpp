@@ -34,6 +34,18 @@ void common_options(CLI::App* cmd, service::Options& o) {
       ->capture_default_str();
 }
 
+// What an agent's process takes besides the common options (echelon robot, echelon robots).
+void agent_options(CLI::App* cmd, service::Options& o) {
+  cmd->add_flag("--resume", o.resume, "a restarted agent: joins the running domain on ports of its own");
+  cmd->add_option("--torque-readers", o.torque_readers,
+                  "readers of each robot's torques to wait for before the first tick")
+      ->capture_default_str();
+  cmd->add_option("--dead-after", o.dead_robot_timeout_s,
+                  "lockstep: a peer's pose is waited for half this long before it is taken as gone "
+                  "(the simulator's --dead-after)")
+      ->capture_default_str();
+}
+
 }  // namespace
 
 void add_services(CLI::App& app) {
@@ -58,15 +70,7 @@ void add_services(CLI::App& app) {
   auto* robot = app.add_subcommand("robot", "Service: one robot's agent (leader or follower)");
   common_options(robot, *o);
   robot->add_option("--id", o->robot_id, "robot id")->required();
-  robot->add_flag("--resume", o->resume,
-                  "a restarted agent: joins the running domain on ports of its own");
-  robot->add_option("--torque-readers", o->torque_readers,
-                    "readers of this robot's torques to wait for before the first tick")
-      ->capture_default_str();
-  robot->add_option("--dead-after", o->dead_robot_timeout_s,
-                    "lockstep: a peer's pose is waited for half this long before it is taken as gone "
-                    "(the simulator's --dead-after)")
-      ->capture_default_str();
+  agent_options(robot, *o);
   robot->callback([o] {
     dds::install_stop_handlers();
     set_exit_status(service::run_robot(*o));
@@ -78,13 +82,7 @@ void add_services(CLI::App& app) {
       "robots", "Service: several robots' agents in one process, each its own DDS participant");
   common_options(robots, *o);
   robots->add_option("--ids", *ids, "robot ids: 0-3,7")->required();
-  robots->add_flag("--resume", o->resume, "restarted agents: join the running domain on ports of their own");
-  robots->add_option("--torque-readers", o->torque_readers,
-                     "readers of each robot's torques to wait for before the first tick")
-      ->capture_default_str();
-  robots->add_option("--dead-after", o->dead_robot_timeout_s,
-                     "lockstep: a peer's pose is waited for half this long before it is taken as gone")
-      ->capture_default_str();
+  agent_options(robots, *o);
   robots->callback([o, ids] {
     dds::install_stop_handlers();
     set_exit_status(service::run_robots(*o, service::parse_ids(*ids)));

@@ -231,7 +231,8 @@ int run_record(const Options& o) {
                o.startup_timeout_s);
   bool sim_seen = false, sim_lost = false;
   // The simulator said it ran to the end: once it is gone, the ticks still missing were
-  // dropped on the way (real time, best effort), not lost with it.
+  // dropped on the way (real time, best effort), not lost with it. (Heeded in real time only:
+  // in lockstep every world sample is reliable, and one missing is a fault.)
   bool sim_finished = false;
   std::vector<dds::Inbox<msg::ServiceReady>::Item> words;
   // Since when the simulator's writer is unmatched (none: it is there).
@@ -245,7 +246,7 @@ int run_record(const Options& o) {
     // wake-up per tick would take CPU from the processes that are.
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     word_inbox.drain(words, std::chrono::microseconds(0));
-    for (const auto& w : words) sim_finished = sim_finished || w.data.name() == ready::kSimFinished;
+    for (const auto& w : words) sim_finished = sim_finished || (!lockstep && w.data.name() == ready::kSimFinished);
     words.clear();
     states.drain(s_items, std::chrono::microseconds(0));
     for (auto& it : s_items)
@@ -282,17 +283,16 @@ int run_record(const Options& o) {
       gone = true;
       gone_since = std::chrono::steady_clock::now();
       if (mcap) mcap->flush();
-      if (!sim_finished || lockstep)
+      if (!sim_finished)
         log::warn("recorder: the simulator went away at tick {} of {}: waiting up to {} s for it to "
                   "come back", next, final_tick, o.sim_grace_s);
     }
     if (!sim_gone) gone = false;
     // Gone after its last word, or gone and not back in time (a restarted simulator resumes).
-    if (sim_gone && ((sim_finished && !lockstep) || std::chrono::steady_clock::now() - gone_since >
+    if (sim_gone && (sim_finished || std::chrono::steady_clock::now() - gone_since >
                                          std::chrono::duration<double>(o.sim_grace_s))) {
       flush(true);  // what was queued when it left has just been taken in: write it all
-      // (Real time only: in lockstep every world sample is reliable, and one missing is a fault.)
-      if (next <= final_tick && sim_finished && !lockstep) {
+      if (next <= final_tick && sim_finished) {
         log::warn("recorder: the simulator finished; the world samples of its last {} tick(s) "
                   "were dropped on the way", final_tick + 1 - next);
         skipped += final_tick + 1 - next;

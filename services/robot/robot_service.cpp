@@ -451,24 +451,25 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   bool resent_logged_ = false;
 };
 
-}  // namespace
-
-int run_robot(const Options& o) {
-  const Scenario sc = load_scenario(o.scenario);
-  const formation::AgentSpec* spec = nullptr;
+// The scenario's agent of robot `id`; throws InputError naming the robots there are.
+const formation::AgentSpec& agent_of(const Scenario& sc, const std::string& file, std::uint32_t id) {
   std::string ids;
   for (const auto& a : sc.run.agents) {
+    if (a.id == id) return a;
     ids += (ids.empty() ? "" : ", ") + std::to_string(a.id);
-    if (a.id == o.robot_id) spec = &a;
   }
-  if (!spec)
-    throw InputError("robot " + std::to_string(o.robot_id) + " is not in " + o.scenario +
-                     " (robots: " + ids + ")");
+  throw InputError("robot " + std::to_string(id) + " is not in " + file + " (robots: " + ids + ")");
+}
+
+// One robot's agent, with the scenario loaded (once per process: the agents of `echelon robots`
+// share it, read only).
+int run_agent(const Options& o, const Scenario& sc) {
+  const formation::AgentSpec& spec = agent_of(sc, o.scenario, o.robot_id);
   const bool lockstep = sc.mode == TimingMode::kLockstep;
 
   // Listeners outlive the participant: they may run until it is deleted.
   dds::Inbox<msg::FormationPlan> plan_inbox;
-  ControlLoop loop(o, sc, *spec, plan_inbox);
+  ControlLoop loop(o, sc, spec, plan_inbox);
   ControlLoop::Poses poses(loop);
   dds::Inbox<msg::NetRequest> net_requests;
   std::shared_ptr<dds::WireImpairment> wire;
@@ -576,6 +577,10 @@ int run_robot(const Options& o) {
   return dds::g_stop ? 130 : 0;
 }
 
+}  // namespace
+
+int run_robot(const Options& o) { return run_agent(o, load_scenario(o.scenario)); }
+
 std::vector<std::uint32_t> parse_ids(const std::string& list) {
   std::vector<std::uint32_t> ids;
   std::set<std::uint32_t> seen;
@@ -612,10 +617,7 @@ int run_robots(const Options& o, const std::vector<std::uint32_t>& ids) {
   // Every id is checked before any agent starts: a bad one is the command's error, not one
   // thread's.
   const Scenario sc = load_scenario(o.scenario);
-  for (const auto id : ids)
-    if (std::none_of(sc.run.agents.begin(), sc.run.agents.end(), [&](const auto& a) { return a.id == id; }))
-      throw InputError("robot " + std::to_string(id) + " is not in " + o.scenario);
-  std::vector<int> status(ids.size(), 0);
+  for (const auto id : ids) agent_of(sc, o.scenario, id);
   // An agent that fails (not stopped) stops the others of its process: the launcher then starts
   // the process again whole, as it would a process of one robot (the others resume).
   std::atomic<int> failed{0};
@@ -625,15 +627,15 @@ int run_robots(const Options& o, const std::vector<std::uint32_t>& ids) {
     Options one = o;
     one.robot_id = ids[i];
     one.agent_index = static_cast<int>(i);
+    int status = 1;
     try {
-      status[i] = run_robot(one);
+      status = run_agent(one, sc);
     } catch (const std::exception& e) {
       log::error("robot {}: {}", ids[i], e.what());
-      status[i] = 1;
     }
     int none = 0;
-    if (status[i] != 0 && status[i] != 130 && failed.compare_exchange_strong(none, status[i])) {
-      log::error("robot {} failed (status {}): stopping the other agents of its process", ids[i], status[i]);
+    if (status != 0 && status != 130 && failed.compare_exchange_strong(none, status)) {
+      log::error("robot {} failed (status {}): stopping the other agents of its process", ids[i], status);
       dds::g_stop = true;
     }
   };

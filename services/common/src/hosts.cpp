@@ -4,7 +4,6 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <regex>
 
@@ -62,12 +61,7 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
     out.discovery = Discovery::kServer;
   else if (discovery != "peers")
     r.problem(root["discovery"], "discovery", "must be peers or server");
-  // (One check, one message: a port that is not a number is reported as such, and only once.)
-  const double port = r.any(root, "", "discovery_port", 11811);
-  if (!(port >= 1024 && port <= 65535 && port == std::floor(port)))
-    r.problem(root["discovery_port"], "discovery_port", "must be a whole number from 1024 to 65535");
-  else
-    out.server_port = static_cast<std::uint16_t>(port);
+  out.server_port = static_cast<std::uint16_t>(r.whole(root, "", "discovery_port", 65535, 11811, 1024));
 
   const YAML::Node hosts = r.child(root, "", "hosts", true);
   if (hosts.IsDefined() && (!hosts.IsMap() || hosts.size() == 0))
@@ -91,14 +85,9 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
         continue;
       }
       r.only(n, key, {"address", "services", "robots", "robots_per_process", "exec"});
-      if (n["robots_per_process"].IsDefined()) {
-        const double k = r.any(n, key, "robots_per_process", 1);
-        if (!(k >= 1 && k <= service::kMaxAgentsPerProcess && k == std::floor(k)))
-          r.problem(n["robots_per_process"], key + ".robots_per_process",
-                    "must be a whole number from 1 to " + std::to_string(service::kMaxAgentsPerProcess));
-        else
-          h.robots_per_process = static_cast<int>(k);
-      }
+      // (0 when absent: the run's --robots-per-process.)
+      h.robots_per_process =
+          static_cast<int>(r.whole(n, key, "robots_per_process", service::kMaxAgentsPerProcess, 0, 1));
       h.address = r.text(n, key, "address");
       in_addr parsed{};
       if (h.address.empty() && n["address"].IsDefined()) {
