@@ -34,6 +34,8 @@ find_package(fastrtps REQUIRED)
 add_subdirectory(simulator)
 add_subdirectory(controllers)
 add_subdirectory(formation)
+# Radio channels (ns-3) behind the formation network's channel interface.
+add_subdirectory(channels)
 # Reference models used to check the cores (MuJoCo).
 add_subdirectory(validation)
 # DDS types (generated) and the processes, adapters and command line.

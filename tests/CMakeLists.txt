@@ -27,11 +27,16 @@ echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_fil
 target_link_libraries(test_formation PRIVATE echelon_formation)
 target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
+# The ns-3 radio channel on its own: range, contention, determinism.
+echelon_gtest(test_channels channels/test_ns3_channel.cpp)
+target_link_libraries(test_channels PRIVATE echelon_channels)
+
 # Scenarios as the services load them, run in process; the transport model's decisions.
 echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp
               common/test_failover.cpp common/test_inbound.cpp common/test_checkpoint.cpp
               common/test_safety_runs.cpp common/test_mcap.cpp
-              common/test_fleet_view.cpp common/test_ros2_messages.cpp common/test_ready.cpp)
+              common/test_fleet_view.cpp common/test_ros2_messages.cpp common/test_ready.cpp
+              common/test_radio.cpp)
 target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager echelon_monitor_view echelon_ros2
                                           nlohmann_json::nlohmann_json)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -90,8 +95,16 @@ echelon_refused_scenario(integration.malformed_scenario_lists_every_problem bad-
   "bad-scenario.yaml:13: followers[1].controller: unknown controller 'telepathy'"
   "bad-scenario.yaml:15: colour: unknown key")
 
+echelon_refused_scenario(integration.malformed_radio_lists_every_problem bad-radio.yaml
+  "bad-radio.yaml:23: network.radio.antenna: unknown key"
+  "bad-radio.yaml:18: network.radio.standard: must be 80211a or 80211g"
+  "bad-radio.yaml:19: network.radio.rate_mbps: must be an OFDM rate"
+  "bad-radio.yaml:20: network.radio.tx_power_dbm: must be from -30 to 30 dBm"
+  "bad-radio.yaml:21: network.radio.propagation: must be log-distance or friis"
+  "bad-radio.yaml:22: network.radio.send_spread_ms: must be shorter than the control period"
+  "bad-radio.yaml:16: network.links: the ns3 model's channel decides every delivery")
 echelon_refused_scenario(integration.malformed_network_lists_every_problem bad-network.yaml
-  "bad-network.yaml:12: network.model: must be sim or transport"
+  "bad-network.yaml:12: network.model: must be sim, transport or ns3"
   "bad-network.yaml:14: network.links[0].to: '7' is not a robot of this scenario (nor '*')"
   "bad-network.yaml:14: network.links[0].bandwidth_kbps: a capacity limits datagrams on the wire: model: transport only"
   "bad-network.yaml:15: network.links[1].loss: is a probability: at most 1"

@@ -63,7 +63,10 @@
          simulator. Data sharing is OFF although the type allows it: its pool is preallocated
          in shared memory at the bound times the largest sample (64 MB here), it measured no
          faster than the SHM transport (docs/benchmarks.md), and it would bypass any transport
-         impairment layer of a loss or delay experiment. -->
+         impairment layer of a loss or delay experiment. Samples are allocated at their own
+         size and reused (DYNAMIC_REUSABLE): the type's bound holds the ns-3 channel's 4096
+         arrivals (some 100 KB) that only an ns3 run fills, and a preallocated history would
+         reserve the bound for each of its 64 samples in every reader. -->
     <data_writer profile_name="echelon.world.lockstep">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
@@ -84,6 +87,7 @@
       <times>
         <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="echelon.world.lockstep">
       <topic>
@@ -98,6 +102,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- The world state, real time: the newest tick is all that matters. (Data sharing OFF:
@@ -110,6 +115,7 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="echelon.world.realtime">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
@@ -118,6 +124,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- Wheel torques: reliable, every command of every tick (the recorder keeps them all);

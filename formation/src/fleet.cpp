@@ -1,5 +1,6 @@
 #include "echelon/formation/fleet.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -34,6 +35,16 @@ Fleet::Fleet(const RunSpec& spec)
     ids_.push_back(r.id);
     drivers_.emplace_back(r.model, r.watchdog);
   }
+  if (spec.network.radio) {
+    if (!spec.make_channel)
+      throw std::invalid_argument("fleet: network.radio is set but no channel can be made "
+                                  "(RunSpec::make_channel is empty)");
+    channel_ = spec.make_channel(*spec.network.radio, ids_, spec.network.seed, period_s_);
+    pose_every_ = std::max<std::uint32_t>(1, spec.network.radio->pose_every_ticks);
+    sent_.assign(ids_.size(), false);
+    x_.resize(ids_.size());
+    y_.resize(ids_.size());
+  }
 }
 
 std::optional<Plan> Fleet::supervise(std::uint64_t k, const std::vector<double>* silent_s) {
@@ -61,9 +72,21 @@ void Fleet::restore(const Checkpoint& c) {
   for (std::size_t i = 0; i < drivers_.size(); ++i) drivers_[i].restore(c.drivers[i]);
   supervisor_.restore(c.supervisor);
   plans_ = c.plans;
+  tick_ = c.tick;
+  arrivals_.clear();
 }
 
 void Fleet::step() {
+  if (channel_) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      x_[i] = world_.state(i).x0_m;
+      y_[i] = world_.state(i).y0_m;
+    }
+    if (tick_ % pose_every_ != 0) sent_.assign(sent_.size(), false);  // pose_rate_hz
+    arrivals_ = channel_->step(tick_, x_, y_, sent_);
+    sent_.assign(sent_.size(), false);
+  }
+  ++tick_;
   const double h = period_s_ / substeps_;
   for (int j = 0; j < substeps_; ++j) world_.step(h);
 }

@@ -65,6 +65,11 @@ void RunTally::add(const TrajectoryRow& r) {
                 o_.control_period_s;
   // Status 255 is a row the recorder filled in for a robot whose torque never came: silent,
   // not braking.
+  if (r.status != kNoCommandStatus) {
+    auto& d = decided_[r.robot];
+    ++d.first;
+    d.second = r.tick;
+  }
   if (r.status == kNoCommandStatus) ++x.silent_ticks;
   else if (r.status != 0) ++x.braking_ticks;
   x.max_torque_nm = std::max({x.max_torque_nm, std::abs(r.tau_l_nm), std::abs(r.tau_r_nm)});
@@ -73,6 +78,31 @@ void RunTally::add(const TrajectoryRow& r) {
     if (r.safety == 2) ++x.safety_braking_ticks;
     x.max_safety_change_nm = std::max(x.max_safety_change_nm, r.safety_change_nm);
   }
+}
+
+void RunTally::add(const std::vector<Arrival>& arrivals) {
+  for (const Arrival& a : arrivals) {
+    ChannelLink& l = arrived_[{a.from, a.to}];
+    const double ms = a.delay_us * 1e-3;
+    ++l.delivered;
+    l.delay_sum_ms += ms;
+    l.delay_max_ms = std::max(l.delay_max_ms, ms);
+  }
+}
+
+std::vector<ChannelLink> RunTally::channel_links() const {
+  std::vector<ChannelLink> out;
+  for (const auto& [from, f] : robots_)
+    for (const auto& [to, t] : robots_) {
+      if (from == to) continue;
+      ChannelLink l;
+      if (const auto it = arrived_.find({from, to}); it != arrived_.end()) l = it->second;
+      l.from = from, l.to = to;
+      if (const auto d = decided_.find(from); d != decided_.end())
+        l.sent = d->second.first - (d->second.second == last_tick_ ? 1 : 0);
+      out.push_back(l);
+    }
+  return out;
 }
 
 std::vector<RobotMetrics> RunTally::robots() const {

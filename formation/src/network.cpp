@@ -1,6 +1,8 @@
 #include "echelon/formation/network.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 namespace echelon::formation {
@@ -67,7 +69,8 @@ Delivery LinkModel::next(std::uint64_t tick) {
 }
 
 PeerView::PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots,
-                   const NetworkSpec& net, double period_s) {
+                   const NetworkSpec& net, double period_s)
+    : channel_(net.radio.has_value()) {
   for (std::uint32_t id : robots)
     if (id != self)
       peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s)));
@@ -82,8 +85,29 @@ void PeerView::receive(const PoseSample& s) {
   p.received.emplace(s.tick, s);
 }
 
+void PeerView::deliver(std::uint32_t peer, std::uint64_t tick, std::uint64_t usable) {
+  const auto it = peers_.find(peer);
+  if (!channel_ || it == peers_.end()) return;
+  Peer& p = it->second;
+  if (p.latest && tick <= p.latest->tick) return;
+  // In tick order (a channel delivers a sender's samples in order, but nothing relies on it).
+  auto at = p.pending.end();
+  while (at != p.pending.begin() && std::prev(at)->first >= tick) --at;
+  if (at != p.pending.end() && at->first == tick) return;
+  Delivery d;
+  d.usable_tick = std::max(usable, tick + 1);
+  p.pending.insert(at, {tick, d});
+  ++p.delivered;
+}
+
 std::optional<std::pair<std::uint64_t, Delivery>> PeerView::target(Peer& p, std::uint64_t k) {
-  for (; p.decided_up_to < k; ++p.decided_up_to) {
+  // The channel's samples: every one of ticks before k was sent; what did not come is lost.
+  if (channel_ && p.decided_up_to < k) {
+    p.counters.decided += k - p.decided_up_to;
+    p.decided_up_to = k;
+    p.counters.lost = p.counters.decided - std::min(p.delivered, p.counters.decided);
+  }
+  for (; !channel_ && p.decided_up_to < k; ++p.decided_up_to) {
     Delivery d = p.link.next(p.decided_up_to);
     ++p.counters.decided;
     if (d.lost) ++p.counters.lost;

@@ -38,7 +38,8 @@ bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint
 std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
                                           const std::function<void(double)>& progress,
                                           const SwitchObserver& switched,
-                                          const FleetObserver& events) {
+                                          const FleetObserver& events,
+                                          const ArrivalObserver& arrived) {
   if (spec.robots.size() != spec.agents.size())
     throw std::invalid_argument("run: robots and agents differ in number");
   Fleet fleet(spec);
@@ -75,6 +76,11 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
     fleet.supervise(k);
     if (events) for (const auto& e : fleet.take_events()) events(e);
     const Plan* plan = fleet.plan_at(k);
+    // The radio channel's arrivals of this tick, to their receivers (the DDS simulator sends
+    // them in the world sample).
+    for (const Arrival& a : fleet.arrivals())
+      if (const auto it = index.find(a.to); it != index.end()) views[it->second].deliver(a.from, a.tick, k);
+    if (arrived && !fleet.arrivals().empty()) arrived(fleet.arrivals());
     for (std::size_t i = 0; i < n; ++i) {
       views[i].advance(k);
       if (silent(ids[i], t)) {  // a dead agent: no decision, no pose, no command
@@ -91,6 +97,7 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
         continue;
       }
       const Decision d = agents[i].decide(k, t, period, measured[i], views[i], plan);
+      if (fleet.has_channel()) fleet.send(i);
       // Every sample goes to every view at once; the link model decides when each reads it.
       for (std::size_t j = 0; j < n; ++j)
         if (j != i) views[j].receive(d.pose);

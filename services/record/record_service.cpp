@@ -238,6 +238,7 @@ int run_record(const Options& o) {
   // Since when the simulator's writer is unmatched (none: it is there).
   bool gone = false;
   std::chrono::steady_clock::time_point gone_since{};
+  std::vector<formation::Arrival> arrivals;
   while (heard && !dds::g_stop && next <= final_tick) {
     // The simulator's state writer went away: nothing more will come.
     if (states.matched() > 0) sim_seen = true;
@@ -255,6 +256,13 @@ int run_record(const Options& o) {
       } else if (it.data.tick() >= next) {
         for (const auto& m : it.data.robots()) state_at[it.data.tick()][m.robot_id()] = m;
         epoch_at[it.data.tick()] = it.data.plan_epoch();
+        // The radio channel's figures (metrics.json "channel") from its arrivals.
+        if (!it.data.arrivals().empty()) {
+          arrivals.clear();
+          for (const auto& a : it.data.arrivals())
+            arrivals.push_back({a.from_id(), a.to_id(), a.tick(), a.delay_us()});
+          tally.add(arrivals);
+        }
         if (mcap) world_at[it.data.tick()] = it.data;
       }
     s_items.clear();

@@ -326,6 +326,9 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       return false;
     }
     waiting_logged_ = false;
+    // The radio channel's word on which peers' samples have reached this robot by this tick.
+    for (const auto& a : world.arrivals())
+      if (a.to_id() == o_.robot_id) view_.deliver(a.from_id(), a.tick(), world.tick());
     // Lockstep: what the link model says has arrived by this tick must be here first.
     if (lockstep_ && !view_.missing(world.tick(), agent_.listens_to(plan)).empty()) return false;
     const msg::RobotState* own = nullptr;

@@ -103,13 +103,16 @@ void terminate(std::vector<Child>& children, int signal) {
 
 int in_process(const Scenario& sc, const std::string& out) {
   const auto started = std::chrono::steady_clock::now();
+  formation::RunTally tally = results::tally_for(sc);
   const auto rows = formation::run_in_process(
       sc.run, [&](double t) { log::debug("t = {:.1f} / {:.0f} s", t, sc.run.duration_s); },
-      log::switch_outcome, log::fleet_event);
+      log::switch_outcome, log::fleet_event,
+      [&](const std::vector<formation::Arrival>& arrivals) { tally.add(arrivals); });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   results::write_trajectory((fs::path(out) / "trajectory.csv").string(), rows);
-  results::write_metrics((fs::path(out) / "metrics.json").string(), sc, rows, "in-process");
+  for (const auto& r : rows) tally.add(r);
+  results::write_metrics((fs::path(out) / "metrics.json").string(), sc, tally, "in-process");
   log::info("in process: {:.0f} s simulated in {:.2f} s; results in {}", sc.run.duration_s, wall,
             out);
   return 0;

@@ -37,6 +37,7 @@ struct Command {
   double tau_l = 0.0, tau_r = 0.0;
   bool valid = false;   // an answer for `tick` came
   bool usable = true;   // false: it was refused (it answers the tick, nothing is applied)
+  bool posed = true;    // its agent decided the tick, so sent its peers its pose (not silent)
 };
 
 // The robots' torques as they arrive, kept in the middleware's listener thread: the newest
@@ -81,7 +82,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       // newer command replaces the older.
       Command& c = latest_[i];
       if (t.tick() <= awaited_ && (!c.valid || t.tick() >= c.tick))
-        c = {t.tick(), t.tau_l(), t.tau_r(), true, usable};
+        c = {t.tick(), t.tau_l(), t.tau_r(), true, usable, !none};
       if (usable) last_usable_[i] = Clock::now();
     }
     if (complete()) cv_.notify_all();
@@ -154,6 +155,13 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       const double s = std::chrono::duration<double>(now - std::max(start, last_usable_[i])).count();
       out[i] = s <= 2.0 * tick_wall_s ? 0.0 : s;
     }
+  }
+
+  // Whether robot i's agent decided the awaited tick, and so sent its pose sample of it (the
+  // radio channel carries it). In real time only if its command has come by now.
+  bool posed(std::size_t i) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return answered(i) && latest_[i].posed;
   }
 
   std::uint64_t refused(std::size_t i) {
@@ -344,6 +352,10 @@ int run_sim(const Options& o) {
     for (std::size_t i = 0; i < n; ++i)
       world_msg.robots()[i] = convert::to_msg(robots[i].id, k, t, fleet.world().model(i),
                                               fleet.world().state(i), fleet.world().counters(i));
+    // The radio channel's arrivals by this tick: each robot agent takes its own.
+    world_msg.arrivals().clear();
+    for (const formation::Arrival& a : fleet.arrivals())
+      world_msg.arrivals().push_back(convert::to_msg(a));
     writer->write(&world_msg);
     if (lockstep) {
       const auto deadline =
@@ -362,6 +374,8 @@ int run_sim(const Options& o) {
           wall_start + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>((t + period) / sc.realtime_factor)));
     if (k == ticks) break;
+    for (std::size_t i = 0; i < n && fleet.has_channel(); ++i)
+      if (torques.posed(i)) fleet.send(i);
     for (std::size_t i = 0; i < n; ++i) {
       const bool was_braking = fleet.driver(i).braking();
       fleet.set_torque(i, torques.command(i, lockstep, lifespan_ticks));

@@ -182,6 +182,42 @@ TEST(PeerView, OnALossyLinkHoldsTheLastSampleAndNeverGoesBack) {
   EXPECT_NEAR(static_cast<double>(c.lost) / c.decided, 0.4, 0.05);
 }
 
+TEST(PeerView, WithARadioReadsWhatTheChannelDeliveredAndWaitsForExactlyThat) {
+  NetworkSpec net;
+  net.radio = RadioSpec{};
+  PeerView view(1, {0, 1, 2}, net, kPeriod);
+  // Nothing delivered: nothing is waited for and nothing read, whatever came over DDS.
+  view.receive(sample(0, 0));
+  view.receive(sample(2, 0));
+  EXPECT_TRUE(view.missing(1, {0, 2}).empty());
+  view.advance(1);
+  EXPECT_EQ(view.latest(0), nullptr);
+  // The channel delivered robot 2's sample of tick 1 by tick 2; it has not come over DDS yet.
+  view.deliver(2, 1, 2);
+  view.deliver(2, 1, 2);  // the same word twice (a world sample taken again): once
+  const auto due = view.missing(2, {0, 2});
+  ASSERT_EQ(due.size(), 1u);
+  EXPECT_EQ(due[0], (std::pair<std::uint32_t, std::uint64_t>{2, 1}));
+  view.receive(sample(2, 1));
+  EXPECT_TRUE(view.missing(2, {0, 2}).empty());
+  view.advance(2);
+  ASSERT_NE(view.latest(2), nullptr);
+  EXPECT_EQ(view.latest(2)->tick, 1u);
+  EXPECT_EQ(view.latest(0), nullptr);
+  // A delivery older than what is read is ignored; one that is not usable yet is not read.
+  view.deliver(2, 0, 3);
+  view.receive(sample(2, 3));
+  view.deliver(2, 3, 5);
+  view.advance(4);
+  EXPECT_EQ(view.latest(2)->tick, 1u);
+  view.advance(5);
+  EXPECT_EQ(view.latest(2)->tick, 3u);
+  // Every sample of ticks before 5 counts as sent; robot 2's two delivered, the rest lost.
+  EXPECT_EQ(view.counters(2).decided, 5u);
+  EXPECT_EQ(view.counters(2).lost, 3u);
+  EXPECT_EQ(view.counters(0).lost, 5u);
+}
+
 TEST(PeerView, AppliesTheLinksNoiseToTheStateOnly) {
   LinkImpairment im;
   im.noise.position_m = 0.1;

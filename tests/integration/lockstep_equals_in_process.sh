@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A lockstep run over DDS (separate processes) and the in-process run of the same resolved
 # scenario must give byte-identical trajectories (a circle, the planned line-to-column switch,
-# a planned switch over a lossy, delayed network, and a failover; the circle also with several
+# a planned switch over a lossy, delayed network and over the ns-3 radio channel, and a failover; the circle also with several
 # robots' agents in one process). Runs in its own network
 # namespace and domain.
 set -euo pipefail
@@ -43,6 +43,17 @@ same_run switch "$root/scenarios/line-to-column.yaml" "with a planned switch"
 # And over an impaired network: the link model decides, in sim time, which pose each robot reads
 # at each tick, and a lockstep robot waits for exactly those.
 same_run impaired "$root/tests/data/impaired-switch.yaml" "over an impaired network"
+# And over the ns-3 radio channel (a power that loses about half the poses): the simulator
+# runs ns-3 and names in each world sample the poses it delivered; each robot waits for
+# exactly those. The channel's figures in metrics.json agree too.
+same_run radio "$root/tests/data/radio-switch.yaml" "over the ns-3 radio channel"
+/usr/bin/python3 - "$out/radio-dds/metrics.json" "$out/radio-in-process/metrics.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f))["channel"] for f in sys.argv[1:])
+assert a == b, "the channel figures differ"
+assert 0.2 < a["delivery"] < 0.9, "the radio test wants a lossy channel: %s" % a["delivery"]
+print("the same channel: %d of %d poses delivered" % (a["delivered"], a["sent"]))
+PY
 # And through faults: the leader's agent dead from 15 s, robot 2's hung from 30 s to 40 s. The
 # simulator's supervisor promotes robot 1 and re-plans at the same tick as in process; the
 # trajectories (the dead and the hung robot braked by their drivers) stay the same bytes.

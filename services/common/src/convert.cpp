@@ -69,6 +69,15 @@ control::RobotMeasurement from_pose(const msg::Pose2D& p) {
 }
 }  // namespace
 
+msg::PoseArrival to_msg(const formation::Arrival& a) {
+  msg::PoseArrival m;
+  m.from_id(a.from);
+  m.to_id(a.to);
+  m.tick(a.tick);
+  m.delay_us(a.delay_us);
+  return m;
+}
+
 msg::RobotPose to_msg(const formation::PoseSample& pose, double t, std::int64_t sent_ns) {
   msg::RobotPose m;
   m.robot_id(pose.robot);

@@ -2,6 +2,7 @@
 
 #include <cinttypes>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,8 @@ namespace {
 
 // A number as JSON has it: JSON has no inf or NaN (a window the run never reached, no pair of
 // robots to measure), those are null. %.9g as the stream wrote before.
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 std::string J(double v) {
   if (!std::isfinite(v)) return "null";
   char b[32];
@@ -194,7 +197,25 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
       << (!clearance_measured                                        ? "null"
           : clearance.distance_m >= sc.metrics.safety_clearance_m ? "true"
                                                                    : "false")
-      << "},\n  \"robots\": [\n";
+      << "},\n";
+  // The radio channel (network.model: ns3): per directed link, what it carried.
+  if (sc.run.network.radio) {
+    const auto links = tally.channel_links();
+    std::uint64_t sent = 0, delivered = 0;
+    for (const auto& l : links) sent += l.sent, delivered += l.delivered;
+    out << "  \"channel\": {\"model\": \"ns3\", \"sent\": " << sent << ", \"delivered\": " << delivered
+        << ", \"delivery\": " << J(sent ? static_cast<double>(delivered) / sent : kNaN) << ", \"links\": [";
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      const auto& l = links[i];
+      out << (i ? ", " : "") << "\n    {\"from\": " << l.from << ", \"to\": " << l.to << ", \"sent\": " << l.sent
+          << ", \"delivered\": " << l.delivered << ", \"delivery\": "
+          << J(l.sent ? static_cast<double>(l.delivered) / l.sent : kNaN) << ", \"mean_delay_ms\": "
+          << J(l.delivered ? l.delay_sum_ms / l.delivered : kNaN) << ", \"max_delay_ms\": "
+          << J(l.delivered ? l.delay_max_ms : kNaN) << "}";
+    }
+    out << "]},\n";
+  }
+  out << "  \"robots\": [\n";
   for (std::size_t i = 0; i < metrics.size(); ++i) {
     const auto& m = metrics[i];
     out << "    {\"robot\": " << m.robot << ", \"role\": \"" << (m.leader ? "leader" : "follower")

@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 
+#include "echelon/channels/ns3_channel.hpp"
 #include "echelon/common/error.hpp"
 #include "yaml_reader.hpp"
 
@@ -228,6 +229,56 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
 }
 
 namespace {
+// The pose sample on the air above UDP: its RTPS message (header 20 bytes, INFO_TS 12, the
+// DATA submessage's header 24 and its key hash in inline QoS 24) with the serialized RobotPose
+// (4 + 224; tests/common checks it against the generated type).
+constexpr std::uint32_t kPoseOnAirBytes = 20 + 12 + 24 + 24 + 4 + 224;
+
+// network.radio (network.model: ns3): the radio every robot has and the channel between them.
+void read_radio(Reader& r, const YAML::Node& net, Scenario& sc) {
+  formation::RadioSpec radio;
+  const YAML::Node rn = r.child(net, "network", "radio", false);
+  const std::string pre = "network.radio";
+  r.only(rn, pre, {"standard", "rate_mbps", "tx_power_dbm", "propagation", "exponent",
+                   "reference_loss_db", "nakagami_m", "send_spread_ms", "pose_rate_hz"});
+  if (rn.IsDefined()) {
+    radio.standard = r.text(rn, pre, "standard", radio.standard);
+    if (radio.standard != "80211a" && radio.standard != "80211g")
+      r.problem(at(rn, "standard"), pre + ".standard", "must be 80211a or 80211g");
+    radio.rate_mbps = r.positive(rn, pre, "rate_mbps", radio.rate_mbps);
+    bool ofdm = false;
+    for (double rate : {6.0, 9.0, 12.0, 18.0, 24.0, 36.0, 48.0, 54.0}) ofdm = ofdm || rate == radio.rate_mbps;
+    if (!ofdm)
+      r.problem(at(rn, "rate_mbps"), pre + ".rate_mbps", "must be an OFDM rate: 6, 9, 12, 18, 24, 36, 48 or 54");
+    radio.tx_power_dbm = r.any(rn, pre, "tx_power_dbm", radio.tx_power_dbm);
+    if (radio.tx_power_dbm < -30.0 || radio.tx_power_dbm > 30.0)
+      r.problem(at(rn, "tx_power_dbm"), pre + ".tx_power_dbm", "must be from -30 to 30 dBm");
+    radio.propagation = r.text(rn, pre, "propagation", radio.propagation);
+    if (radio.propagation != "log-distance" && radio.propagation != "friis")
+      r.problem(at(rn, "propagation"), pre + ".propagation", "must be log-distance or friis");
+    radio.exponent = r.positive(rn, pre, "exponent", radio.exponent);
+    radio.reference_loss_db = r.non_negative(rn, pre, "reference_loss_db", radio.reference_loss_db);
+    radio.nakagami_m = r.non_negative(rn, pre, "nakagami_m", radio.nakagami_m);
+    if (radio.nakagami_m > 0.0 && radio.nakagami_m < 0.5)
+      r.problem(at(rn, "nakagami_m"), pre + ".nakagami_m", "must be 0 (no fading) or at least 0.5");
+    radio.send_spread_ms = r.non_negative(rn, pre, "send_spread_ms", radio.send_spread_ms);
+    if (radio.send_spread_ms * 1e-3 >= sc.run.control_period_s)
+      r.problem(at(rn, "send_spread_ms"), pre + ".send_spread_ms", "must be shorter than the control period");
+    // A whole number of control periods between two poses on the air.
+    const double control_hz = 1.0 / sc.run.control_period_s;
+    const double rate = r.positive(rn, pre, "pose_rate_hz", control_hz);
+    const double every = control_hz / rate;
+    if (rate > control_hz * (1 + 1e-9) || std::abs(every - std::round(every)) > 1e-6)
+      r.problem(at(rn, "pose_rate_hz"), pre + ".pose_rate_hz",
+                "must be the control rate (" + std::to_string(control_hz) + " Hz) divided by a whole number");
+    else
+      radio.pose_every_ticks = static_cast<std::uint32_t>(std::llround(every));
+  }
+  radio.payload_bytes = kPoseOnAirBytes;
+  sc.run.network.radio = radio;
+  sc.run.make_channel = channels::ns3_channel_factory();
+}
+
 Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed) {
   YAML::Node root = load_yaml(path);
   Reader r(path);
@@ -519,11 +570,17 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   std::optional<formation::CompensationParams> compensation;
   sc.run.network.seed = sc.seed;
   const YAML::Node net = r.child(root, "", "network", false);
-  r.only(net, "network", {"model", "links", "filter", "compensation"});
+  r.only(net, "network", {"model", "links", "filter", "compensation", "radio"});
   if (net.IsDefined()) {
     sc.network_model = r.text(net, "network", "model", "sim");
-    if (sc.network_model != "sim" && sc.network_model != "transport")
-      r.problem(at(net, "model"), "network.model", "must be sim or transport");
+    if (sc.network_model != "sim" && sc.network_model != "transport" && sc.network_model != "ns3")
+      r.problem(at(net, "model"), "network.model", "must be sim, transport or ns3");
+    if (sc.network_model == "ns3") read_radio(r, net, sc);
+    else if (at(net, "radio").IsDefined())
+      r.problem(at(net, "radio"), "network.radio", "is the ns3 model's (network.model: ns3)");
+    if (sc.network_model == "ns3" && at(net, "links").IsDefined())
+      r.problem(at(net, "links"), "network.links",
+                "the ns3 model's channel decides every delivery (network.radio), not per-link rules");
     if (sc.network_model == "transport" && sc.mode == TimingMode::kLockstep)
       r.problem(at(net, "model"), "network.model",
                 "transport impairs the datagrams in wall-clock time, which a lockstep run does not "
@@ -632,6 +689,11 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       r.non_negative(metrics, "metrics", "clearance_from_s", sc.metrics.window_start_s);
   sc.metrics.control_period_s = sc.run.control_period_s;
 
+  // The world sample carries the channel's arrivals of a tick: 4096 of them, every robot
+  // hearing every other among 64 (idl/echelon.idl).
+  if (sc.run.network.radio && entries.size() + 1 > 64)
+    r.problem_at("network.model", "ns3 carries the poses of at most 64 robots (this scenario has " +
+                                      std::to_string(entries.size() + 1) + ")");
   r.throw_if_any();  // what follows needs a consistent scenario
 
   // Robots: the leader at its start (the path's start by default), followers at theirs or

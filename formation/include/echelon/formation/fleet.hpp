@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -43,8 +44,20 @@ class Fleet {
     world_.set_torque(i, drivers_[i].apply(command, world_.state(i), period_s_));
   }
   const sim::MotorDriver& driver(std::size_t i) const { return drivers_[i]; }
-  // Integrates one control period (physics_substeps RK4 steps).
+  // Integrates one control period (physics_substeps RK4 steps). With a radio channel
+  // (network.radio), the channel first carries the samples of the tick stepped from (send()),
+  // from where the robots are at that tick.
   void step();
+
+  // The radio channel (network.radio): robot i sent its pose sample of the tick being stepped
+  // from (its agent decided it); and what the channel delivered by the tick stepped to: each
+  // arrival usable from that tick (empty without a channel, and at the first tick).
+  bool has_channel() const { return channel_ != nullptr; }
+  void send(std::size_t i) { sent_[i] = true; }
+  const std::vector<Arrival>& arrivals() const { return arrivals_; }
+  std::vector<ChannelLink> channel_links() const {
+    return channel_ ? channel_->links() : std::vector<ChannelLink>{};
+  }
 
   // Robot loss and failover (supervisor.hpp), at the start of tick k: a plan put in force
   // from this tick (already in plans()) when the live robots no longer match the plan. Each
@@ -65,7 +78,8 @@ class Fleet {
     std::vector<Plan> plans;
   };
   Checkpoint checkpoint(std::uint64_t tick) const;
-  // Throws std::invalid_argument when it is of another fleet.
+  // Throws std::invalid_argument when it is of another fleet. A radio channel is not part of
+  // it: it goes on from the tick restored with nothing in flight.
   void restore(const Checkpoint& c);
 
  private:
@@ -80,6 +94,12 @@ class Fleet {
   Supervisor supervisor_;
   std::map<std::uint32_t, double> silent_;                          // supervise()'s inputs
   std::map<std::uint32_t, std::pair<double, double>> position_;
+  std::unique_ptr<Channel> channel_;
+  std::uint64_t tick_ = 0;  // the tick step() steps from
+  std::uint32_t pose_every_ = 1;
+  std::vector<bool> sent_;
+  std::vector<double> x_, y_;
+  std::vector<Arrival> arrivals_;
 };
 
 }  // namespace echelon::formation

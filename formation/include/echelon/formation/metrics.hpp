@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "echelon/formation/channel.hpp"
 #include "echelon/formation/footprint.hpp"
 
 namespace echelon::formation {
@@ -74,8 +75,14 @@ class RunTally {
   RunTally(std::uint32_t leader_id, const MetricsOptions& options);
 
   void add(const TrajectoryRow& row);
+  // The radio channel's arrivals (network.radio), as they come.
+  void add(const std::vector<Arrival>& arrivals);
 
   std::vector<RobotMetrics> robots() const;  // by robot id
+  // Every directed link between robots with rows: the samples sent (the ticks its agent
+  // decided, less the last tick's, which the run ends before it can arrive) and those the
+  // channel delivered, with their delay.
+  std::vector<ChannelLink> channel_links() const;
   const Closest& closest() const { return closest_; }      // axle midpoints, whole run
   const Closest& contact() const { return contact_; }      // outlines, whole run (0: touched)
   const Closest& clearance() const { return clearance_; }  // outlines, from clearance_from_s
@@ -105,6 +112,8 @@ class RunTally {
   std::uint64_t rows_ = 0, ticks_ = 0, last_tick_ = 0, gap_count_ = 0;
   double last_t_ = 0.0;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> gaps_;
+  std::map<std::uint32_t, std::pair<std::uint64_t, std::uint64_t>> decided_;  // count, last tick
+  std::map<std::pair<std::uint32_t, std::uint32_t>, ChannelLink> arrived_;
 };
 
 // The same over rows in memory.

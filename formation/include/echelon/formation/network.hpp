@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "echelon/controllers/types.hpp"
+#include "echelon/formation/channel.hpp"
 
 namespace echelon::formation {
 
@@ -81,10 +82,12 @@ struct LinkRule {
 };
 
 // The network of a run: rules applied in order (a later rule that matches a link replaces an
-// earlier one), and the seed of every link's random stream.
+// earlier one), and the seed of every link's random stream. With a radio, a channel
+// (channel.hpp) decides every delivery instead, and there are no rules.
 struct NetworkSpec {
   std::vector<LinkRule> links;
   std::uint64_t seed = 0;
+  std::optional<RadioSpec> radio;
   LinkImpairment between(std::uint32_t from, std::uint32_t to) const;
 };
 
@@ -117,11 +120,16 @@ class LinkModel {
 };
 
 // One robot's view of the others: the samples that have come over the network, and the link
-// model that decides which of them this robot has at each tick.
+// model that decides which of them this robot has at each tick (with a radio, the channel
+// decides: its arrivals are given to deliver()).
 class PeerView {
  public:
   PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots, const NetworkSpec& net,
            double period_s);
+
+  // The channel's word (network.radio): the peer's sample of `tick` is read from tick `usable`.
+  // Given again, or for a sample older than the one read, it is ignored.
+  void deliver(std::uint32_t peer, std::uint64_t tick, std::uint64_t usable);
 
   // A sample from the network (any order; a copy of one already held is ignored).
   void receive(const PoseSample& sample);
@@ -156,11 +164,13 @@ class PeerView {
     std::optional<PoseSample> latest;                          // as read (noise applied)
     bool gone = false;
     Counters counters;
+    std::uint64_t delivered = 0;  // by the channel
   };
   // Decides every sample of ticks before k; returns the newest one usable at k, if any.
   std::optional<std::pair<std::uint64_t, Delivery>> target(Peer& p, std::uint64_t k);
 
   std::map<std::uint32_t, Peer> peers_;
+  bool channel_ = false;  // deliveries come from deliver(), not from the link models
 };
 
 // A pose predicted forward by `age_s` at constant speed and yaw rate (a unicycle arc): how a

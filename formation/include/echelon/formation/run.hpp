@@ -50,6 +50,8 @@ struct RunSpec {
   int physics_substeps = 20;  // integration step = control_period / substeps
   sim::TorqueProfile torque_profile = sim::TorqueProfile::kHeld;
   NetworkSpec network;  // robot-to-robot links (perfect when empty)
+  // Makes the radio channel when network.radio is set (the scenario loader gives ns-3's).
+  ChannelFactory make_channel;
 };
 
 // What the simulator tells the agents about a robot (and the DDS state message carries).
@@ -67,10 +69,13 @@ bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint
 // `events` (may be empty) hears of every loss, return, promotion and re-plan (supervisor.hpp).
 using SwitchObserver =
     std::function<void(std::uint32_t robot, const Plan& plan, double t, const Decision& d)>;
+// `arrivals` (may be empty) hears of the radio channel's arrivals of every tick (network.radio).
 using FleetObserver = std::function<void(const Supervisor::Event&)>;
+using ArrivalObserver = std::function<void(const std::vector<Arrival>&)>;
 std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
                                           const std::function<void(double)>& progress = {},
                                           const SwitchObserver& switched = {},
-                                          const FleetObserver& events = {});
+                                          const FleetObserver& events = {},
+                                          const ArrivalObserver& arrivals = {});
 
 }  // namespace echelon::formation

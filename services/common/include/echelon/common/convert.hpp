@@ -20,4 +20,6 @@ formation::PoseSample from_msg(const msg::RobotPose& m);
 
 results::LinkReport from_msg(const msg::LinkStatus& m);
 
+msg::PoseArrival to_msg(const formation::Arrival& a);
+
 }  // namespace echelon::convert
