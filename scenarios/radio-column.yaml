@@ -2,7 +2,7 @@
 # channel in ns-3 (network.model: ns3; docs/scenarios.md, "network.radio"): every robot an ad
 # hoc node where the simulator has it, every pose sample a broadcast of its real size. At this
 # formation's spacing (1-2 m) and power the channel loses almost nothing; the radio studies
-# (tools/radio_study.sh) spread the formation and crowd the channel.
+# (tools/radio_study.py) spread the formation and crowd the channel.
 name: radio-column
 description: "The planned column with the poses carried by an ns-3 802.11a channel"
 duration_s: 30

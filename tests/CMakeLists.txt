@@ -102,7 +102,9 @@ echelon_refused_scenario(integration.malformed_radio_lists_every_problem bad-rad
   "bad-radio.yaml:20: network.radio.tx_power_dbm: must be from -30 to 30 dBm"
   "bad-radio.yaml:21: network.radio.propagation: must be log-distance or friis"
   "bad-radio.yaml:22: network.radio.send_spread_ms: must be shorter than the control period"
-  "bad-radio.yaml:16: network.links: the ns3 model's channel decides every delivery")
+  "bad-radio.yaml:16: network.links: the ns3 model's channel decides every delivery"
+  "bad-radio.yaml:24: network.radio.nakagami_m: must be 0 (no fading) or at least 0.5"
+  "bad-radio.yaml:25: network.radio.pose_rate_hz: must be the control rate")
 echelon_refused_scenario(integration.malformed_network_lists_every_problem bad-network.yaml
   "bad-network.yaml:12: network.model: must be sim, transport or ns3"
   "bad-network.yaml:14: network.links[0].to: '7' is not a robot of this scenario (nor '*')"

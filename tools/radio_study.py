@@ -98,7 +98,7 @@ def fixed_model(scenario, channel):
 
 
 def spread(runner, seeds, jobs, shapes_dir):
-    distances = [5, 10, 20, 30, 40, 45, 50, 55, 60, 70]
+    distances = [5, 10, 20, 30, 40, 50, 60, 70, 80]
     speed = [[0, 0], [2, 0.5], [20, 0.5], [22, 1.0], [40, 1.0], [42, 0.3], [60, 0.3]]
     rows = []
     tasks = []
@@ -110,7 +110,8 @@ def spread(runner, seeds, jobs, shapes_dir):
             s = base("spread-%d" % d, 60, 20, [{"id": 1, "controller": "fuzzy"}], speed, shapes_dir,
                      "behind-%d" % d)
             s["initial_poses"] = {"random": {"radius_m": 1.0, "min_separation_m": 0.5}}
-            s["network"] = {"model": "ns3", "radio": {}}
+            # Rayleigh fading: without it the edge of reception is a cliff (some 50 m here).
+            s["network"] = {"model": "ns3", "radio": {"nakagami_m": 1.0}}
             if comp:
                 s["network"]["compensation"] = {"max_age_s": 0.5}
             for seed in seeds:
@@ -173,7 +174,8 @@ def crowd(runner, seeds, jobs, shapes_dir):
         n, rate, seed, s = task
         tag = "crowd-%d-%d" % (n, rate)
         radio, _ = runner.run(tag + "-ns3", s, seed)
-        fixed, _ = runner.run(tag + "-fixed", fixed_model(s, radio["channel"]), seed)
+        # The fixed model sends every tick: only at the control rate is it the same traffic.
+        fixed = runner.run(tag + "-fixed", fixed_model(s, radio["channel"]), seed)[0] if rate == 50 else None
         perfect = json.loads(json.dumps(s))
         perfect["network"] = {"compensation": {"max_age_s": 0.5}}
         ideal, _ = runner.run(tag + "-perfect", perfect, seed)
@@ -183,7 +185,7 @@ def crowd(runner, seeds, jobs, shapes_dir):
                 "delivery": ch["delivery"] or 0.0,
                 "delay": sum(delays) / len(delays) if delays else float("nan"),
                 "delay_max": max((l["max_delay_ms"] or 0.0) for l in ch["links"]),
-                "rms_ns3": follower_rms(radio), "rms_fixed": follower_rms(fixed),
+                "rms_ns3": follower_rms(radio), "rms_fixed": follower_rms(fixed) if fixed else float("nan"),
                 "rms_perfect": follower_rms(ideal)}
 
     with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
@@ -246,7 +248,7 @@ def main():
     if "spread" in parts:
         distances, rows = spread(runner, seeds, a.jobs, shapes_dir)
         md.append("One follower D metres behind the leader (802.11a, 6 Mbit/s, 16 dBm, log-distance "
-                  "exponent 3), seeds %s; the worst follower RMS after 20 s, mean over the seeds; "
+                  "exponent 3, Rayleigh fading), seeds %s; the worst follower RMS after 20 s, mean over the seeds; "
                   "\"fixed\" is the sim model with each link's measured loss and mean delay:\n" % a.seeds)
         md.append("| D (m) | delivery | compensation | RMS, perfect network (m) | RMS, ns-3 (m) | RMS, fixed model (m) | braking ticks (of 3000) |")
         md.append("| --- | --- | --- | --- | --- | --- | --- |")
@@ -278,7 +280,9 @@ def main():
         sizes, rates, rows = crowd(runner, seeds, a.jobs, shapes_dir)
         md.append("Robots in a grid 2 m apart sharing one channel, each pose on the air at the rate "
                   "given (the agents decide at 50 Hz; compensation 0.5 s), seeds %s, means over the "
-                  "seeds; the offered load is robots x rate x %.0f us of air per frame:\n" % (a.seeds, AIRTIME_S * 1e6))
+                  "seeds; the offered load is robots x rate x %.0f us of air per frame; the fixed model "
+                  "(every link its measured loss and mean delay) sends every tick, so it is run at 50 Hz "
+                  "only:\n" % (a.seeds, AIRTIME_S * 1e6))
         md.append("| robots | pose rate (Hz) | offered load | delivery | mean delay (ms) | largest delay (ms) | RMS, perfect (m) | RMS, ns-3 (m) | RMS, fixed model (m) |")
         md.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
         for n in sizes:
@@ -294,7 +298,7 @@ def main():
         for n in sizes:
             ax[0].plot(rates, [mean([r["delivery"] for r in rows if r["n"] == n and r["rate"] == q]) for q in rates], "o-", label="%d robots" % n)
             ax[1].plot(rates, [mean([r["rms_ns3"] for r in rows if r["n"] == n and r["rate"] == q]) for q in rates], "o-", label="%d robots, ns-3" % n)
-            ax[1].plot(rates, [mean([r["rms_fixed"] for r in rows if r["n"] == n and r["rate"] == q]) for q in rates], "x--", label="%d robots, fixed" % n)
+            ax[1].plot([50], [mean([r["rms_fixed"] for r in rows if r["n"] == n and r["rate"] == 50])], "kx")
         ax[0].set_xlabel("pose rate (Hz)")
         ax[0].set_ylabel("delivery ratio")
         ax[0].legend(fontsize=7)

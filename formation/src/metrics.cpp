@@ -65,7 +65,8 @@ void RunTally::add(const TrajectoryRow& r) {
                 o_.control_period_s;
   // Status 255 is a row the recorder filled in for a robot whose torque never came: silent,
   // not braking.
-  if (r.status != kNoCommandStatus) {
+  // Its pose went on the air (pose_rate_hz: every pose_every_ticks ticks).
+  if (r.status != kNoCommandStatus && r.tick % std::max<std::uint32_t>(1, o_.pose_every_ticks) == 0) {
     auto& d = decided_[r.robot];
     ++d.first;
     d.second = r.tick;

@@ -70,7 +70,8 @@ Delivery LinkModel::next(std::uint64_t tick) {
 
 PeerView::PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots,
                    const NetworkSpec& net, double period_s)
-    : channel_(net.radio.has_value()) {
+    : channel_(net.radio.has_value()),
+      every_(net.radio ? std::max<std::uint32_t>(1, net.radio->pose_every_ticks) : 1) {
   for (std::uint32_t id : robots)
     if (id != self)
       peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s)));
@@ -90,20 +91,23 @@ void PeerView::deliver(std::uint32_t peer, std::uint64_t tick, std::uint64_t usa
   if (!channel_ || it == peers_.end()) return;
   Peer& p = it->second;
   if (p.latest && tick <= p.latest->tick) return;
+  if (tick >= usable) return;  // never before the tick after it was sent: not the channel's word
   // In tick order (a channel delivers a sender's samples in order, but nothing relies on it).
   auto at = p.pending.end();
   while (at != p.pending.begin() && std::prev(at)->first >= tick) --at;
   if (at != p.pending.end() && at->first == tick) return;
   Delivery d;
-  d.usable_tick = std::max(usable, tick + 1);
+  d.usable_tick = usable;
   p.pending.insert(at, {tick, d});
   ++p.delivered;
 }
 
 std::optional<std::pair<std::uint64_t, Delivery>> PeerView::target(Peer& p, std::uint64_t k) {
-  // The channel's samples: every one of ticks before k was sent; what did not come is lost.
+  // The channel's samples: every one of ticks before k that went on the air (pose_rate_hz) was
+  // sent; what did not come is lost.
   if (channel_ && p.decided_up_to < k) {
-    p.counters.decided += k - p.decided_up_to;
+    const std::uint64_t e = every_;
+    p.counters.decided += (k + e - 1) / e - (p.decided_up_to + e - 1) / e;
     p.decided_up_to = k;
     p.counters.lost = p.counters.decided - std::min(p.delivered, p.counters.decided);
   }

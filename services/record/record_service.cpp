@@ -113,6 +113,7 @@ int run_record(const Options& o) {
   std::filesystem::create_directories(o.out);
   // The metrics are tallied as rows are written: a long run's rows are not kept in memory.
   formation::RunTally tally = results::tally_for(sc);
+  if (o.resume) tally.set_channel_partial();  // the arrivals before the restart are gone
   results::TrajectoryAppender trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(),
                                          n, o.resume,
                                          [&](const formation::TrajectoryRow& r) { tally.add(r); });

@@ -189,6 +189,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     ok = false;
     if (lockstep_)
       return "a lockstep run's network is the scenario's (it must repeat exactly): real-time runs only";
+    if (sc.run.network.radio)
+      return "the links are the ns-3 channel's (network.model: ns3): it decides every delay and loss";
     for (double v : {r.delay_ms(), r.jitter_ms(), r.loss(), r.duplicate()})
       if (!std::isfinite(v) || v < 0.0) return "delay, jitter, loss and duplication must be finite and >= 0";
     if (r.loss() > 1.0 || r.duplicate() > 1.0) return "loss and duplication are probabilities: at most 1";
@@ -327,8 +329,10 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     }
     waiting_logged_ = false;
     // The radio channel's word on which peers' samples have reached this robot by this tick.
+    // (A sample is read at the earliest at the tick after it was sent: one that claims later
+    // is not the channel's.)
     for (const auto& a : world.arrivals())
-      if (a.to_id() == o_.robot_id) view_.deliver(a.from_id(), a.tick(), world.tick());
+      if (a.to_id() == o_.robot_id && a.tick() < world.tick()) view_.deliver(a.from_id(), a.tick(), world.tick());
     // Lockstep: what the link model says has arrived by this tick must be here first.
     if (lockstep_ && !view_.missing(world.tick(), agent_.listens_to(plan)).empty()) return false;
     const msg::RobotState* own = nullptr;

@@ -310,6 +310,11 @@ int run_sim(const Options& o) {
 
   msg::WorldState world_msg;
   world_msg.robots().resize(n);
+  constexpr std::size_t kMaxArrivals = 4096;  // idl/echelon.idl, WorldState.arrivals
+  std::uint64_t arrivals_cut = 0;
+  if (o.resume && fleet.has_channel())
+    log::warn("resumed with the ns-3 channel: it starts empty (the poses in flight are lost), so "
+              "this run is no longer the unbroken one's");
   std::vector<double> wall_silent;  // real time: the supervisor's inputs
   std::vector<double> loop_us;  // lockstep: publishing tick k -> holding every torque of tick k
   loop_us.reserve(ticks + 1);
@@ -354,8 +359,15 @@ int run_sim(const Options& o) {
                                               fleet.world().state(i), fleet.world().counters(i));
     // The radio channel's arrivals by this tick: each robot agent takes its own.
     world_msg.arrivals().clear();
-    for (const formation::Arrival& a : fleet.arrivals())
+    for (const formation::Arrival& a : fleet.arrivals()) {
+      if (world_msg.arrivals().size() == kMaxArrivals) {  // the IDL's bound: the rest are lost
+        if (arrivals_cut++ == 0)
+          log::warn("tick {}: the channel delivered more than {} poses in one tick; the rest are "
+                    "dropped (counted; the first is logged)", k, kMaxArrivals);
+        continue;
+      }
       world_msg.arrivals().push_back(convert::to_msg(a));
+    }
     writer->write(&world_msg);
     if (lockstep) {
       const auto deadline =
@@ -409,6 +421,7 @@ int run_sim(const Options& o) {
   if (const auto forged = dds::forged_samples())
     log::warn("{} sample(s) speaking for another participant than their writer were dropped over the run", forged);
   refusals.log_totals();
+  if (arrivals_cut) log::warn("{} channel arrival(s) beyond the world sample's bound dropped", arrivals_cut);
   if (loop_us.size() > 10) {
     std::sort(loop_us.begin(), loop_us.end());
     const auto at = [&](double q) { return loop_us[static_cast<std::size_t>(q * (loop_us.size() - 1))]; };

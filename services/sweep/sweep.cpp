@@ -243,6 +243,9 @@ int run(const Options& o) {
   for (double p : o.losses)
     if (p > 1.0) throw InputError("--loss: " + fmt(p) + " is a probability: at most 1");
   const Scenario first = load_scenario(o.scenario);  // refuse a bad file before any work
+  if (first.run.network.radio)
+    throw InputError(o.scenario + ": network.model: ns3: its channel decides every delay and loss, "
+                     "which a sweep sets per cell (tools/radio_study.py studies the channel)");
   if (!transport && first.mode != TimingMode::kLockstep)
     log::warn("sweep: the scenario's real-time timing is ignored: cells run in process, lockstep");
   if (transport && (first.mode != TimingMode::kRealtime || first.realtime_factor != 1.0))

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include "echelon/channels/ns3_channel.hpp"
@@ -166,10 +167,12 @@ TEST(Ns3Channel, SendersOnlySend) {
   std::vector<std::uint32_t> ids{1, 2, 3};
   auto channel = make_ns3_channel(radio(), ids, 3, kPeriod);
   std::vector<double> x{0, 2, 4}, y{0, 0, 0};
-  std::size_t from_two = 0;
+  std::map<std::uint32_t, std::size_t> from;
   for (std::uint64_t k = 0; k < 50; ++k)
-    for (const Arrival& a : channel->step(k, x, y, {true, false, true})) from_two += a.from == 2;
-  EXPECT_EQ(from_two, 0u);
+    for (const Arrival& a : channel->step(k, x, y, {true, false, true})) ++from[a.from];
+  EXPECT_EQ(from[2], 0u);
+  EXPECT_GE(from[1], 95u);  // to robots 2 and 3, 50 ticks
+  EXPECT_GE(from[3], 95u);
 }
 
 }  // namespace

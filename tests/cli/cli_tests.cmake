@@ -46,6 +46,10 @@ add_test(NAME cli.sweep_refuses_a_loss_above_one
          COMMAND ${ECHELON} sweep ${DATA}/short-circle.yaml --out ${OUT}/never --loss 0,1.5)
 set_tests_properties(cli.sweep_refuses_a_loss_above_one PROPERTIES
   PASS_REGULAR_EXPRESSION "--loss: 1.5 is a probability: at most 1")
+add_test(NAME cli.sweep_refuses_an_ns3_scenario
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
+                 "network.model: ns3: its channel decides every delay and loss"
+                 -- ${ECHELON} sweep ${DATA}/radio-switch.yaml --out ${OUT}/never)
 add_test(NAME cli.sweep_refuses_bad_seeds
          COMMAND ${ECHELON} sweep ${DATA}/short-circle.yaml --out ${OUT}/never --seeds 5-2)
 set_tests_properties(cli.sweep_refuses_bad_seeds PROPERTIES

@@ -63,6 +63,20 @@ TEST(Radio, AClosePlannedColumnHoldsAsOnAPerfectNetwork) {
   }
 }
 
+TEST(Radio, AtALowerPoseRateTheChannelCarriesFewerSamplesAndDeliversThemAll) {
+  Scenario sc = radio_column(311);
+  sc.run.network.radio->pose_every_ticks = 5;  // 10 Hz
+  sc.metrics.pose_every_ticks = 5;
+  const Outcome slow = run(sc);
+  const Outcome full = run(radio_column(311));
+  EXPECT_NEAR(static_cast<double>(slow.sent), full.sent / 5.0, 12.0);  // one in five, every link
+  EXPECT_GT(slow.delivered, 0.98 * slow.sent);  // a close formation: nearly all of them
+  // Samples five times older on average, and no compensation in this scenario: the formation
+  // holds, a little worse.
+  EXPECT_GT(slow.worst_rms_after, full.worst_rms_after);
+  EXPECT_LT(slow.worst_rms_after, 0.1);
+}
+
 TEST(Radio, RobotsOutOfRangeHearNothingAndNeverFormUp) {
   Scenario sc = radio_column(311);
   sc.run.network.radio->tx_power_dbm = -30.0;  // under -82 dBm beyond about half a metre

@@ -21,3 +21,5 @@ network:
     propagation: two-ray
     send_spread_ms: 25
     antenna: 2
+    nakagami_m: 0.2
+    pose_rate_hz: 30

@@ -68,6 +68,7 @@ class Ns3Channel final : public formation::Channel {
                                   " bytes is too small to carry a sample");
     if (g_alive.exchange(true))
       throw std::logic_error("ns-3 channel: another one is alive in this process (ns-3 is global)");
+    alive_ = true;
     // Seeds are 32-bit and nonzero; the run number spreads the rest of the 64-bit seed.
     ns3::RngSeedManager::SetSeed(static_cast<std::uint32_t>(seed % 0xfffffffeULL) + 1);
     ns3::RngSeedManager::SetRun(1 + (seed >> 32));
@@ -131,7 +132,6 @@ class Ns3Channel final : public formation::Channel {
 
   ~Ns3Channel() override {
     ns3::Simulator::Destroy();
-    g_alive = false;
   }
 
   std::vector<formation::Arrival> step(std::uint64_t k, const std::vector<double>& x,
@@ -140,11 +140,12 @@ class Ns3Channel final : public formation::Channel {
     const std::size_t n = ids_.size();
     if (x.size() != n || y.size() != n || sent.size() != n)
       throw std::invalid_argument("ns-3 channel: one position and one flag per robot");
-    tick_ = k;
+    // A robot whose state is not a number (a diverged simulation) stays where it was last.
     for (std::size_t i = 0; i < n; ++i)
-      nodes_.Get(static_cast<std::uint32_t>(i))
-          ->GetObject<ns3::MobilityModel>()
-          ->SetPosition(ns3::Vector(x[i], y[i], 0.0));
+      if (std::isfinite(x[i]) && std::isfinite(y[i]))
+        nodes_.Get(static_cast<std::uint32_t>(i))
+            ->GetObject<ns3::MobilityModel>()
+            ->SetPosition(ns3::Vector(x[i], y[i], 0.0));
     std::uniform_int_distribution<std::int64_t> spread(0, std::max<std::int64_t>(spread_ns_ - 1, 0));
     for (std::size_t i = 0; i < n; ++i) {
       const std::int64_t after = spread(rng_);  // drawn for every robot: the draws do not depend on who sends
@@ -211,14 +212,23 @@ class Ns3Channel final : public formation::Channel {
   std::map<std::uint32_t, std::size_t> index_of_node_;
   std::map<std::pair<std::size_t, std::size_t>, formation::ChannelLink> links_;
   std::vector<formation::Arrival> arrivals_;
-  std::uint64_t tick_ = 0;
+  // Frees the one-channel slot when the channel goes, or when its constructor throws after
+  // taking it (a member: destroyed in either case, after the destructor's body).
+  struct Slot {
+    bool held = false;
+    ~Slot() { if (held) g_alive = false; }
+  } slot_;
+  bool& alive_ = slot_.held;
 };
 
 }  // namespace
 
 }  // namespace echelon::channels
 
-// The module's one entry point (ns3_loader.cpp finds it by name).
+// The module's entry points (ns3_loader.cpp finds them by name): what it was built from, which
+// the loader compares with its own before anything else, and the factory.
+extern "C" std::uint64_t echelon_ns3_abi() { return echelon::formation::kChannelAbi; }
+
 extern "C" echelon::formation::Channel* echelon_make_ns3_channel(
     const echelon::formation::RadioSpec* radio, const std::vector<std::uint32_t>* ids,
     std::uint64_t seed, double period_s) {

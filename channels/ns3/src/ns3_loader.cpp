@@ -14,6 +14,7 @@ namespace echelon::channels {
 
 namespace {
 
+using Abi = std::uint64_t (*)();
 using Make = formation::Channel* (*)(const formation::RadioSpec*, const std::vector<std::uint32_t>*,
                                      std::uint64_t, double);
 
@@ -24,13 +25,18 @@ Make load() {
   static std::string tried;
   std::call_once(once, [] {
     namespace fs = std::filesystem;
+    // The one named, and nothing else; or the one beside the executable (an installed copy),
+    // then the build tree's.
     std::vector<std::string> places;
-    if (const char* env = std::getenv("ECHELON_NS3_MODULE")) places.push_back(env);
-    places.push_back(ECHELON_NS3_MODULE_BUILT);
-    char exe[PATH_MAX] = {};
-    if (const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1); n > 0)
-      places.push_back((fs::path(std::string(exe, static_cast<std::size_t>(n))).parent_path() /
-                        "libechelon_ns3.so").string());
+    if (const char* env = std::getenv("ECHELON_NS3_MODULE"); env && *env) {
+      places.push_back(env);
+    } else {
+      char exe[PATH_MAX] = {};
+      if (const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1); n > 0)
+        places.push_back((fs::path(std::string(exe, static_cast<std::size_t>(n))).parent_path() /
+                          "libechelon_ns3.so").string());
+      places.push_back(ECHELON_NS3_MODULE_BUILT);
+    }
     for (const auto& place : places) {
       std::error_code ec;
       if (!fs::exists(place, ec)) {
@@ -40,6 +46,11 @@ Make load() {
       void* module = dlopen(place.c_str(), RTLD_NOW | RTLD_LOCAL);
       if (!module) {
         tried += (tried.empty() ? "" : ", ") + place + " (" + dlerror() + ")";
+        continue;
+      }
+      const auto abi = reinterpret_cast<Abi>(dlsym(module, "echelon_ns3_abi"));
+      if (!abi || abi() != formation::kChannelAbi) {
+        tried += (tried.empty() ? "" : ", ") + place + " (built from another version of echelon)";
         continue;
       }
       make = reinterpret_cast<Make>(dlsym(module, "echelon_make_ns3_channel"));

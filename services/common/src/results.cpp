@@ -160,6 +160,9 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
   if (ticks < expected)
     notes.push_back(std::to_string(expected - ticks) + " of " + std::to_string(expected) +
                     " ticks have no rows");
+  if (sc.run.network.radio && tally.channel_partial())
+    notes.push_back("the channel's arrivals of part of the run only (a recorder restarted, or results "
+                    "recovered from the rows): its delivery figures understate it");
   if (tally.rows() == 0 || last_t < sc.metrics.window_start_s)
     notes.push_back("no row after the metrics window (from " + J(sc.metrics.window_start_s) +
                     " s): the errors after it are null");
@@ -203,7 +206,8 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
     const auto links = tally.channel_links();
     std::uint64_t sent = 0, delivered = 0;
     for (const auto& l : links) sent += l.sent, delivered += l.delivered;
-    out << "  \"channel\": {\"model\": \"ns3\", \"sent\": " << sent << ", \"delivered\": " << delivered
+    out << "  \"channel\": {\"model\": \"ns3\", \"complete\": " << (tally.channel_partial() ? "false" : "true")
+        << ", \"sent\": " << sent << ", \"delivered\": " << delivered
         << ", \"delivery\": " << J(sent ? static_cast<double>(delivered) / sent : kNaN) << ", \"links\": [";
     for (std::size_t i = 0; i < links.size(); ++i) {
       const auto& l = links[i];
@@ -261,6 +265,7 @@ void recover(const std::string& dir, const Scenario& sc, const std::string& ende
   const std::filesystem::path d(dir);
   try {
     formation::RunTally tally = tally_for(sc);
+    tally.set_channel_partial();  // the rows alone: no arrivals
     const TrajectoryAppender trajectory((d / "trajectory.csv").string(), sc.run.robots.size(), true,
                                         [&](const formation::TrajectoryRow& r) { tally.add(r); });
     write_metrics((d / "metrics.json").string(), sc, tally,

@@ -688,6 +688,7 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   sc.metrics.clearance_from_s =
       r.non_negative(metrics, "metrics", "clearance_from_s", sc.metrics.window_start_s);
   sc.metrics.control_period_s = sc.run.control_period_s;
+  if (sc.run.network.radio) sc.metrics.pose_every_ticks = sc.run.network.radio->pose_every_ticks;
 
   // The world sample carries the channel's arrivals of a tick: 4096 of them, every robot
   // hearing every other among 64 (idl/echelon.idl).

@@ -55,6 +55,11 @@ struct ChannelLink {
   double delay_sum_ms = 0.0, delay_max_ms = 0.0;
 };
 
+// What crosses the boundary to a channel built apart (a loaded module): changed whenever
+// RadioSpec, Arrival, ChannelLink or Channel change, so that a stale module is refused.
+inline constexpr std::uint64_t kChannelAbi =
+    (std::uint64_t{3} << 48) | (sizeof(RadioSpec) << 32) | (sizeof(Arrival) << 16) | sizeof(ChannelLink);
+
 class Channel {
  public:
   virtual ~Channel() = default;

@@ -58,6 +58,7 @@ struct MetricsOptions {
   Footprint footprint;
   double safety_clearance_m = 0.3;  // the smallest gap between two outlines that counts as safe
   double clearance_from_s = 20.0;   // the safety check's start (after the approach from the starts)
+  std::uint32_t pose_every_ticks = 1;  // network.radio: a pose goes on the air every this many ticks
 };
 
 // Smallest distance between two robots over the run (and when and who); infinite when no two
@@ -83,6 +84,10 @@ class RunTally {
   // decided, less the last tick's, which the run ends before it can arrive) and those the
   // channel delivered, with their delay.
   std::vector<ChannelLink> channel_links() const;
+  // The arrivals of part of the run only (a recorder restarted, results recovered from the rows
+  // alone): the delivery figures understate it.
+  void set_channel_partial() { channel_partial_ = true; }
+  bool channel_partial() const { return channel_partial_; }
   const Closest& closest() const { return closest_; }      // axle midpoints, whole run
   const Closest& contact() const { return contact_; }      // outlines, whole run (0: touched)
   const Closest& clearance() const { return clearance_; }  // outlines, from clearance_from_s
@@ -114,6 +119,7 @@ class RunTally {
   std::vector<std::pair<std::uint64_t, std::uint64_t>> gaps_;
   std::map<std::uint32_t, std::pair<std::uint64_t, std::uint64_t>> decided_;  // count, last tick
   std::map<std::pair<std::uint32_t, std::uint32_t>, ChannelLink> arrived_;
+  bool channel_partial_ = false;
 };
 
 // The same over rows in memory.

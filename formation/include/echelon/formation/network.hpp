@@ -171,6 +171,7 @@ class PeerView {
 
   std::map<std::uint32_t, Peer> peers_;
   bool channel_ = false;  // deliveries come from deliver(), not from the link models
+  std::uint32_t every_ = 1;  // the channel carries the samples of every this many ticks
 };
 
 // A pose predicted forward by `age_s` at constant speed and yaw rate (a unicycle arc): how a

@@ -69,8 +69,8 @@ bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint
 // `events` (may be empty) hears of every loss, return, promotion and re-plan (supervisor.hpp).
 using SwitchObserver =
     std::function<void(std::uint32_t robot, const Plan& plan, double t, const Decision& d)>;
-// `arrivals` (may be empty) hears of the radio channel's arrivals of every tick (network.radio).
 using FleetObserver = std::function<void(const Supervisor::Event&)>;
+// `arrivals` (may be empty) hears of the radio channel's arrivals of every tick (network.radio).
 using ArrivalObserver = std::function<void(const std::vector<Arrival>&)>;
 std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
                                           const std::function<void(double)>& progress = {},
