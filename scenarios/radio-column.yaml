@@ -32,6 +32,8 @@ initial_poses:
 network:
   model: ns3
   radio: {standard: 80211a, rate_mbps: 6, tx_power_dbm: 16, propagation: log-distance, exponent: 3.0}
+  # A pose that left late in its period is read a tick later: the follower predicts it forward.
+  compensation: {max_age_s: 0.5}
 metrics:
   window_start_s: 20
   settling_threshold_m: 0.1

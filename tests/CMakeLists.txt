@@ -101,7 +101,7 @@ echelon_refused_scenario(integration.malformed_radio_lists_every_problem bad-rad
   "bad-radio.yaml:19: network.radio.rate_mbps: must be an OFDM rate"
   "bad-radio.yaml:20: network.radio.tx_power_dbm: must be from -30 to 30 dBm"
   "bad-radio.yaml:21: network.radio.propagation: must be log-distance or friis"
-  "bad-radio.yaml:22: network.radio.send_spread_ms: must be shorter than the control period"
+  "bad-radio.yaml:22: network.radio.send_spread_ms: must be at most the control period"
   "bad-radio.yaml:16: network.links: the ns3 model's channel decides every delivery"
   "bad-radio.yaml:24: network.radio.nakagami_m: must be 0 (no fading) or at least 0.5"
   "bad-radio.yaml:25: network.radio.pose_rate_hz: must be the control rate")

@@ -40,7 +40,7 @@ Fleet::Fleet(const RunSpec& spec)
       throw std::invalid_argument("fleet: network.radio is set but no channel can be made "
                                   "(RunSpec::make_channel is empty)");
     channel_ = spec.make_channel(*spec.network.radio, ids_, spec.network.seed, period_s_);
-    pose_every_ = std::max<std::uint32_t>(1, spec.network.radio->pose_every_ticks);
+    radio_ = *spec.network.radio;
     sent_.assign(ids_.size(), false);
     x_.resize(ids_.size());
     y_.resize(ids_.size());
@@ -82,7 +82,7 @@ void Fleet::step() {
       x_[i] = world_.state(i).x0_m;
       y_[i] = world_.state(i).y0_m;
     }
-    if (tick_ % pose_every_ != 0) sent_.assign(sent_.size(), false);  // pose_rate_hz
+    for (std::size_t i = 0; i < size(); ++i) sent_[i] = sent_[i] && on_air(radio_, ids_[i], tick_);
     arrivals_ = channel_->step(tick_, x_, y_, sent_);
     sent_.assign(sent_.size(), false);
   }

@@ -66,7 +66,9 @@ void RunTally::add(const TrajectoryRow& r) {
   // Status 255 is a row the recorder filled in for a robot whose torque never came: silent,
   // not braking.
   // Its pose went on the air (pose_rate_hz: every pose_every_ticks ticks).
-  if (r.status != kNoCommandStatus && r.tick % std::max<std::uint32_t>(1, o_.pose_every_ticks) == 0) {
+  RadioSpec radio;
+  radio.pose_every_ticks = o_.pose_every_ticks;
+  if (r.status != kNoCommandStatus && on_air(radio, r.robot, r.tick)) {
     auto& d = decided_[r.robot];
     ++d.first;
     d.second = r.tick;

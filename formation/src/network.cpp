@@ -74,7 +74,7 @@ PeerView::PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots,
       every_(net.radio ? std::max<std::uint32_t>(1, net.radio->pose_every_ticks) : 1) {
   for (std::uint32_t id : robots)
     if (id != self)
-      peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s)));
+      peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s))).first->second.id = id;
 }
 
 void PeerView::receive(const PoseSample& s) {
@@ -106,8 +106,9 @@ std::optional<std::pair<std::uint64_t, Delivery>> PeerView::target(Peer& p, std:
   // The channel's samples: every one of ticks before k that went on the air (pose_rate_hz) was
   // sent; what did not come is lost.
   if (channel_ && p.decided_up_to < k) {
-    const std::uint64_t e = every_;
-    p.counters.decided += (k + e - 1) / e - (p.decided_up_to + e - 1) / e;
+    // The ticks t in [decided_up_to, k) with (t + peer) % e == 0 (on_air).
+    const std::uint64_t e = every_, r = p.id;
+    p.counters.decided += (k + r + e - 1) / e - (p.decided_up_to + r + e - 1) / e;
     p.decided_up_to = k;
     p.counters.lost = p.counters.decided - std::min(p.delivered, p.counters.decided);
   }

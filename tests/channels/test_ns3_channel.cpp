@@ -54,16 +54,21 @@ Outcome run(const RadioSpec& r, std::size_t n, double spacing, std::uint64_t tic
 
 TEST(Ns3Channel, CloseRobotsHearNearlyEverythingAtTheNextTick) {
   const Outcome o = run(radio(), 2, 5.0, 500);
-  // Each of the 2 x 499 samples of ticks 0-498 is heard by the other robot at the next tick.
-  EXPECT_GE(o.arrivals(), 0.99 * 2 * 500);
+  // Each of the 2 x 500 samples is heard by the other robot: at the next tick, or the one
+  // after when it left late in its period (the send spread is the whole period).
+  EXPECT_GE(o.arrivals(), 0.99 * 2 * 499);
+  std::size_t late = 0;
   for (std::uint64_t k = 0; k < o.per_tick.size(); ++k)
     for (const Arrival& a : o.per_tick[k]) {
-      EXPECT_EQ(a.tick, k) << "read at tick " << k + 1;
+      EXPECT_TRUE(a.tick == k || a.tick + 1 == k) << "sample of tick " << a.tick << " read at tick " << k + 1;
+      late += a.tick + 1 == k;
       EXPECT_NE(a.from, a.to);
       // One 6 Mbit/s frame of some 350 bytes and its preamble: half a millisecond, plus the send spread.
       EXPECT_LT(a.delay_us, 2000u);
       EXPECT_GT(a.delay_us, 400u);
     }
+  EXPECT_GT(late, 0u);
+  EXPECT_LT(late, 0.1 * o.arrivals());  // a frame of half a millisecond in a 20 ms period
 }
 
 TEST(Ns3Channel, RobotsOutOfRangeHearNothing) {

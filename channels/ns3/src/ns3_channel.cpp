@@ -60,7 +60,8 @@ class Ns3Channel final : public formation::Channel {
              std::uint64_t seed, double period_s)
       : radio_(radio), ids_(ids),
         period_ns_(static_cast<std::int64_t>(std::llround(period_s * 1e9))),
-        spread_ns_(static_cast<std::int64_t>(std::llround(radio.send_spread_ms * 1e6))),
+        spread_ns_(static_cast<std::int64_t>(std::llround(
+            (radio.send_spread_ms < 0.0 ? period_s * 1e3 : radio.send_spread_ms) * 1e6))),
         rng_(seed ^ 0x6e732d33ULL) {
     const std::string mode = ofdm_mode(radio);  // before taking the simulator: it may throw
     if (radio.payload_bytes < kHeaderBytes)

@@ -29,11 +29,12 @@ struct RadioSpec {
   // none: the path loss alone is a sharp edge of reception.
   double nakagami_m = 0.0;
   // Each robot's sample leaves up to this long after its tick, uniform and seeded: robots'
-  // loops are not in phase and their compute times vary (robots that all sent at one instant
-  // would collide every tick). A quarter of the 20 ms period.
-  double send_spread_ms = 5.0;
+  // loops are not in phase (robots that all sent at one instant would collide every tick, and
+  // crowd a fraction of the period). Negative: the whole control period (the default).
+  double send_spread_ms = -1.0;
   // A robot's pose goes on the air every this many ticks (network.radio.pose_rate_hz; 1: every
-  // tick, the control rate). The agents decide every tick; the channel carries fewer samples.
+  // tick, the control rate): robot r's at the ticks k with (k + r) % pose_every_ticks == 0, so
+  // that the fleet's samples spread over the ticks. The agents decide every tick.
   std::uint32_t pose_every_ticks = 1;
   // The sample's size on the air above UDP (the serialized RobotPose in its RTPS message):
   // resolved when the scenario loads, from the DDS type.
@@ -59,6 +60,11 @@ struct ChannelLink {
 // RadioSpec, Arrival, ChannelLink or Channel change, so that a stale module is refused.
 inline constexpr std::uint64_t kChannelAbi =
     (std::uint64_t{3} << 48) | (sizeof(RadioSpec) << 32) | (sizeof(Arrival) << 16) | sizeof(ChannelLink);
+
+// Whether robot `robot`'s pose of tick k goes on the air (pose_every_ticks).
+inline bool on_air(const RadioSpec& radio, std::uint32_t robot, std::uint64_t k) {
+  return radio.pose_every_ticks <= 1 || (k + robot) % radio.pose_every_ticks == 0;
+}
 
 class Channel {
  public:

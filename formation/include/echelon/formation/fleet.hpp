@@ -96,7 +96,7 @@ class Fleet {
   std::map<std::uint32_t, std::pair<double, double>> position_;
   std::unique_ptr<Channel> channel_;
   std::uint64_t tick_ = 0;  // the tick step() steps from
-  std::uint32_t pose_every_ = 1;
+  RadioSpec radio_;
   std::vector<bool> sent_;
   std::vector<double> x_, y_;
   std::vector<Arrival> arrivals_;

@@ -58,7 +58,7 @@ struct MetricsOptions {
   Footprint footprint;
   double safety_clearance_m = 0.3;  // the smallest gap between two outlines that counts as safe
   double clearance_from_s = 20.0;   // the safety check's start (after the approach from the starts)
-  std::uint32_t pose_every_ticks = 1;  // network.radio: a pose goes on the air every this many ticks
+  std::uint32_t pose_every_ticks = 1;  // network.radio: its poses on the air (on_air in channel.hpp)
 };
 
 // Smallest distance between two robots over the run (and when and who); infinite when no two

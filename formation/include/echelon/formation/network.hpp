@@ -165,6 +165,7 @@ class PeerView {
     bool gone = false;
     Counters counters;
     std::uint64_t delivered = 0;  // by the channel
+    std::uint32_t id = 0;
   };
   // Decides every sample of ticks before k; returns the newest one usable at k, if any.
   std::optional<std::pair<std::uint64_t, Delivery>> target(Peer& p, std::uint64_t k);
