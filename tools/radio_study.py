@@ -213,6 +213,17 @@ def cost(runner, shapes_dir):
     return out
 
 
+def finish(fig, ax, xlabel, ylabels, path):
+    """Labels both panels (the right one log-scaled, with its legend) and writes the figure."""
+    for axis, ylabel in zip(ax, ylabels):
+        axis.set_xlabel(xlabel)
+        axis.set_ylabel(ylabel)
+    ax[1].set_yscale("log")
+    ax[1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
 def mean(xs):
     xs = [x for x in xs if x == x]
     return sum(xs) / len(xs) if xs else float("nan")
@@ -267,14 +278,8 @@ def main():
             ax[1].plot(distances, [mean([r["rms_ns3"] for r in rs(d)]) for d in distances], "o" + style, label="ns-3, " + label)
             ax[1].plot(distances, [mean([r["rms_fixed"] for r in rs(d)]) for d in distances], "x" + style, label="fixed, " + label)
         ax[0].plot(distances, [mean([r["delivery"] for r in rows if r["d"] == d]) for d in distances], "o-")
-        ax[0].set_xlabel("distance to the leader (m)")
-        ax[0].set_ylabel("delivery ratio")
-        ax[1].set_xlabel("distance to the leader (m)")
-        ax[1].set_ylabel("follower RMS error after 20 s (m)")
-        ax[1].set_yscale("log")
-        ax[1].legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(a.out, "radio-spread.png"), dpi=110)
+        finish(fig, ax, "distance to the leader (m)", ("delivery ratio", "follower RMS error after 20 s (m)"),
+               os.path.join(a.out, "radio-spread.png"))
 
     if "crowd" in parts:
         sizes, rates, rows = crowd(runner, seeds, a.jobs, shapes_dir)
@@ -299,15 +304,9 @@ def main():
             ax[0].plot(rates, [mean([r["delivery"] for r in rows if r["n"] == n and r["rate"] == q]) for q in rates], "o-", label="%d robots" % n)
             ax[1].plot(rates, [mean([r["rms_ns3"] for r in rows if r["n"] == n and r["rate"] == q]) for q in rates], "o-", label="%d robots, ns-3" % n)
             ax[1].plot([50], [mean([r["rms_fixed"] for r in rows if r["n"] == n and r["rate"] == 50])], "kx")
-        ax[0].set_xlabel("pose rate (Hz)")
-        ax[0].set_ylabel("delivery ratio")
         ax[0].legend(fontsize=7)
-        ax[1].set_xlabel("pose rate (Hz)")
-        ax[1].set_ylabel("worst follower RMS after 10 s (m)")
-        ax[1].set_yscale("log")
-        ax[1].legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(a.out, "radio-crowd.png"), dpi=110)
+        finish(fig, ax, "pose rate (Hz)", ("delivery ratio", "worst follower RMS after 10 s (m)"),
+               os.path.join(a.out, "radio-crowd.png"))
 
     if "cost" in parts:
         md.append("ns-3's cost (in process, 50 Hz, every robot sending every tick; wall seconds per "

@@ -40,7 +40,7 @@ Fleet::Fleet(const RunSpec& spec)
       throw std::invalid_argument("fleet: network.radio is set but no channel can be made "
                                   "(RunSpec::make_channel is empty)");
     channel_ = spec.make_channel(*spec.network.radio, ids_, spec.network.seed, period_s_);
-    radio_ = *spec.network.radio;
+    pose_every_ = spec.network.radio->pose_every_ticks;
     sent_.assign(ids_.size(), false);
     x_.resize(ids_.size());
     y_.resize(ids_.size());
@@ -81,8 +81,8 @@ void Fleet::step() {
     for (std::size_t i = 0; i < size(); ++i) {
       x_[i] = world_.state(i).x0_m;
       y_[i] = world_.state(i).y0_m;
+      sent_[i] = sent_[i] && on_air(pose_every_, ids_[i], tick_);
     }
-    for (std::size_t i = 0; i < size(); ++i) sent_[i] = sent_[i] && on_air(radio_, ids_[i], tick_);
     arrivals_ = channel_->step(tick_, x_, y_, sent_);
     sent_.assign(sent_.size(), false);
   }

@@ -69,7 +69,7 @@ class Ns3Channel final : public formation::Channel {
                                   " bytes is too small to carry a sample");
     if (g_alive.exchange(true))
       throw std::logic_error("ns-3 channel: another one is alive in this process (ns-3 is global)");
-    alive_ = true;
+    slot_.held = true;
     // Seeds are 32-bit and nonzero; the run number spreads the rest of the 64-bit seed.
     ns3::RngSeedManager::SetSeed(static_cast<std::uint32_t>(seed % 0xfffffffeULL) + 1);
     ns3::RngSeedManager::SetRun(1 + (seed >> 32));
@@ -219,7 +219,6 @@ class Ns3Channel final : public formation::Channel {
     bool held = false;
     ~Slot() { if (held) g_alive = false; }
   } slot_;
-  bool& alive_ = slot_.held;
 };
 
 }  // namespace

@@ -261,7 +261,7 @@ void read_radio(Reader& r, const YAML::Node& net, Scenario& sc) {
     radio.nakagami_m = r.non_negative(rn, pre, "nakagami_m", radio.nakagami_m);
     if (radio.nakagami_m > 0.0 && radio.nakagami_m < 0.5)
       r.problem(at(rn, "nakagami_m"), pre + ".nakagami_m", "must be 0 (no fading) or at least 0.5");
-    radio.send_spread_ms = r.non_negative(rn, pre, "send_spread_ms", sc.run.control_period_s * 1e3);
+    radio.send_spread_ms = r.non_negative(rn, pre, "send_spread_ms", radio.send_spread_ms);
     if (radio.send_spread_ms * 1e-3 > sc.run.control_period_s * (1 + 1e-9))
       r.problem(at(rn, "send_spread_ms"), pre + ".send_spread_ms", "must be at most the control period");
     // A whole number of control periods between two poses on the air.
@@ -274,7 +274,6 @@ void read_radio(Reader& r, const YAML::Node& net, Scenario& sc) {
     else
       radio.pose_every_ticks = static_cast<std::uint32_t>(std::llround(every));
   }
-  if (radio.send_spread_ms < 0.0) radio.send_spread_ms = sc.run.control_period_s * 1e3;  // no radio block
   radio.payload_bytes = kPoseOnAirBytes;
   sc.run.network.radio = radio;
   sc.run.make_channel = channels::ns3_channel_factory();

@@ -61,9 +61,9 @@ struct ChannelLink {
 inline constexpr std::uint64_t kChannelAbi =
     (std::uint64_t{3} << 48) | (sizeof(RadioSpec) << 32) | (sizeof(Arrival) << 16) | sizeof(ChannelLink);
 
-// Whether robot `robot`'s pose of tick k goes on the air (pose_every_ticks).
-inline bool on_air(const RadioSpec& radio, std::uint32_t robot, std::uint64_t k) {
-  return radio.pose_every_ticks <= 1 || (k + robot) % radio.pose_every_ticks == 0;
+// Whether robot `robot`'s pose of tick k goes on the air (RadioSpec::pose_every_ticks).
+inline bool on_air(std::uint32_t pose_every_ticks, std::uint32_t robot, std::uint64_t k) {
+  return pose_every_ticks <= 1 || (k + robot) % pose_every_ticks == 0;
 }
 
 class Channel {

@@ -55,9 +55,6 @@ class Fleet {
   bool has_channel() const { return channel_ != nullptr; }
   void send(std::size_t i) { sent_[i] = true; }
   const std::vector<Arrival>& arrivals() const { return arrivals_; }
-  std::vector<ChannelLink> channel_links() const {
-    return channel_ ? channel_->links() : std::vector<ChannelLink>{};
-  }
 
   // Robot loss and failover (supervisor.hpp), at the start of tick k: a plan put in force
   // from this tick (already in plans()) when the live robots no longer match the plan. Each
@@ -96,7 +93,7 @@ class Fleet {
   std::map<std::uint32_t, std::pair<double, double>> position_;
   std::unique_ptr<Channel> channel_;
   std::uint64_t tick_ = 0;  // the tick step() steps from
-  RadioSpec radio_;
+  std::uint32_t pose_every_ = 1;  // RadioSpec::pose_every_ticks
   std::vector<bool> sent_;
   std::vector<double> x_, y_;
   std::vector<Arrival> arrivals_;
