@@ -50,6 +50,9 @@ set_tests_properties(scripts.killed_netns_run_leaves_no_namespace PROPERTIES TIM
 add_test(NAME structure.pure_cores
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_pure_cores.sh ${PROJECT_SOURCE_DIR})
 
+add_test(NAME structure.listeners_outlive_their_participants
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_listener_lifetimes.sh ${PROJECT_SOURCE_DIR})
+
 add_test(NAME structure.ros2_messages_mirror_their_msg_files
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_ros2_msgs.py ${PROJECT_SOURCE_DIR})
 

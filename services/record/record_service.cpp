@@ -24,11 +24,19 @@ namespace echelon::service {
 int run_record(const Options& o) {
   const Scenario sc = load_scenario(o.scenario);
   const bool lockstep = sc.mode == TimingMode::kLockstep;
-  // Inboxes outlive the participant: its listeners may run until it is deleted.
+  // Every inbox outlives the participant: its listeners may run until it is deleted (an inbox
+  // declared after it was destroyed first, and a late unmatch wrote into a dead stack frame).
   dds::Inbox<msg::WorldState> states;
   dds::Inbox<msg::WheelTorque> torques;
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Inbox<msg::LinkStatus> link_inbox;
+  dds::Inbox<msg::ServiceReady> word_inbox;
+  // With --mcap, what else travels on the bus (requests and answers, the robots' poses).
+  dds::Inbox<msg::RobotPose> pose_inbox;
+  dds::Inbox<msg::FormationRequest> request_inbox;
+  dds::Inbox<msg::FormationStatus> status_inbox;
+  dds::Inbox<msg::NetRequest> net_request_inbox;
+  dds::Inbox<msg::NetStatus> net_status_inbox;
   // Resumed: ports of its own, not the dead recorder's (dds.hpp).
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder", nullptr,
                      o.resume ? dds::late_participant_id() : -1);
@@ -39,14 +47,7 @@ int run_record(const Options& o) {
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
   // The simulator's word that it ran to the end (ready.hpp).
-  dds::Inbox<msg::ServiceReady> word_inbox;
   p.reader(topics.ready, "echelon.ready", &word_inbox, dds::kEveryPartition);
-  // With --mcap, what else travels on the bus (requests and answers, the robots' poses).
-  dds::Inbox<msg::RobotPose> pose_inbox;
-  dds::Inbox<msg::FormationRequest> request_inbox;
-  dds::Inbox<msg::FormationStatus> status_inbox;
-  dds::Inbox<msg::NetRequest> net_request_inbox;
-  dds::Inbox<msg::NetStatus> net_status_inbox;
   std::unique_ptr<McapRecording> mcap;
   if (o.mcap) {
     p.reader(topics.pose, lockstep ? "echelon.pose.lockstep" : "echelon.pose.realtime", &pose_inbox,
