@@ -88,7 +88,7 @@ case "${1:-}" in
     # for gone, and a run no longer the in-process one), then the Release suite (its summary
     # closes the output).
     scripts/netns-run ctest --test-dir "$BUILD_DIR-san" --output-on-failure -j 1 \
-      -LE "${ECHELON_SAN_EXCLUDE:-wall_clock|report|containers}"
+      -LE "${ECHELON_SAN_EXCLUDE:-wall_clock|report|containers|statistics}"
     unset ASAN_OPTIONS UBSAN_OPTIONS
     scripts/netns-run ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
     ;;

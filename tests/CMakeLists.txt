@@ -236,6 +236,9 @@ foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-f
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiment_goals.sh
                    $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/experiments-${scenario} ${scenario})
+  # 20 in-process runs each: statistics, run in Release; the sanitizer suite leaves them out
+  # (-LE statistics), the code they walk is sanitized in the lockstep and radio tests.
+  set_tests_properties(experiments.${scenario}_goals_over_20_seeds PROPERTIES LABELS statistics)
 endforeach()
 
 # The docs' tables over seeds 1-20 against a fresh run (tools/docs_numbers.py; the 200-seed

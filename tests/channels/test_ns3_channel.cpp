@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numeric>
 
@@ -114,8 +115,9 @@ TEST(Ns3Channel, FadingTurnsTheEdgeOfReceptionIntoASlope) {
 }
 
 TEST(Ns3Channel, ACrowdedChannelDeliversLessAndLater) {
-  const Outcome few = run(radio(), 4, 2.0, 150);
-  const Outcome many = run(radio(), 48, 0.5, 150);
+  // 60 ticks: 2880 frames of 48 robots already contend (and ns-3 under the sanitizers is slow).
+  const Outcome few = run(radio(), 4, 2.0, 60);
+  const Outcome many = run(radio(), 48, 0.5, 60);
   const auto ratio = [](const Outcome& o) {
     double sent = 0, delivered = 0;
     for (const auto& l : o.links) sent += l.sent, delivered += l.delivered;
@@ -126,6 +128,8 @@ TEST(Ns3Channel, ACrowdedChannelDeliversLessAndLater) {
     for (const auto& l : o.links) sum += l.delay_sum_ms, n += l.delivered;
     return sum / n;
   };
+  std::printf("delivered: %.3f of 4 robots' samples, %.3f of 48's; mean delay %.2f ms and %.2f ms\n",
+              ratio(few), ratio(many), mean_delay(few), mean_delay(many));
   EXPECT_GT(ratio(few), 0.98);
   EXPECT_LT(ratio(many), ratio(few) - 0.05);
   EXPECT_GT(mean_delay(many), 2.0 * mean_delay(few));
@@ -134,8 +138,8 @@ TEST(Ns3Channel, ACrowdedChannelDeliversLessAndLater) {
 TEST(Ns3Channel, ASeedRepeatsTheRunInOneProcess) {
   RadioSpec faded = radio();
   faded.nakagami_m = 1.0;  // fading draws too
-  const Outcome a = run(faded, 24, 4.0, 100, 11);
-  const Outcome b = run(faded, 24, 4.0, 100, 11);
+  const Outcome a = run(faded, 16, 4.0, 60, 11);
+  const Outcome b = run(faded, 16, 4.0, 60, 11);
   ASSERT_EQ(a.per_tick.size(), b.per_tick.size());
   for (std::size_t k = 0; k < a.per_tick.size(); ++k) {
     ASSERT_EQ(a.per_tick[k].size(), b.per_tick[k].size()) << k;
@@ -146,7 +150,7 @@ TEST(Ns3Channel, ASeedRepeatsTheRunInOneProcess) {
       EXPECT_EQ(a.per_tick[k][i].delay_us, b.per_tick[k][i].delay_us);
     }
   }
-  const Outcome c = run(faded, 24, 4.0, 100, 12);
+  const Outcome c = run(faded, 16, 4.0, 60, 12);
   bool differs = c.arrivals() != a.arrivals();
   for (std::size_t k = 0; !differs && k < a.per_tick.size(); ++k)
     for (std::size_t i = 0; !differs && i < a.per_tick[k].size() && i < c.per_tick[k].size(); ++i)

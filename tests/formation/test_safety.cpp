@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../controllers/closed_loop.hpp"
+#include "../sanitized.hpp"
 #include "echelon/formation/footprint.hpp"
 #include "echelon/formation/network.hpp"
 #include "echelon/formation/safety.hpp"
@@ -175,8 +176,13 @@ void random_crossings(int age_ticks, int first_seed, int seeds) {
               age_ticks, contacts_without, seeds, worst, filtered_ticks, fallback_ticks, fallbacks);
 }
 
-TEST(SafetyFilter, RandomCrossingsKeepTheClearance) { random_crossings(1, 1001, 8); }
-TEST(SafetyFilter, RandomCrossingsKeepTheClearanceWithDelayedPoses) { random_crossings(5, 2001, 5); }
+// Under the sanitizers, three seeds each (sanitized.hpp).
+TEST(SafetyFilter, RandomCrossingsKeepTheClearance) {
+  random_crossings(1, 1001, echelon::test::kSanitized ? 3 : 8);
+}
+TEST(SafetyFilter, RandomCrossingsKeepTheClearanceWithDelayedPoses) {
+  random_crossings(5, 2001, echelon::test::kSanitized ? 3 : 5);
+}
 
 TEST(SafetyFilter, FindsTheNearestSafeTorquePairThatABruteForceGridFinds) {
   const SafetyFilter f = make_filter();
