@@ -13,7 +13,12 @@ endif()
 option(ECHELON_BUILD_TESTS "Build the test suite" ON)
 option(ECHELON_BUILD_BENCH "Build the benchmarks" ON)
 
+option(ECHELON_WERROR "Treat warnings as errors (scripts/setup.sh builds so)" OFF)
+
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(ECHELON_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 # Every dependency is a Debian 12 package (scripts/packages.txt).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

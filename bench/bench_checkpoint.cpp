@@ -3,8 +3,8 @@
 // The ratio is the share of the simulator's own work the checkpoint adds (docs/benchmarks.md).
 #include <benchmark/benchmark.h>
 
-#include <filesystem>
 #include <unistd.h>
+#include <filesystem>
 
 #include "echelon/common/checkpoint.hpp"
 #include "echelon/common/scenario.hpp"
@@ -38,7 +38,8 @@ void BM_FleetTick(benchmark::State& state) {
 
 void BM_CheckpointWrite(benchmark::State& state) {
   formation::Fleet fleet(fleet_of(static_cast<std::size_t>(state.range(0))));
-  const auto dir = std::filesystem::temp_directory_path() / ("echelon-bench-cp-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("echelon-bench-cp-" + std::to_string(::getpid()));
   checkpoint::Writer writer(dir.string());
   std::uint64_t k = 0;
   for (auto _ : state) writer.write(fleet.checkpoint(k++));

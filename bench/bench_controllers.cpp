@@ -123,8 +123,9 @@ void check_identical() {
     const auto a = ours.eval(x), b = theirs.eval(x);
     for (int k = 0; k < 5; ++k) worst = std::max(worst, std::abs(a[k] - b[k]));
   }
-  std::printf("outputs of the five systems, echelon vs fuzzylite, 1024 situations: max |diff| = %.3g\n",
-              worst);
+  std::printf(
+      "outputs of the five systems, echelon vs fuzzylite, 1024 situations: max |diff| = %.3g\n",
+      worst);
 }
 
 }  // namespace

@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/dds.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace edds = echelon::dds;
 namespace msg = echelon::msg;
@@ -88,7 +88,8 @@ int observe(const char* profiles, std::uint32_t domain, bool recorder, std::uint
   edds::Participant p(domain, profiles, "pingpong.observer");
   p.reader(p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic),
            recorder ? "echelon.world.lockstep" : "echelon.world.realtime", &worlds);
-  if (recorder) p.reader(p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic), "echelon.torque", &torques);
+  if (recorder)
+    p.reader(p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic), "echelon.torque", &torques);
   const auto end = Clock::now() + std::chrono::seconds(120);
   while (worlds.count_ + 1 < ticks && Clock::now() < end)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -125,7 +126,8 @@ int main(int argc, char** argv) {
     edds::Inbox<msg::WheelTorque> answers;
     edds::Participant p(domain, profiles, "pingpong.sim");
     auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic);
-    auto* w = p.writer(p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic), "echelon.world.lockstep");
+    auto* w =
+        p.writer(p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic), "echelon.world.lockstep");
     p.reader(tt, "echelon.torque", &answers);
     msg::WorldState world;
     world.robots().resize(n);
@@ -140,7 +142,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "echo processes did not appear\n");
       return 1;
     }
-    while (answers.matched() < static_cast<int>(n)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    while (answers.matched() < static_cast<int>(n))
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     // Writer-side matching can precede reader-side matching: give discovery a moment, and
     // resend a tick whose answers do not come (counted as a lost tick, not timed).
     std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -162,14 +165,18 @@ int main(int argc, char** argv) {
           deadline = Clock::now() + std::chrono::seconds(1);
         }
       }
-      if (resent) ++lost;
-      else rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      if (resent)
+        ++lost;
+      else
+        rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     }
   }
   for (pid_t c : children) waitpid(c, nullptr, 0);
   if (rtt_us.empty()) return 1;
   std::sort(rtt_us.begin(), rtt_us.end());
-  const auto at = [&](double q) { return rtt_us[static_cast<std::size_t>(q * (rtt_us.size() - 1))]; };
+  const auto at = [&](double q) {
+    return rtt_us[static_cast<std::size_t>(q * (rtt_us.size() - 1))];
+  };
   std::printf("raw Fast DDS ping-pong%s, %u robots, %zu ticks: median %.1f us, p99 %.1f us\n",
               bystanders ? " with recorder and manager bystanders" : "", n, rtt_us.size(), at(0.5),
               at(0.99));

@@ -19,17 +19,17 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <iterator>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/hosts.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace edds = echelon::dds;
 namespace msg = echelon::msg;
@@ -49,7 +49,9 @@ std::pair<std::uint64_t, std::uint64_t> loopback_sent() {
       continue;
     std::istringstream fields(line.substr(colon + 1));
     std::uint64_t v[10] = {};
-    for (auto& x : v) fields >> x;  // rx: bytes packets errs drop fifo frame compressed multicast; tx: bytes packets
+    for (auto& x : v)
+      fields >>
+          x;  // rx: bytes packets errs drop fifo frame compressed multicast; tx: bytes packets
     return {v[9], v[8]};
   }
   return {0, 0};
@@ -97,7 +99,8 @@ std::pair<std::uint64_t, std::uint64_t> loopback_sent() {
 
 int main(int argc, char** argv) {
   if (argc != 6) {
-    std::fprintf(stderr, "usage: %s BASE_PROFILES DOMAIN N simple|multicast|server OUT_DIR\n", argv[0]);
+    std::fprintf(stderr, "usage: %s BASE_PROFILES DOMAIN N simple|multicast|server OUT_DIR\n",
+                 argv[0]);
     return 2;
   }
   const std::string base = argv[1], mode = argv[4], dir = argv[5];
@@ -127,10 +130,12 @@ int main(int argc, char** argv) {
     server = fork();
     if (server == 0) {
       std::freopen("/dev/null", "w", stdout);
-      execlp("fast-discovery-server", "fast-discovery-server", "-x", files.at("discovery_server").c_str(), nullptr);
+      execlp("fast-discovery-server", "fast-discovery-server", "-x",
+             files.at("discovery_server").c_str(), nullptr);
       _exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // listening before the clients come
+    std::this_thread::sleep_for(
+        std::chrono::milliseconds(500));  // listening before the clients come
   }
   int pipefd[2];
   if (pipe(pipefd) != 0) return 1;
@@ -150,7 +155,8 @@ int main(int argc, char** argv) {
   std::vector<double> matched;
   FILE* in = fdopen(pipefd[0], "r");
   double ms = 0;
-  while (static_cast<int>(matched.size()) < n && std::fscanf(in, "%lf", &ms) == 1) matched.push_back(ms);
+  while (static_cast<int>(matched.size()) < n && std::fscanf(in, "%lf", &ms) == 1)
+    matched.push_back(ms);
   const auto [packets1, bytes1] = loopback_sent();
   const std::uint64_t packets = packets1 - packets0, bytes = bytes1 - bytes0;
   for (const pid_t pid : members) kill(pid, SIGTERM);
@@ -165,14 +171,17 @@ int main(int argc, char** argv) {
     waitpid(server, nullptr, 0);
   }
   if (static_cast<int>(matched.size()) < n) {
-    std::fprintf(stderr, "%d of %d participants matched everyone\n", static_cast<int>(matched.size()), n);
+    std::fprintf(stderr, "%d of %d participants matched everyone\n",
+                 static_cast<int>(matched.size()), n);
     return 1;
   }
   // After it matched everyone, a participant's teardown does not change what was measured
   // (one of 64 once aborted on an assertion inside Fast DDS 2.9, PDP.cpp:1140): said, not fatal.
-  if (failed) std::fprintf(stderr, "%d of %d participants failed as they were stopped\n", failed, n);
+  if (failed)
+    std::fprintf(stderr, "%d of %d participants failed as they were stopped\n", failed, n);
   std::sort(matched.begin(), matched.end());
-  std::printf("%d %s %.1f %.1f %llu %llu\n", n, mode.c_str(), matched.back(), matched[matched.size() / 2],
-              static_cast<unsigned long long>(packets), static_cast<unsigned long long>(bytes));
+  std::printf("%d %s %.1f %.1f %llu %llu\n", n, mode.c_str(), matched.back(),
+              matched[matched.size() / 2], static_cast<unsigned long long>(packets),
+              static_cast<unsigned long long>(bytes));
   return 0;
 }

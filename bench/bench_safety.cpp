@@ -28,8 +28,8 @@ formation::SafetyFilter make_filter() {
 }
 
 void run(benchmark::State& state, const control::RobotMeasurement& own,
-         const control::WheelTorqueCommand& nominal, const std::vector<formation::SafetyPeer>& peers,
-         bool expect_filtered) {
+         const control::WheelTorqueCommand& nominal,
+         const std::vector<formation::SafetyPeer>& peers, bool expect_filtered) {
   const auto f = make_filter();
   if (f.filter(own, nominal, peers).filtered != expect_filtered) {
     state.SkipWithError("the case is not what it says");
@@ -40,7 +40,8 @@ void run(benchmark::State& state, const control::RobotMeasurement& own,
 
 void BM_SafetyInFormation(benchmark::State& state) {
   run(state, {0, 0, 0, 0.6, 0.05}, {1.0, 1.1},
-      {{1, {3.5, 0, 0, 0.6, 0.05}, 0.02}, {2, {-3.5, 0, 0, 0.6, 0.05}, 0.02},
+      {{1, {3.5, 0, 0, 0.6, 0.05}, 0.02},
+       {2, {-3.5, 0, 0, 0.6, 0.05}, 0.02},
        {3, {0, 3.5, 0, 0.6, 0.05}, 0.02}},
       false);
 }

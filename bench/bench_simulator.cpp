@@ -24,14 +24,15 @@ void BM_WorldStep(benchmark::State& state) {
     world.step(0.001);
     benchmark::DoNotOptimize(world.states().data());
   }
-  state.counters["robot_steps_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * n), benchmark::Counter::kIsRate);
+  state.counters["robot_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * n), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WorldStep)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000);
 
 void BM_MujocoStep(benchmark::State& state) {
-  auto options = validation::MujocoOptions::defaults(
-      state.range(0) ? validation::ContactApproach::kDirect : validation::ContactApproach::kIndirect);
+  auto options =
+      validation::MujocoOptions::defaults(state.range(0) ? validation::ContactApproach::kDirect
+                                                         : validation::ContactApproach::kIndirect);
   options.timestep_s = 0.001;
   validation::MujocoRobot robot(sim::RobotParams::table1(), options, sim::InputMode::kTorque);
   robot.settle(0.2);

@@ -35,7 +35,8 @@ test_deps() {
   command -v chromium > /dev/null || need+=(chromium)
   # The ROS 2 bridge's test reads it with Cyclone DDS (tests/ros2); the container tests start
   # Debian's Docker engine and drive it with docker-compose, from an image debootstrap makes.
-  for pkg in cyclonedds-dev cyclonedds-tools docker.io docker-compose debootstrap; do
+  # The format check (tests/structure/check_format.sh) runs clang-format.
+  for pkg in cyclonedds-dev cyclonedds-tools docker.io docker-compose debootstrap clang-format; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
   done
   install_packages "${need[@]}"
@@ -45,7 +46,7 @@ test_deps() {
 }
 
 build() {
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DECHELON_WERROR=ON >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 

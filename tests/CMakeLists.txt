@@ -53,6 +53,9 @@ add_test(NAME structure.pure_cores
 add_test(NAME structure.listeners_outlive_their_participants
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_listener_lifetimes.sh ${PROJECT_SOURCE_DIR})
 
+add_test(NAME structure.code_is_clang_formatted
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_format.sh ${PROJECT_SOURCE_DIR})
+
 add_test(NAME structure.ros2_messages_mirror_their_msg_files
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_ros2_msgs.py ${PROJECT_SOURCE_DIR})
 

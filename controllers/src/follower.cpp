@@ -11,16 +11,20 @@ namespace echelon::control {
 
 const char* to_string(CommandStatus status) {
   switch (status) {
-    case CommandStatus::kOk: return "ok";
-    case CommandStatus::kBrakingInvalidInput: return "braking: invalid input";
-    case CommandStatus::kBrakingStaleInput: return "braking: stale input";
+    case CommandStatus::kOk:
+      return "ok";
+    case CommandStatus::kBrakingInvalidInput:
+      return "braking: invalid input";
+    case CommandStatus::kBrakingStaleInput:
+      return "braking: stale input";
   }
   return "?";
 }
 
 FollowerRules FollowerRules::load(const std::string& folder) {
-  auto load = [&](const char* file, std::initializer_list<const char*> inputs,
-                  const char* output) { return load_rules(folder, file, inputs, output); };
+  auto load = [&](const char* file, std::initializer_list<const char*> inputs, const char* output) {
+    return load_rules(folder, file, inputs, output);
+  };
   return FollowerRules{
       load("co_md.fll", {"v_r"}, "Co_md"),
       load("co_k.fll", {"K"}, "Co_k"),
@@ -60,9 +64,9 @@ WheelTorqueCommand FollowerController::brake(const RobotMeasurement& own) const 
   return split_torque(-params_.brake_speed_gain * speed, -params_.brake_yaw_gain * yaw, limit);
 }
 
-FollowerCommand FollowerController::update(const RobotMeasurement& own,
-                                           const RobotMeasurement& ref, double reference_age_s,
-                                           const FormationOffset& offset, double dt) {
+FollowerCommand FollowerController::update(const RobotMeasurement& own, const RobotMeasurement& ref,
+                                           double reference_age_s, const FormationOffset& offset,
+                                           double dt) {
   FollowerCommand cmd;
   if (!finite(own) || !finite(ref) || !std::isfinite(offset.distance_m) ||
       !std::isfinite(offset.angle_rad) || !(dt > 0.0) || !std::isfinite(dt)) {

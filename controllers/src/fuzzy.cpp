@@ -50,7 +50,8 @@ namespace {
       const double a = p[0], b = p[1], c = p[2], d = p[3];
       constexpr double m = 1e-5;  // as for the triangle: clear of the vertices
       if (x > b + m && x < c - m) return h * 1.0;
-      if (x < b - m && x > a + m) return a == -kInf ? h * 1.0 : h * std::min(1.0, (x - a) / (b - a));
+      if (x < b - m && x > a + m)
+        return a == -kInf ? h * 1.0 : h * std::min(1.0, (x - a) / (b - a));
       if (x > c + m && x < d - m) return d == kInf ? h * 1.0 : h * (d - x) / (d - c);
       if (lt(x, a) || gt(x, d)) return h * 0.0;
       if (lt(x, b)) return a == -kInf ? h * 1.0 : h * std::min(1.0, (x - a) / (b - a));
@@ -86,10 +87,13 @@ Support support_of(const Term& t) {
   // 1e-5 is ten times fuzzylite's epsilon: beyond it lt(x, a) / gt(x, d) hold for certain.
   constexpr double kMargin = 1e-5;
   switch (t.kind) {
-    case TermKind::kTriangle: return {t.p[0] - kMargin, t.p[2] + kMargin};
-    case TermKind::kTrapezoid: return {t.p[0] - kMargin, t.p[3] + kMargin};
+    case TermKind::kTriangle:
+      return {t.p[0] - kMargin, t.p[2] + kMargin};
+    case TermKind::kTrapezoid:
+      return {t.p[0] - kMargin, t.p[3] + kMargin};
     case TermKind::kRamp:
-    case TermKind::kGaussian: break;
+    case TermKind::kGaussian:
+      break;
   }
   return {-kInf, kInf};
 }
@@ -114,7 +118,8 @@ LoadError::LoadError(std::vector<LoadProblem> problems)
 
 class FllParser {
  public:
-  FllParser(const std::string& text, std::string source) : text_(text), source_(std::move(source)) {}
+  FllParser(const std::string& text, std::string source)
+      : text_(text), source_(std::move(source)) {}
 
   SugenoSystem run() {
     std::istringstream in(text_);
@@ -193,16 +198,16 @@ class FllParser {
   // every rule that mentions it while the engine still reports itself ready.
   void check_name(const std::string& name) {
     static const std::set<std::string> reserved = {
-        "and",  "or",    "not",   "is",    "if",    "then",  "with",  "gt",    "ge",   "eq",
-        "neq",  "le",    "lt",    "min",   "max",   "acos",  "asin",  "atan",  "ceil", "cos",
-        "cosh", "exp",   "abs",   "fabs",  "floor", "log",   "log10", "round", "sin",  "sinh",
-        "sqrt", "tan",   "tanh",  "log1p", "expm1", "acosh", "asinh", "atanh", "pow",  "atan2",
-        "fmod", "pi",    "e",     "very",  "somewhat", "seldom", "extremely", "any"};
+        "and",  "or",  "not",  "is",    "if",       "then",   "with",      "gt",    "ge",   "eq",
+        "neq",  "le",  "lt",   "min",   "max",      "acos",   "asin",      "atan",  "ceil", "cos",
+        "cosh", "exp", "abs",  "fabs",  "floor",    "log",    "log10",     "round", "sin",  "sinh",
+        "sqrt", "tan", "tanh", "log1p", "expm1",    "acosh",  "asinh",     "atanh", "pow",  "atan2",
+        "fmod", "pi",  "e",    "very",  "somewhat", "seldom", "extremely", "any"};
     if (reserved.count(name))
       problem("name '" + name + "' is a keyword or function in fuzzylite; rename it");
     const bool valid = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-                         return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
-                       });
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
+    });
     if (!valid) problem("name '" + name + "' must contain only letters, digits, '_' and '.'");
   }
 
@@ -215,8 +220,8 @@ class FllParser {
     if (key == "InputVariable") {
       section_ = Section::kInput;
       check_name(value);
-      SugenoSystem::Input in{value, -kInf, kInf, false,
-                             static_cast<std::uint16_t>(sys_.terms_.size()), 0};
+      SugenoSystem::Input in{
+          value, -kInf, kInf, false, static_cast<std::uint16_t>(sys_.terms_.size()), 0};
       sys_.inputs_.push_back(in);
       input_lines_.push_back(line_);
       return;
@@ -243,11 +248,21 @@ class FllParser {
     }
     if (key == "description") return;
     switch (section_) {
-      case Section::kNone: problem("'" + key + "' before any Engine or variable"); return;
-      case Section::kEngine: problem("unknown Engine key '" + key + "'"); return;
-      case Section::kInput: input_key(key, value); return;
-      case Section::kOutput: output_key(key, value); return;
-      case Section::kRuleBlock: rule_block_key(key, value); return;
+      case Section::kNone:
+        problem("'" + key + "' before any Engine or variable");
+        return;
+      case Section::kEngine:
+        problem("unknown Engine key '" + key + "'");
+        return;
+      case Section::kInput:
+        input_key(key, value);
+        return;
+      case Section::kOutput:
+        output_key(key, value);
+        return;
+      case Section::kRuleBlock:
+        rule_block_key(key, value);
+        return;
     }
   }
 
@@ -281,10 +296,14 @@ class FllParser {
     check_name(w[0]);
     Term term{TermKind::kTriangle, {0, 0, 0, 0}, 1.0};
     std::size_t need = 0;
-    if (w[1] == "Triangle") term.kind = TermKind::kTriangle, need = 3;
-    else if (w[1] == "Trapezoid") term.kind = TermKind::kTrapezoid, need = 4;
-    else if (w[1] == "Ramp") term.kind = TermKind::kRamp, need = 2;
-    else if (w[1] == "Gaussian") term.kind = TermKind::kGaussian, need = 2;
+    if (w[1] == "Triangle")
+      term.kind = TermKind::kTriangle, need = 3;
+    else if (w[1] == "Trapezoid")
+      term.kind = TermKind::kTrapezoid, need = 4;
+    else if (w[1] == "Ramp")
+      term.kind = TermKind::kRamp, need = 2;
+    else if (w[1] == "Gaussian")
+      term.kind = TermKind::kGaussian, need = 2;
     else
       return problem("term '" + w[0] + "': unsupported type '" + w[1] +
                      "' (Triangle, Trapezoid, Ramp or Gaussian)");
@@ -302,7 +321,8 @@ class FllParser {
       return problem("term '" + w[0] + "': Gaussian standard deviation must be > 0");
     for (std::size_t i = 0; i < need; ++i)
       if (std::isnan(term.p[i])) return problem("term '" + w[0] + "': a parameter is nan");
-    if (!std::isfinite(term.height)) return problem("term '" + w[0] + "': the height must be finite");
+    if (!std::isfinite(term.height))
+      return problem("term '" + w[0] + "': the height must be finite");
     // Triangle and Trapezoid vertices in order, a Ramp's two ends apart: fuzzylite would
     // accept the others and give memberships without meaning.
     if (term.kind == TermKind::kTriangle || term.kind == TermKind::kTrapezoid)
@@ -366,9 +386,12 @@ class FllParser {
   void rule_block_key(const std::string& key, const std::string& value) {
     if (key == "enabled") return enabled(value);
     if (key == "conjunction") {
-      if (value == "Minimum") sys_.conjunction_ = Conjunction::kMinimum;
-      else if (value == "AlgebraicProduct") sys_.conjunction_ = Conjunction::kProduct;
-      else problem("conjunction must be Minimum or AlgebraicProduct, found '" + value + "'");
+      if (value == "Minimum")
+        sys_.conjunction_ = Conjunction::kMinimum;
+      else if (value == "AlgebraicProduct")
+        sys_.conjunction_ = Conjunction::kProduct;
+      else
+        problem("conjunction must be Minimum or AlgebraicProduct, found '" + value + "'");
       return;
     }
     if (key == "disjunction" || key == "implication") {
@@ -438,8 +461,7 @@ class FllParser {
       int term = -1;
       for (std::uint16_t k = in.first_term; k < in.first_term + in.term_count; ++k)
         if (sys_.term_names_[k] == lhs[t]) term = k;
-      if (term < 0)
-        return problem("input '" + var + "' has no term '" + lhs[t] + "'");
+      if (term < 0) return problem("input '" + var + "' has no term '" + lhs[t] + "'");
       ants.push_back({static_cast<std::uint16_t>(term), negated});
       i = t + 1;
     }
@@ -464,7 +486,8 @@ class FllParser {
     }
     if (cons.empty()) return problem("a rule needs a consequent after 'then'");
     // Rules index their propositions with 16 bits.
-    if (sys_.antecedents_.size() + ants.size() > UINT16_MAX || sys_.consequents_.size() + cons.size() > UINT16_MAX)
+    if (sys_.antecedents_.size() + ants.size() > UINT16_MAX ||
+        sys_.consequents_.size() + cons.size() > UINT16_MAX)
       return problem("too many rules (at most 65535 propositions and as many consequents in all)");
     rule.antecedent_count = static_cast<std::uint16_t>(ants.size());
     rule.consequent_count = static_cast<std::uint16_t>(cons.size());
@@ -626,15 +649,18 @@ std::size_t SugenoSystem::output_index(const std::string& name) const {
 // Evaluation: what fuzzylite's Engine::process does for this class of systems, in the same
 // order of operations (so the sums round the same way).
 
-[[gnu::always_inline]] inline void SugenoSystem::fire(const Rule& rule, const double* mu, double* sum,
-                        double* weights) const noexcept {
+[[gnu::always_inline]] inline void SugenoSystem::fire(const Rule& rule, const double* mu,
+                                                      double* sum, double* weights) const noexcept {
   double degree = 0.0;
   for (std::uint16_t a = 0; a < rule.antecedent_count; ++a) {
     const Antecedent& ant = antecedents_[rule.first_antecedent + a];
     const double m = ant.negated ? 1.0 - mu[ant.term] : mu[ant.term];
-    if (a == 0) degree = m;
-    else if (conjunction_ == Conjunction::kMinimum) degree = m < degree ? m : degree;
-    else degree = degree * m;
+    if (a == 0)
+      degree = m;
+    else if (conjunction_ == Conjunction::kMinimum)
+      degree = m < degree ? m : degree;
+    else
+      degree = degree * m;
   }
   degree = rule.weight * degree;
   if (!gt(degree, 0.0)) return;  // fuzzylite triggers a rule only above its epsilon

@@ -107,7 +107,8 @@ ReferencePath::ReferencePath(const GeometrySpec& g, const SpeedProfile& speed) :
     case K::kCircle:
       check(g.radius_m != 0.0, "a circle needs a radius_m (> 0 turns left, < 0 right)");
       raw.push_back({g.x_m, g.y_m, g.heading_rad, 1.0 / g.radius_m});
-      append_arc(raw, g.x_m, g.y_m, g.heading_rad, g.radius_m, std::copysign(2.0 * M_PI, g.radius_m));
+      append_arc(raw, g.x_m, g.y_m, g.heading_rad, g.radius_m,
+                 std::copysign(2.0 * M_PI, g.radius_m));
       periodic_ = true;
       break;
     case K::kLemniscate: {
@@ -162,7 +163,8 @@ ReferencePath::ReferencePath(const GeometrySpec& g, const SpeedProfile& speed) :
   }
   // Unwrap the headings, then resample on a uniform arc-length grid.
   for (std::size_t i = 1; i < raw.size(); ++i)
-    raw[i].heading = raw[i - 1].heading + std::remainder(raw[i].heading - raw[i - 1].heading, 2.0 * M_PI);
+    raw[i].heading =
+        raw[i - 1].heading + std::remainder(raw[i].heading - raw[i - 1].heading, 2.0 * M_PI);
   std::vector<double> arc(raw.size(), 0.0);
   for (std::size_t i = 1; i < raw.size(); ++i)
     arc[i] = arc[i - 1] + std::hypot(raw[i].x - raw[i - 1].x, raw[i].y - raw[i - 1].y);

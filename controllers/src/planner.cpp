@@ -12,8 +12,9 @@ void expect_io(const fuzzy::SugenoSystem& fis, const std::string& file,
   std::size_t i = 0;
   for (const char* name : inputs) {
     if (i < fis.input_count() && fis.input_name(i) != name)
-      problems.push_back({file, 0, "input " + std::to_string(i + 1) + " must be '" + name +
-                                       "', found '" + fis.input_name(i) + "'"});
+      problems.push_back({file, 0,
+                          "input " + std::to_string(i + 1) + " must be '" + name + "', found '" +
+                              fis.input_name(i) + "'"});
     ++i;
   }
   if (fis.output_count() != 1 || fis.output_name(0) != output)
@@ -43,12 +44,8 @@ VirtualFollower place(const RobotMeasurement& ref, double ox, double oy, double 
   const double delta = num == 0.0 ? 0.0 : std::atan2(num, den);  // den > 0
   const double norm = 1.0 / std::sqrt(num * num + den * den);
   const double cd = den * norm, sd = num * norm;
-  return {ref.x_m + c * ox - s * oy,
-          ref.y_m + s * ox + c * oy,
-          ref.heading_rad + delta,
-          vx * cd + vy * sd,
-          c * cd - s * sd,
-          s * cd + c * sd};
+  return {ref.x_m + c * ox - s * oy, ref.y_m + s * ox + c * oy, ref.heading_rad + delta,
+          vx * cd + vy * sd,         c * cd - s * sd,           s * cd + c * sd};
 }
 
 }  // namespace

@@ -11,7 +11,6 @@ namespace echelon::control {
 using detail::positive;
 using detail::throw_if;
 
-
 std::vector<std::string> VelocityLoopParams::validate() const {
   std::vector<std::string> problems;
   positive(problems, "mass_u_kg", mass_u_kg);
@@ -84,9 +83,9 @@ TrackerCommand PathTracker::update(const RobotMeasurement& own, const PathSample
   const double v = ref.speed_mps;
   VelocityTarget target;
   target.speed_mps = v * std::cos(cmd.e_theta) + params_.k_x_per_s * cmd.e_x;
-  target.yaw_rate_radps = ref.yaw_rate_radps + params_.k_y_per_m2 * v * cmd.e_y +
-                          params_.k_theta_per_m * (std::abs(v) + params_.min_heading_speed_mps) *
-                              std::sin(cmd.e_theta);
+  target.yaw_rate_radps =
+      ref.yaw_rate_radps + params_.k_y_per_m2 * v * cmd.e_y +
+      params_.k_theta_per_m * (std::abs(v) + params_.min_heading_speed_mps) * std::sin(cmd.e_theta);
   target.accel_mps2 = ref.accel_mps2;
   target.yaw_accel_radps2 = ref.yaw_accel_radps2;
   cmd.torque = velocity_loop(params_.loop, own, target);

@@ -10,9 +10,12 @@ namespace echelon::formation {
 
 const char* to_string(ControllerKind kind) {
   switch (kind) {
-    case ControllerKind::kFuzzy: return "fuzzy";
-    case ControllerKind::kKinematicFuzzy: return "kinematic-fuzzy";
-    case ControllerKind::kDesai: return "desai";
+    case ControllerKind::kFuzzy:
+      return "fuzzy";
+    case ControllerKind::kKinematicFuzzy:
+      return "kinematic-fuzzy";
+    case ControllerKind::kDesai:
+      return "desai";
   }
   return "?";
 }
@@ -35,8 +38,8 @@ RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)) {
       break;
     case ControllerKind::kKinematicFuzzy:
       if (!spec_.kinematic_rules) throw std::invalid_argument("kinematic follower without rules");
-      kinematic_ =
-          std::make_unique<control::KinematicFuzzyFollower>(spec_.kinematic, *spec_.kinematic_rules);
+      kinematic_ = std::make_unique<control::KinematicFuzzyFollower>(spec_.kinematic,
+                                                                     *spec_.kinematic_rules);
       break;
     case ControllerKind::kDesai:
       desai_ = std::make_unique<control::DesaiFollower>(spec_.desai);
@@ -45,7 +48,7 @@ RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)) {
 }
 
 control::RobotMeasurement RobotAgent::station_reference(const PoseSample& reference,
-                                                         const Plan& plan) const {
+                                                        const Plan& plan) const {
   const control::RobotMeasurement& actual = reference.state;
   const Assignment* up = plan.find(reference.robot);
   // The leader, a robot outside the formation, or one that has no reference yet.
@@ -55,10 +58,10 @@ control::RobotMeasurement RobotAgent::station_reference(const PoseSample& refere
   const control::RobotMeasurement& upstream = reference.station;
   const auto slot = control::virtual_follower(upstream, up->offset,
                                               spec_.follower.planner.heading_blend_speed_mps);
-  const double w = std::clamp((std::hypot(slot.x_m - actual.x_m, slot.y_m - actual.y_m) -
-                               spec_.chain.trust_error_m) /
-                                  (spec_.chain.ignore_error_m - spec_.chain.trust_error_m),
-                              0.0, 1.0);
+  const double w = std::clamp(
+      (std::hypot(slot.x_m - actual.x_m, slot.y_m - actual.y_m) - spec_.chain.trust_error_m) /
+          (spec_.chain.ignore_error_m - spec_.chain.trust_error_m),
+      0.0, 1.0);
   if (w == 0.0) return actual;
   control::RobotMeasurement out = actual;
   out.x_m += w * (slot.x_m - actual.x_m);
@@ -132,7 +135,8 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
   // Somebody asks for a later input (a replan): offer ours for that tick too. Every robot
   // does, the leader and those that do not plan included, so that nobody waits for them.
   for (std::uint32_t id : robots)
-    if (const PoseSample* s = id == spec_.id ? nullptr : offered(id); s && s->input_tick > input_tick_) {
+    if (const PoseSample* s = id == spec_.id ? nullptr : offered(id);
+        s && s->input_tick > input_tick_) {
       offer(s->input_tick);
       replan_pending_ = planning_;
       own_stray_ = Transition::Stray{id, -1.0};  // heard of it from robot id
@@ -141,7 +145,8 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
   const auto gather = [&](bool switch_input, std::uint64_t at) {
     std::map<std::uint32_t, control::RobotMeasurement> input;
     for (std::uint32_t id : robots) {
-      if (id == spec_.id) input[id] = switch_input ? switch_state_ : input_state_;
+      if (id == spec_.id)
+        input[id] = switch_input ? switch_state_ : input_state_;
       else if (const PoseSample* s = offered(id); s && (switch_input || s->input_tick == at))
         input[id] = switch_input ? s->switch_state : s->input_state;
     }
@@ -173,7 +178,7 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
     first_pending_ = false;
     last_replan_s_ = t;
     if (complete) transition_ = plan_from(input, switch_tick_);
-    report(!complete ? Decision::Switch::kNoInput
+    report(!complete                                    ? Decision::Switch::kNoInput
            : transition_ && transition_->find(spec_.id) ? Decision::Switch::kPlanned
                                                         : Decision::Switch::kUnplanned,
            switch_tick_);
@@ -264,7 +269,8 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   };
   auto brake = [&](control::CommandStatus status) -> Decision& {
     d.status = status;
-    d.torque = control::velocity_loop(spec_.loop, control::finite(own) ? own : control::RobotMeasurement{}, {});
+    d.torque = control::velocity_loop(spec_.loop,
+                                      control::finite(own) ? own : control::RobotMeasurement{}, {});
     return finish();
   };
   // Its own sensing is not a number (found by tests/fuzz/fuzz_samples.cpp: a NaN speed reached
@@ -330,10 +336,10 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
         // On the planned path, the model's torques for its accelerations come on top of the
         // tables' (which would otherwise need an error to produce them, and lag).
         const TransitionPath::Motion m = path->motion_at(t);
-        cmd = fuzzy_->update_toward(own, m.target, a->offset, dt,
-                                    control::inverse_dynamics(spec_.loop, m.target.speed_mps,
-                                                              m.yaw_rate_radps, m.accel_mps2,
-                                                              m.yaw_accel_radps2));
+        cmd = fuzzy_->update_toward(
+            own, m.target, a->offset, dt,
+            control::inverse_dynamics(spec_.loop, m.target.speed_mps, m.yaw_rate_radps,
+                                      m.accel_mps2, m.yaw_accel_radps2));
       } else {
         cmd = fuzzy_->update(own, received, 0.0, a->offset, dt);
       }

@@ -25,20 +25,25 @@ Fleet::Fleet(const RunSpec& spec)
       plans_(spec.plans),
       period_s_(spec.control_period_s),
       substeps_(spec.physics_substeps),
-      final_tick_(static_cast<std::uint64_t>(std::llround(spec.duration_s / spec.control_period_s))),
-      supervisor_(spec.supervisor, spec.shapes, [&] {
-        std::vector<std::uint32_t> ranks;
-        for (const auto& r : spec.robots) ranks.push_back(r.id);
-        return ranks;
-      }(), spec.path) {
+      final_tick_(
+          static_cast<std::uint64_t>(std::llround(spec.duration_s / spec.control_period_s))),
+      supervisor_(
+          spec.supervisor, spec.shapes,
+          [&] {
+            std::vector<std::uint32_t> ranks;
+            for (const auto& r : spec.robots) ranks.push_back(r.id);
+            return ranks;
+          }(),
+          spec.path) {
   for (const auto& r : spec.robots) {
     ids_.push_back(r.id);
     drivers_.emplace_back(r.model, r.watchdog);
   }
   if (spec.network.radio) {
     if (!spec.make_channel)
-      throw std::invalid_argument("fleet: network.radio is set but no channel can be made "
-                                  "(RunSpec::make_channel is empty)");
+      throw std::invalid_argument(
+          "fleet: network.radio is set but no channel can be made "
+          "(RunSpec::make_channel is empty)");
     channel_ = spec.make_channel(*spec.network.radio, ids_, spec.network.seed, period_s_);
     pose_every_ = spec.network.radio->pose_every_ticks;
     sent_.assign(ids_.size(), false);

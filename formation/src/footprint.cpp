@@ -15,7 +15,8 @@ struct Point {
 
 double point_segment(Point p, Point a, Point b) {
   const double ux = b.x - a.x, uy = b.y - a.y;
-  const double u = std::clamp(((p.x - a.x) * ux + (p.y - a.y) * uy) / (ux * ux + uy * uy), 0.0, 1.0);
+  const double u =
+      std::clamp(((p.x - a.x) * ux + (p.y - a.y) * uy) / (ux * ux + uy * uy), 0.0, 1.0);
   return std::hypot(p.x - a.x - u * ux, p.y - a.y - u * uy);
 }
 
@@ -39,7 +40,8 @@ Outline place(const Footprint& f, double x, double y, double phi) {
   const double hl = 0.5 * f.length_m, hw = 0.5 * f.width_m;
   const double sx[] = {hl, -hl, -hl, hl}, sy[] = {hw, hw, -hw, -hw};  // counter-clockwise
   Outline out;
-  for (int k = 0; k < 4; ++k) out.x[k] = x + c * sx[k] - s * sy[k], out.y[k] = y + s * sx[k] + c * sy[k];
+  for (int k = 0; k < 4; ++k)
+    out.x[k] = x + c * sx[k] - s * sy[k], out.y[k] = y + s * sx[k] + c * sy[k];
   return out;
 }
 

@@ -61,8 +61,8 @@ void RunTally::add(const TrajectoryRow& r) {
   x.final_error_m = r.error_m;
   // Rectangle rule over the control period: the commanded torque holds over [t_k, t_k+1].
   x.control_effort += (r.tau_l_nm * r.tau_l_nm + r.tau_r_nm * r.tau_r_nm) * o_.control_period_s;
-  x.energy_j += (std::abs(r.tau_l_nm * r.wl_radps) + std::abs(r.tau_r_nm * r.wr_radps)) *
-                o_.control_period_s;
+  x.energy_j +=
+      (std::abs(r.tau_l_nm * r.wl_radps) + std::abs(r.tau_r_nm * r.wr_radps)) * o_.control_period_s;
   // Its pose went on the air (the radio channel's "sent").
   if (r.status != kNoCommandStatus && on_air(o_.pose_every_ticks, r.robot, r.tick)) {
     auto& d = decided_[r.robot];
@@ -71,8 +71,10 @@ void RunTally::add(const TrajectoryRow& r) {
   }
   // Status 255 is a row the recorder filled in for a robot whose torque never came: silent,
   // not braking.
-  if (r.status == kNoCommandStatus) ++x.silent_ticks;
-  else if (r.status != 0) ++x.braking_ticks;
+  if (r.status == kNoCommandStatus)
+    ++x.silent_ticks;
+  else if (r.status != 0)
+    ++x.braking_ticks;
   x.max_torque_nm = std::max({x.max_torque_nm, std::abs(r.tau_l_nm), std::abs(r.tau_r_nm)});
   if (r.safety != 0) {
     ++x.safety_filtered_ticks;

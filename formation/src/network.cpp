@@ -74,7 +74,8 @@ PeerView::PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots,
       every_(net.radio ? std::max<std::uint32_t>(1, net.radio->pose_every_ticks) : 1) {
   for (std::uint32_t id : robots)
     if (id != self)
-      peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s))).first->second.id = id;
+      peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s)))
+          .first->second.id = id;
 }
 
 void PeerView::receive(const PoseSample& s) {
@@ -115,8 +116,10 @@ std::optional<std::pair<std::uint64_t, Delivery>> PeerView::target(Peer& p, std:
   for (; !channel_ && p.decided_up_to < k; ++p.decided_up_to) {
     Delivery d = p.link.next(p.decided_up_to);
     ++p.counters.decided;
-    if (d.lost) ++p.counters.lost;
-    else p.pending.emplace_back(p.decided_up_to, d);
+    if (d.lost)
+      ++p.counters.lost;
+    else
+      p.pending.emplace_back(p.decided_up_to, d);
   }
   for (auto it = p.pending.rbegin(); it != p.pending.rend(); ++it)
     if (it->second.usable_tick <= k) return *it;
@@ -162,7 +165,8 @@ void PeerView::advance(std::uint64_t k) {
     // A peer that has gone quiet (or a link that loses everything) must not grow these: a
     // sample older than the window can only be read when nothing newer ever arrives.
     while (p.pending.size() > kWindowTicks) p.pending.pop_front();
-    if (k > kWindowTicks) p.received.erase(p.received.begin(), p.received.lower_bound(k - kWindowTicks));
+    if (k > kWindowTicks)
+      p.received.erase(p.received.begin(), p.received.lower_bound(k - kWindowTicks));
     if (!p.latest) continue;
     // What is not newer than the sample read can never be read.
     const std::uint64_t read = p.latest->tick;

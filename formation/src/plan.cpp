@@ -39,7 +39,8 @@ Resolved resolve(const Shape& shape, std::uint32_t leader_id,
   return out;
 }
 
-std::optional<std::string> check_plan(const Plan& plan, const std::vector<std::uint32_t>& robot_ids) {
+std::optional<std::string> check_plan(const Plan& plan,
+                                      const std::vector<std::uint32_t>& robot_ids) {
   const std::set<std::uint32_t> robots(robot_ids.begin(), robot_ids.end());
   auto known = [&](std::uint32_t id) { return robots.count(id) > 0; };
   if (!std::isfinite(plan.switch_time_s) || plan.switch_time_s < 0.0)
@@ -49,19 +50,22 @@ std::optional<std::string> check_plan(const Plan& plan, const std::vector<std::u
     return "path delay " + std::to_string(plan.path_delay_s) + " s is not a finite delay";
   if (!std::isfinite(plan.path_offset_m) || std::abs(plan.path_offset_m) > kMaxOffsetM)
     return "path offset " + std::to_string(plan.path_offset_m) + " m is not a finite offset";
-  if (!known(plan.leader_id)) return "leader " + std::to_string(plan.leader_id) + " is not a robot of this run";
+  if (!known(plan.leader_id))
+    return "leader " + std::to_string(plan.leader_id) + " is not a robot of this run";
   std::map<std::uint32_t, std::uint32_t> reference_of;
   for (const Assignment& a : plan.assignments) {
     const std::string who = "follower " + std::to_string(a.follower_id);
     if (!known(a.follower_id)) return who + " is not a robot of this run";
-    if (!known(a.reference_id)) return who + ": reference " + std::to_string(a.reference_id) + " is not a robot of this run";
+    if (!known(a.reference_id))
+      return who + ": reference " + std::to_string(a.reference_id) + " is not a robot of this run";
     if (a.follower_id == plan.leader_id) return who + " is the leader";
     if (a.follower_id == a.reference_id) return who + " follows itself";
     if (!std::isfinite(a.offset.distance_m) || std::abs(a.offset.distance_m) > kMaxOffsetM ||
         !std::isfinite(a.offset.angle_rad) || std::abs(a.offset.angle_rad) > 8.0)
       return who + ": offset (" + std::to_string(a.offset.distance_m) + " m, " +
              std::to_string(a.offset.angle_rad) + " rad) is not a finite offset";
-    if (!reference_of.emplace(a.follower_id, a.reference_id).second) return who + " is listed twice";
+    if (!reference_of.emplace(a.follower_id, a.reference_id).second)
+      return who + " is listed twice";
   }
   // Every chain must end at the leader (a reference that is no follower of the plan and not the
   // leader has no station to keep: the agent would wait for it forever).
@@ -72,14 +76,16 @@ std::optional<std::string> check_plan(const Plan& plan, const std::vector<std::u
       if (next == reference_of.end())
         return "follower " + std::to_string(follower) + ": robot " + std::to_string(at) +
                " is neither the leader nor a follower of the plan";
-      if (hops > reference_of.size()) return "follower " + std::to_string(follower) + ": its references go round in a loop";
+      if (hops > reference_of.size())
+        return "follower " + std::to_string(follower) + ": its references go round in a loop";
       at = next->second;
     }
   }
   return std::nullopt;
 }
 
-control::PathSample leader_reference(const control::ReferencePath& path, const Plan* plan, double t) {
+control::PathSample leader_reference(const control::ReferencePath& path, const Plan* plan,
+                                     double t) {
   if (!plan) return path.sample(t);
   control::PathSample s = path.sample(t - plan->path_delay_s);
   const double off = plan->path_offset_m;

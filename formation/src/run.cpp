@@ -16,8 +16,8 @@ control::RobotMeasurement measure(const sim::RobotModel& model, const sim::Robot
 }
 
 bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint32_t leader_id,
-                      const control::ReferencePath* path, const StateLookup& states,
-                      double& x_d, double& y_d) {
+                      const control::ReferencePath* path, const StateLookup& states, double& x_d,
+                      double& y_d) {
   // The plan's leader (a promoted follower after a failover) on the path, as late as it says.
   if (robot == (plan ? plan->leader_id : leader_id)) {
     if (!path) return false;
@@ -74,19 +74,34 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
     const double t = fleet.time(k);
     for (std::size_t i = 0; i < n; ++i) measured[i] = fleet.measurement(i);
     fleet.supervise(k);
-    if (events) for (const auto& e : fleet.take_events()) events(e);
+    if (events)
+      for (const auto& e : fleet.take_events()) events(e);
     const Plan* plan = fleet.plan_at(k);
     // The radio channel's arrivals of this tick, to their receivers (the DDS simulator sends
     // them in the world sample).
     for (const Arrival& a : fleet.arrivals())
-      if (const auto it = index.find(a.to); it != index.end()) views[it->second].deliver(a.from, a.tick, k);
+      if (const auto it = index.find(a.to); it != index.end())
+        views[it->second].deliver(a.from, a.tick, k);
     if (arrived && !fleet.arrivals().empty()) arrived(fleet.arrivals());
     for (std::size_t i = 0; i < n; ++i) {
       views[i].advance(k);
       if (silent(ids[i], t)) {  // a dead agent: no decision, no pose, no command
         const sim::RobotState& s = fleet.world().state(i);
-        TrajectoryRow row{k, t, ids[i], s.x0_m, s.y0_m, s.phi_rad, measured[i].speed_mps,
-                          measured[i].yaw_rate_radps, s.wl_radps, s.wr_radps, 0, 0, 0, 0, 0,
+        TrajectoryRow row{k,
+                          t,
+                          ids[i],
+                          s.x0_m,
+                          s.y0_m,
+                          s.phi_rad,
+                          measured[i].speed_mps,
+                          measured[i].yaw_rate_radps,
+                          s.wl_radps,
+                          s.wr_radps,
+                          0,
+                          0,
+                          0,
+                          0,
+                          0,
                           kNoCommandStatus};
         // Where it should be, as the recorder of a DDS run has it (the same bytes).
         if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), truth, row.x_d_m,
@@ -101,13 +116,25 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
       // Every sample goes to every view at once; the link model decides when each reads it.
       for (std::size_t j = 0; j < n; ++j)
         if (j != i) views[j].receive(d.pose);
-      if (switched && plan && d.switched != Decision::Switch::kNone)
-        switched(ids[i], *plan, t, d);
+      if (switched && plan && d.switched != Decision::Switch::kNone) switched(ids[i], *plan, t, d);
       const sim::RobotState& s = fleet.world().state(i);
-      TrajectoryRow row{k, t, ids[i], s.x0_m, s.y0_m, s.phi_rad,
-                        measured[i].speed_mps, measured[i].yaw_rate_radps, s.wl_radps,
-                        s.wr_radps, 0, 0, 0, d.torque.left_nm, d.torque.right_nm,
-                        static_cast<std::uint8_t>(d.status), static_cast<std::uint8_t>(d.safety),
+      TrajectoryRow row{k,
+                        t,
+                        ids[i],
+                        s.x0_m,
+                        s.y0_m,
+                        s.phi_rad,
+                        measured[i].speed_mps,
+                        measured[i].yaw_rate_radps,
+                        s.wl_radps,
+                        s.wr_radps,
+                        0,
+                        0,
+                        0,
+                        d.torque.left_nm,
+                        d.torque.right_nm,
+                        static_cast<std::uint8_t>(d.status),
+                        static_cast<std::uint8_t>(d.safety),
                         d.safety_change_nm};
       if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), truth, row.x_d_m,
                            row.y_d_m))

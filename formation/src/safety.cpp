@@ -11,10 +11,10 @@ namespace echelon::formation {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kAtRest = 1e-3;  // m/s and rad/s: braking is over
-constexpr int kSubsteps = 4;      // of the reduced model per control period
-constexpr int kGrid = 11;         // the coarse search: kGrid x kGrid torque pairs
-constexpr int kRefinements = 6;   // halvings of the pattern search's step
+constexpr double kAtRest = 1e-3;    // m/s and rad/s: braking is over
+constexpr int kSubsteps = 4;        // of the reduced model per control period
+constexpr int kGrid = 11;           // the coarse search: kGrid x kGrid torque pairs
+constexpr int kRefinements = 6;     // halvings of the pattern search's step
 constexpr std::size_t kStarts = 4;  // of the pattern search
 
 double distance(const control::WheelTorqueCommand& a, const control::WheelTorqueCommand& b) {
@@ -29,7 +29,8 @@ void positive(std::vector<std::string>& out, const char* name, double v) {
 
 std::vector<std::string> SafetyParams::validate() const {
   std::vector<std::string> problems;
-  if (!std::isfinite(clearance_m) || clearance_m < 0.0) problems.push_back("clearance_m must be >= 0");
+  if (!std::isfinite(clearance_m) || clearance_m < 0.0)
+    problems.push_back("clearance_m must be >= 0");
   positive(problems, "brake_decel_mps2", brake_decel_mps2);
   positive(problems, "brake_yaw_decel_radps2", brake_yaw_decel_radps2);
   positive(problems, "peer_decel_mps2", peer_decel_mps2);
@@ -37,8 +38,10 @@ std::vector<std::string> SafetyParams::validate() const {
   positive(problems, "watchdog_timeout_s", watchdog_timeout_s);
   if (!std::isfinite(model_margin_m) || model_margin_m < 0.0)
     problems.push_back("model_margin_m must be >= 0");
-  if (!std::isfinite(yield_after_s) || yield_after_s < 0.0) problems.push_back("yield_after_s must be >= 0");
-  if (!std::isfinite(yield_for_s) || yield_for_s < 0.0) problems.push_back("yield_for_s must be >= 0");
+  if (!std::isfinite(yield_after_s) || yield_after_s < 0.0)
+    problems.push_back("yield_after_s must be >= 0");
+  if (!std::isfinite(yield_for_s) || yield_for_s < 0.0)
+    problems.push_back("yield_for_s must be >= 0");
   if (!std::isfinite(yield_speed_mps) || yield_speed_mps < 0.0)
     problems.push_back("yield_speed_mps must be >= 0");
   return problems;
@@ -160,7 +163,8 @@ std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
         predict(peer.state, silent ? p_.watchdog_timeout_s : std::max(0.0, peer.age_s));
     const double growth = growth_m(now, window);
     const double u = std::abs(now.speed_mps);
-    const double peer_reach = u * dt_ + u * u / (2.0 * std::min(p_.peer_decel_mps2, p_.brake_decel_mps2)) + 0.1;
+    const double peer_reach =
+        u * dt_ + u * u / (2.0 * std::min(p_.peer_decel_mps2, p_.brake_decel_mps2)) + 0.1;
     const double apart = std::hypot(now.x_m - own.x_m, now.y_m - own.y_m);
     if (apart - own_reach - peer_reach - 2.0 * radius_m_ - growth - p_.model_margin_m >
         p_.clearance_m)
@@ -203,8 +207,8 @@ double SafetyFilter::gap_after(const control::RobotMeasurement& own,
                                std::span<const SafetyPeer> peers) const {
   const auto regions = peer_regions(own, peers);
   if (regions.empty()) return kInf;
-  return gap(stopping_region(own, &torque, p_.brake_decel_mps2, p_.brake_yaw_decel_radps2),
-             regions, -kInf, nullptr);
+  return gap(stopping_region(own, &torque, p_.brake_decel_mps2, p_.brake_yaw_decel_radps2), regions,
+             -kInf, nullptr);
 }
 
 SafetyResult SafetyFilter::filter(const control::RobotMeasurement& own,
@@ -237,7 +241,8 @@ SafetyResult SafetyFilter::filter(const control::RobotMeasurement& own,
   const double h0 = 2.0 * T / (kGrid - 1);
   std::vector<control::WheelTorqueCommand> starts;
   for (const auto& c : grid) {
-    if (!starts.empty() && distance(c, nominal) > distance(starts.front(), nominal) + 1.5 * h0) break;
+    if (!starts.empty() && distance(c, nominal) > distance(starts.front(), nominal) + 1.5 * h0)
+      break;
     if (safe(c, nullptr)) starts.push_back(c);
     if (starts.size() == kStarts) break;
   }

@@ -20,7 +20,10 @@ std::string metres(double m) { return with_unit(m, "m"); }
 Supervisor::Supervisor(SupervisorParams params, std::map<std::string, Shape> shapes,
                        std::vector<std::uint32_t> ranks,
                        std::shared_ptr<const control::ReferencePath> path)
-    : params_(params), shapes_(std::move(shapes)), ranks_(std::move(ranks)), path_(std::move(path)) {}
+    : params_(params),
+      shapes_(std::move(shapes)),
+      ranks_(std::move(ranks)),
+      path_(std::move(path)) {}
 
 double Supervisor::delay_for(double t, std::pair<double, double> at) const {
   if (!path_) return 0.0;
@@ -36,8 +39,9 @@ double Supervisor::delay_for(double t, std::pair<double, double> at) const {
   return t - best_tau;
 }
 
-double Supervisor::offset_for(double t, const Plan& plan,
-                              const std::map<std::uint32_t, std::pair<double, double>>& position) const {
+double Supervisor::offset_for(
+    double t, const Plan& plan,
+    const std::map<std::uint32_t, std::pair<double, double>>& position) const {
   if (!path_) return plan.path_offset_m;
   const auto clearance = [&](double offset) {
     Plan p = plan;
@@ -60,9 +64,10 @@ double Supervisor::offset_for(double t, const Plan& plan,
   return best;
 }
 
-std::optional<Plan> Supervisor::observe(double t, const std::map<std::uint32_t, double>& silent_s,
-                                        const std::map<std::uint32_t, std::pair<double, double>>& position,
-                                        const std::vector<Plan>& plans) {
+std::optional<Plan> Supervisor::observe(
+    double t, const std::map<std::uint32_t, double>& silent_s,
+    const std::map<std::uint32_t, std::pair<double, double>>& position,
+    const std::vector<Plan>& plans) {
   if (!params_.enabled) return std::nullopt;
   for (const auto& [id, silent] : silent_s) {
     if (silent >= params_.loss_after_s - 1e-9 && lost_.insert(id).second)
@@ -103,7 +108,8 @@ std::optional<Plan> Supervisor::observe(double t, const std::map<std::uint32_t, 
     if ((members.count(id) || lost(id)) && id != leader) followers.push_back(id);
   const auto shape = shapes_.find(current->shape);
   if (shape == shapes_.end()) {
-    events_.push_back({Event::Kind::kCannotReplan, leader, t, "unknown shape '" + current->shape + "'"});
+    events_.push_back(
+        {Event::Kind::kCannotReplan, leader, t, "unknown shape '" + current->shape + "'"});
     return std::nullopt;
   }
   Resolved r = resolve(shape->second, leader, followers, next_epoch_, t);

@@ -27,8 +27,9 @@ int main(int argc, char** argv) {
   // DDS Security for every participant of this process and of the services it starts
   // (docs/security.md): passed on as $ECHELON_SECURITY, which the services read.
   std::string security;
-  app.add_option("--security", security,
-                 "DDS Security: the folder deploy/security/make-pki.sh made (default: $ECHELON_SECURITY)")
+  app.add_option(
+         "--security", security,
+         "DDS Security: the folder deploy/security/make-pki.sh made (default: $ECHELON_SECURITY)")
       ->check(CLI::ExistingDirectory);
   app.parse_complete_callback([&] {
     echelon::log::init(log_level, "echelon");

@@ -17,8 +17,9 @@ void add_mcap(CLI::App& app) {
   mcap->require_subcommand(1);
   auto file = std::make_shared<std::string>();
   auto* recover = mcap->add_subcommand(
-      "recover", "make a recording cut off mid-write (a killed recorder) complete and indexed: "
-                 "keeps every whole chunk, drops the torn end");
+      "recover",
+      "make a recording cut off mid-write (a killed recorder) complete and indexed: "
+      "keeps every whole chunk, drops the torn end");
   recover->add_option("file", *file, "the .mcap file (rewritten in place)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -1,7 +1,7 @@
 // The operator's commands: echelon formation set SHAPE [--at T], echelon formation list,
 // echelon status, echelon net set. They join the run's DDS domain as short-lived participants.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -15,11 +15,11 @@
 #include "checks.hpp"
 #include "commands.hpp"
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/operator_client.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace echelon::cli {
 
@@ -44,9 +44,11 @@ std::string client_name() { return operator_client::unique_name("operator"); }
 // echelon net set: sends the new impairment to the receiving robots and prints each one's
 // answer; exit status 1 when one refused, or the robot named did not answer.
 int net_set(const OperatorOptions& o) {
-  if (auto problem = operator_client::check_impairment(o.delay_ms, o.jitter_ms, o.loss, o.duplicate)) {
+  if (auto problem =
+          operator_client::check_impairment(o.delay_ms, o.jitter_ms, o.loss, o.duplicate)) {
     // Named as the flags are (delay_ms: --delay-ms).
-    std::replace(problem->begin(), problem->begin() + static_cast<long>(problem->find(':')), '_', '-');
+    std::replace(problem->begin(), problem->begin() + static_cast<long>(problem->find(':')), '_',
+                 '-');
     throw InputError("--" + *problem);
   }
   operator_client::Client c(o.domain, dds::profiles_file(o.qos), "echelon.operator", client_name(),
@@ -60,12 +62,13 @@ int net_set(const OperatorOptions& o) {
   }
   bool ok = !got.empty();
   for (const auto& [id, s] : got) {
-    std::printf("robot %u: %s: %s\n", id, s.accepted() ? "accepted" : "refused", s.reason().to_string().c_str());
+    std::printf("robot %u: %s: %s\n", id, s.accepted() ? "accepted" : "refused",
+                s.reason().to_string().c_str());
     ok = ok && s.accepted();
   }
   if (o.to >= 0 && !got.count(static_cast<std::uint32_t>(o.to))) {
-    std::fprintf(stderr, "echelon: robot %ld did not answer within %.0f s (not in this run?)\n", o.to,
-                 o.timeout_s);
+    std::fprintf(stderr, "echelon: robot %ld did not answer within %.0f s (not in this run?)\n",
+                 o.to, o.timeout_s);
     return 1;
   }
   if (got.empty()) std::fprintf(stderr, "echelon: no robot answered within %.0f s\n", o.timeout_s);
@@ -143,7 +146,8 @@ int status(const OperatorOptions& o) {
   do {
     // Discovery (the world's reader can match well after the torques' on a busy machine):
     // until a world sample is in or the timeout, then a second of samples.
-    const auto give_up = Clock::now() + std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000)) +
+    const auto give_up = Clock::now() +
+                         std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000)) +
                          std::chrono::milliseconds(1500);
     while (!world_seen && Clock::now() < give_up && !dds::g_stop)
       collect(std::chrono::milliseconds(100));
@@ -170,20 +174,23 @@ int status(const OperatorOptions& o) {
     std::printf("%-6s %-10s %-9s %-14s %10s %10s %8s %s\n", "robot", "role", "reference",
                 "formation", "error m", "last tick", "t s", "alive");
     for (const auto& [id, r] : rows) {
-      const char* role = !r.has_torque ? "?" : r.torque.role() == 0 ? "leader"
-                                            : r.torque.role() == 1 ? "follower" : "unassigned";
-      const std::string ref = r.has_torque && r.torque.role() == 1
-                                  ? std::to_string(r.torque.reference_id()) : "-";
-      const auto e = r.has_torque ? shape_of_epoch.find(r.torque.plan_epoch()) : shape_of_epoch.end();
-      const std::string shape = e == shape_of_epoch.end() ? "-" : e->second + " #" + std::to_string(e->first);
+      const char* role = !r.has_torque          ? "?"
+                         : r.torque.role() == 0 ? "leader"
+                         : r.torque.role() == 1 ? "follower"
+                                                : "unassigned";
+      const std::string ref =
+          r.has_torque && r.torque.role() == 1 ? std::to_string(r.torque.reference_id()) : "-";
+      const auto e =
+          r.has_torque ? shape_of_epoch.find(r.torque.plan_epoch()) : shape_of_epoch.end();
+      const std::string shape =
+          e == shape_of_epoch.end() ? "-" : e->second + " #" + std::to_string(e->first);
       // Alive: its agent commands (a sample marked "no command", status 255, is a hung agent).
       const bool alive = r.has_torque && Clock::now() - r.commanded < std::chrono::seconds(2) &&
                          r.torque.status() != formation::kNoCommandStatus;
       std::printf("%-6u %-10s %-9s %-14s %10.3f %10llu %8.2f %s%s\n", id, role, ref.c_str(),
                   shape.c_str(), r.has_torque ? r.torque.error() : 0.0,
                   static_cast<unsigned long long>(r.state.tick()), r.state.t(),
-                  alive ? "yes" : "NO",
-                  r.has_torque && r.torque.status() ? " (braking)" : "");
+                  alive ? "yes" : "NO", r.has_torque && r.torque.status() ? " (braking)" : "");
     }
     if (!links.empty()) {
       // Each robot's word on the links into it (robot to robot poses).
@@ -205,7 +212,9 @@ void domain_options(CLI::App* cmd, OperatorOptions& o) {
       ->required()
       ->check(CLI::Range(0u, dds::kMaxDomain));
   cmd->add_option("--qos", o.qos, "QoS profiles file");
-  cmd->add_option("--timeout", o.timeout_s, "s to wait for an answer")->capture_default_str()->check(seconds(true));
+  cmd->add_option("--timeout", o.timeout_s, "s to wait for an answer")
+      ->capture_default_str()
+      ->check(seconds(true));
 }
 
 }  // namespace
@@ -227,22 +236,25 @@ void add_operator(CLI::App& app) {
   auto* net = app.add_subcommand("net", "Change the network of a running real-time system");
   net->require_subcommand(1);
   auto* ns = net->add_subcommand(
-      "set", "New delay, jitter, loss and duplication on the robot-to-robot links (every link, or "
-             "--from / --to); each receiving robot answers");
+      "set",
+      "New delay, jitter, loss and duplication on the robot-to-robot links (every link, or "
+      "--from / --to); each receiving robot answers");
   // Robot ids travel as the IDL's 32-bit long: a larger one would wrap to another robot's id.
   ns->add_option("--from", o->from, "robot id whose links out are changed (default: every robot)")
       ->check(CLI::Range(-1L, 2147483647L));
   ns->add_option("--to", o->to, "robot id whose links in are changed (default: every robot)")
       ->check(CLI::Range(-1L, 2147483647L));
   ns->add_option("--delay-ms", o->delay_ms, "one-way delay, ms")->required();
-  ns->add_option("--jitter-ms", o->jitter_ms, "standard deviation of the delay, ms")->capture_default_str();
+  ns->add_option("--jitter-ms", o->jitter_ms, "standard deviation of the delay, ms")
+      ->capture_default_str();
   ns->add_option("--loss", o->loss, "loss probability")->required();
   ns->add_option("--duplicate", o->duplicate, "duplication probability")->capture_default_str();
   domain_options(ns, *o);
   ns->callback([o] { set_exit_status(net_set(*o)); });
 
-  auto* st = app.add_subcommand("status", "Show every robot: role, reference, formation, error, "
-                                          "last tick, alive");
+  auto* st = app.add_subcommand("status",
+                                "Show every robot: role, reference, formation, error, "
+                                "last tick, alive");
   domain_options(st, *o);
   st->add_flag("--watch", o->watch, "refresh every second until Ctrl-C");
   st->callback([o] {

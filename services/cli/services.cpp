@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 
+#include "../monitor/monitor_service.hpp"
+#include "../ros2/ros2_bridge.hpp"
 #include "../run/launcher.hpp"
 #include "../sweep/sweep.hpp"
 #include "checks.hpp"
@@ -14,8 +16,6 @@
 #include "echelon/common/error.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/service.hpp"
-#include "../monitor/monitor_service.hpp"
-#include "../ros2/ros2_bridge.hpp"
 
 namespace echelon::cli {
 
@@ -25,8 +25,11 @@ void common_options(CLI::App* cmd, service::Options& o) {
   cmd->add_option("--scenario", o.scenario, "resolved scenario file (echelon run writes one)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--domain", o.domain, "DDS domain id")->required()->check(CLI::Range(0u, dds::kMaxDomain));
-  cmd->add_option("--qos", o.qos, "QoS profiles file (default: $ECHELON_QOS or deploy/qos/loopback.xml)");
+  cmd->add_option("--domain", o.domain, "DDS domain id")
+      ->required()
+      ->check(CLI::Range(0u, dds::kMaxDomain));
+  cmd->add_option("--qos", o.qos,
+                  "QoS profiles file (default: $ECHELON_QOS or deploy/qos/loopback.xml)");
   cmd->add_option("--startup-timeout", o.startup_timeout_s, "s to wait for the other services")
       ->capture_default_str();
   cmd->add_option("--sim-grace", o.sim_grace_s,
@@ -36,7 +39,8 @@ void common_options(CLI::App* cmd, service::Options& o) {
 
 // What an agent's process takes besides the common options (echelon robot, echelon robots).
 void agent_options(CLI::App* cmd, service::Options& o) {
-  cmd->add_flag("--resume", o.resume, "a restarted agent: joins the running domain on ports of its own");
+  cmd->add_flag("--resume", o.resume,
+                "a restarted agent: joins the running domain on ports of its own");
   cmd->add_option("--torque-readers", o.torque_readers,
                   "readers of each robot's torques to wait for before the first tick")
       ->capture_default_str();
@@ -58,8 +62,9 @@ void add_services(CLI::App& app) {
   sim->add_option("--dead-after", o->dead_robot_timeout_s,
                   "lockstep: s without a torque before a robot is declared dead")
       ->capture_default_str();
-  sim->add_option("--checkpoint", o->checkpoint_dir,
-                  "folder to checkpoint the world into every tick (echelon run: the results folder)");
+  sim->add_option(
+      "--checkpoint", o->checkpoint_dir,
+      "folder to checkpoint the world into every tick (echelon run: the results folder)");
   sim->add_flag("--resume", o->resume,
                 "a restarted simulator: go on from the newest checkpoint in --checkpoint");
   sim->callback([o] {
@@ -116,9 +121,11 @@ void add_services(CLI::App& app) {
 
   auto m = std::make_shared<monitor::Options>();
   auto* mon = app.add_subcommand(
-      "monitor", "A web page of a running fleet (robots to scale, errors, plan, links; switch the "
-                 "formation, change links), or of a finished run with --replay");
-  mon->add_option("--domain", m->domain, "the run's DDS domain id")->check(CLI::Range(0u, dds::kMaxDomain));
+      "monitor",
+      "A web page of a running fleet (robots to scale, errors, plan, links; switch the "
+      "formation, change links), or of a finished run with --replay");
+  mon->add_option("--domain", m->domain, "the run's DDS domain id")
+      ->check(CLI::Range(0u, dds::kMaxDomain));
   mon->add_option("--listen", m->listen, "IPv4-ADDRESS:PORT to serve on (port 0: any free one)")
       ->capture_default_str();
   mon->add_option("--scenario", m->scenario,
@@ -132,35 +139,46 @@ void add_services(CLI::App& app) {
       ->check(seconds(true));
   mon->callback([m, mon] {
     if (m->replay.empty() && mon->count("--domain") == 0)
-      throw InputError("monitor: --domain (a running fleet) or --replay (a results folder) is required");
+      throw InputError(
+          "monitor: --domain (a running fleet) or --replay (a results folder) is required");
     dds::install_stop_handlers();
     set_exit_status(monitor::run(*m));
   });
 
   auto b = std::make_shared<ros2::Options>();
   auto* bridge = app.add_subcommand(
-      "ros2-bridge", "The fleet as ROS 2 sees it: rt/robot_N/odom, rt/tf, rt/clock, formation markers; "
-                     "formation switches from rt/formation/request (docs/ros2.md)");
+      "ros2-bridge",
+      "The fleet as ROS 2 sees it: rt/robot_N/odom, rt/tf, rt/clock, formation markers; "
+      "formation switches from rt/formation/request (docs/ros2.md)");
   bridge->add_option("--domain", b->domain, "the fleet's DDS domain id")
       ->required()
       ->check(CLI::Range(0u, dds::kMaxDomain));
-  bridge->add_option("--ros-domain", b->ros_domain, "ROS 2's domain (ROS_DOMAIN_ID; default: the fleet's)")
+  bridge
+      ->add_option("--ros-domain", b->ros_domain,
+                   "ROS 2's domain (ROS_DOMAIN_ID; default: the fleet's)")
       ->check(CLI::Range(0, static_cast<int>(dds::kMaxDomain)));
-  bridge->add_flag("--ros-plain", b->ros_plain,
-                   "with --security and --ros-domain: the ROS 2 side without security, for ROS 2 nodes "
-                   "outside the fleet's PKI (they read the fleet in clear and may request switches)");
-  bridge->add_option("--scenario", b->scenario,
-                     "the run's scenario (outlines, the leader's path, the checks of samples)")
+  bridge->add_flag(
+      "--ros-plain", b->ros_plain,
+      "with --security and --ros-domain: the ROS 2 side without security, for ROS 2 nodes "
+      "outside the fleet's PKI (they read the fleet in clear and may request switches)");
+  bridge
+      ->add_option("--scenario", b->scenario,
+                   "the run's scenario (outlines, the leader's path, the checks of samples)")
       ->check(CLI::ExistingFile);
   bridge->add_option("--qos", b->qos, "QoS profiles file");
-  bridge->add_option("--max-rate", b->max_rate_hz, "Hz: odometry, transforms and clock at most this often")
+  bridge
+      ->add_option("--max-rate", b->max_rate_hz,
+                   "Hz: odometry, transforms and clock at most this often")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 1000.0));
   bridge->add_option("--markers-rate", b->markers_hz, "Hz: the formation's markers")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 100.0));
-  bridge->add_option("--fixed-frame", b->fixed_frame, "the world's frame id")->capture_default_str();
-  bridge->add_option("--timeout", b->timeout_s, "s a forwarded request waits for the manager's answer")
+  bridge->add_option("--fixed-frame", b->fixed_frame, "the world's frame id")
+      ->capture_default_str();
+  bridge
+      ->add_option("--timeout", b->timeout_s,
+                   "s a forwarded request waits for the manager's answer")
       ->capture_default_str()
       ->check(seconds(true));
   bridge->callback([b] {
@@ -170,9 +188,12 @@ void add_services(CLI::App& app) {
 
   auto r = std::make_shared<run::Options>();
   auto* run = app.add_subcommand(
-      "run", "Run a scenario: simulator, manager, recorder and one process per robot over DDS "
-             "(or --in-process), results in --out");
-  run->add_option("scenario", r->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
+      "run",
+      "Run a scenario: simulator, manager, recorder and one process per robot over DDS "
+      "(or --in-process), results in --out");
+  run->add_option("scenario", r->scenario, "scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("--out", r->out, "results folder")->required();
   run->add_flag("--in-process", r->in_process, "compose the same cores in this process, no DDS");
   run->add_flag("--mcap", r->mcap, "the recorder also writes run.mcap (echelon record --mcap)")
@@ -200,9 +221,12 @@ void add_services(CLI::App& app) {
   auto s = std::make_shared<sweep::Options>();
   auto texts = std::make_shared<std::array<std::string, 3>>();
   auto* sw = app.add_subcommand(
-      "sweep", "A scenario over a grid of delays and losses on every robot-to-robot link, over "
-               "seeds, with and without delay compensation: sweep.csv and heatmaps in --out");
-  sw->add_option("scenario", s->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
+      "sweep",
+      "A scenario over a grid of delays and losses on every robot-to-robot link, over "
+      "seeds, with and without delay compensation: sweep.csv and heatmaps in --out");
+  sw->add_option("scenario", s->scenario, "scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sw->add_option("--out", s->out, "results folder")->required();
   sw->add_option("--delay-ms", (*texts)[0], "one-way delays, ms (default 0,10,20,50,100,200)");
   sw->add_option("--loss", (*texts)[1], "loss probabilities (default 0,0.05,0.1,0.2,0.3,0.5)");
@@ -211,8 +235,9 @@ void add_services(CLI::App& app) {
       ->capture_default_str();
   sw->add_option("--compensation", s->compensation, "on, off or both")->capture_default_str();
   sw->add_option("--jobs", s->jobs, "parallel runs (default: one per core; transport: 1)");
-  sw->add_option("--domain", s->domain, "transport: DDS domain of the first parallel run "
-                                        "(the next ones count up; default: picked)")
+  sw->add_option("--domain", s->domain,
+                 "transport: DDS domain of the first parallel run "
+                 "(the next ones count up; default: picked)")
       ->check(CLI::Range(1u, dds::kMaxDomain));
   sw->add_option("--qos", s->qos, "transport: QoS profiles file for the runs");
   sw->add_flag("!--no-plots", s->plots, "write sweep.csv only");

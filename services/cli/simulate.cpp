@@ -49,8 +49,8 @@ void run_simulate(const SimulateOptions& o) {
     log::warn("{} of {} torque samples exceeded the {} N m limit and were saturated",
               result.counters.saturated, result.counters.accepted + result.counters.saturated,
               model.max_torque_nm());
-  log::info("wrote {} samples ({} model, r = {} m) to {}", result.samples.size(), o.model,
-            o.r_m, o.out);
+  log::info("wrote {} samples ({} model, r = {} m) to {}", result.samples.size(), o.model, o.r_m,
+            o.out);
 }
 
 }  // namespace

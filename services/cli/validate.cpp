@@ -41,9 +41,8 @@ void run_validate(const ValidateOptions& o) {
     const auto ours = sim::run_open_loop(model, c.input, c.duration_s, o.dt_s, o.sample_s);
     csv::write_trajectory((fs::path(o.out) / (c.name + "-model.csv")).string(), ours.samples);
     for (const auto& name : o.approaches) {
-      const auto approach =
-          name == "direct" ? validation::ContactApproach::kDirect
-                           : validation::ContactApproach::kIndirect;
+      const auto approach = name == "direct" ? validation::ContactApproach::kDirect
+                                             : validation::ContactApproach::kIndirect;
       auto opts = validation::MujocoOptions::defaults(approach);
       opts.timestep_s = o.dt_s;
       const auto engine =
@@ -88,8 +87,7 @@ void add_validate(CLI::App& app) {
   cmd->add_option("--dt", o->dt_s, "step of both simulators in s")->capture_default_str();
   cmd->add_option("--sample", o->sample_s, "comparison period in s")->capture_default_str();
   cmd->add_option("--position-tolerance", o->position_tolerance_m, "m")->capture_default_str();
-  cmd->add_option("--heading-tolerance", o->heading_tolerance_rad, "rad")
-      ->capture_default_str();
+  cmd->add_option("--heading-tolerance", o->heading_tolerance_rad, "rad")->capture_default_str();
   cmd->callback([o] { run_validate(*o); });
 }
 

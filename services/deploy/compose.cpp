@@ -2,12 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <regex>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include "echelon/common/dds.hpp"
@@ -26,7 +26,7 @@ namespace {
 constexpr const char* kMount = "/echelon";
 
 struct Service {
-  std::string name;     // the compose service: sim, manager, recorder, robot-N, discovery-server
+  std::string name;  // the compose service: sim, manager, recorder, robot-N, discovery-server
   std::vector<std::string> command;
   std::string profile;  // the profiles file, relative to the folder
   std::string address;  // bridge only
@@ -51,7 +51,8 @@ std::string list(const std::vector<std::string>& items) {
 // The resolved scenario names its rules and formations by absolute paths of this machine: the
 // folder gets copies, named relative to the scenario file (as in the container). Edited as a
 // tree (yaml-cpp keeps every scalar's text, so the numbers reload to the same bits).
-std::string self_contained(const std::string& yaml, const std::string& source, const std::string& out) {
+std::string self_contained(const std::string& yaml, const std::string& source,
+                           const std::string& out) {
   YAML::Node root = YAML::Load(yaml);
   struct Copy {
     YAML::Node entry;
@@ -59,12 +60,15 @@ std::string self_contained(const std::string& yaml, const std::string& source, c
     const char* folder;
   };
   std::vector<Copy> copies;
-  for (const auto& [section, key, folder] : {std::tuple<const char*, const char*, const char*>{"controllers", "rules_dir", "rules"},
-                                             {"formation", "shapes_dir", "formations"}}) {
+  for (const auto& [section, key, folder] :
+       {std::tuple<const char*, const char*, const char*>{"controllers", "rules_dir", "rules"},
+        {"formation", "shapes_dir", "formations"}}) {
     YAML::Node entry = root[section][key];
     if (!entry.IsScalar())
-      throw InputError(source + ": the resolved scenario has no " + section + "." + key + " (cannot make the deployment folder)");
-    copies.push_back({entry, fs::weakly_canonical(entry.as<std::string>()), fs::weakly_canonical(fs::path(out) / folder), folder});
+      throw InputError(source + ": the resolved scenario has no " + section + "." + key +
+                       " (cannot make the deployment folder)");
+    copies.push_back({entry, fs::weakly_canonical(entry.as<std::string>()),
+                      fs::weakly_canonical(fs::path(out) / folder), folder});
   }
   // Every check before anything is written: the copy replaces the folder, so never the source
   // itself, nor a folder holding it.
@@ -74,7 +78,9 @@ std::string self_contained(const std::string& yaml, const std::string& source, c
   };
   for (const auto& c : copies)
     if (inside(c.from, c.to) || inside(c.to, c.from))
-      throw InputError("--out " + out + ": its " + c.folder + "/ would replace the scenario's own " + c.from.string() + ": give another folder");
+      throw InputError("--out " + out + ": its " + c.folder +
+                       "/ would replace the scenario's own " + c.from.string() +
+                       ": give another folder");
   fs::create_directories(out);
   for (auto& c : copies) {
     fs::remove_all(c.to);
@@ -83,7 +89,8 @@ std::string self_contained(const std::string& yaml, const std::string& source, c
   }
   YAML::Emitter text;
   text << root;
-  return std::string("# resolved from ") + source + ", for a compose folder\n" + text.c_str() + "\n";
+  return std::string("# resolved from ") + source + ", for a compose folder\n" + text.c_str() +
+         "\n";
 }
 
 }  // namespace
@@ -94,22 +101,31 @@ void write_compose(const ComposeOptions& o) {
   if (o.discovery != "peers" && o.discovery != "server")
     throw InputError("--discovery: '" + o.discovery + "' is not peers or server");
   if (o.network == "host" && o.discovery == "server")
-    throw InputError("--discovery server goes with --network bridge (on the host network, every "
-                     "participant finds the others on loopback)");
-  if (!std::regex_match(o.subnet, std::regex("(25[0-5]|2[0-4][0-9]|1?[0-9]?[0-9])(\\.(25[0-5]|2[0-4][0-9]|1?[0-9]?[0-9])){2}")))
-    throw InputError("--subnet: '" + o.subnet + "' is not the first three numbers of an IPv4 /24 (10.78.0)");
+    throw InputError(
+        "--discovery server goes with --network bridge (on the host network, every "
+        "participant finds the others on loopback)");
+  if (!std::regex_match(
+          o.subnet,
+          std::regex(
+              "(25[0-5]|2[0-4][0-9]|1?[0-9]?[0-9])(\\.(25[0-5]|2[0-4][0-9]|1?[0-9]?[0-9])){2}")))
+    throw InputError("--subnet: '" + o.subnet +
+                     "' is not the first three numbers of an IPv4 /24 (10.78.0)");
   if (!o.security.empty() && o.discovery == "server")
-    throw InputError("--security with --discovery server: Fast DDS 2.9 has no secure discovery "
-                     "server (it came in 2.10); use --discovery peers");
-  const fs::path security = o.security.empty() ? fs::path() : fs::absolute(o.security).lexically_normal();
+    throw InputError(
+        "--security with --discovery server: Fast DDS 2.9 has no secure discovery "
+        "server (it came in 2.10); use --discovery peers");
+  const fs::path security =
+      o.security.empty() ? fs::path() : fs::absolute(o.security).lexically_normal();
   if (!security.empty())
     for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"})
       if (!fs::is_regular_file(security / f))
-        throw InputError("--security " + o.security + ": no " + f + " (deploy/security/make-pki.sh makes it)");
+        throw InputError("--security " + o.security + ": no " + f +
+                         " (deploy/security/make-pki.sh makes it)");
   const Scenario original = load_scenario(o.scenario, o.seed);
   const std::string scenario_file = (fs::path(o.out) / "scenario.yaml").string();
   if (fs::exists(scenario_file) && fs::equivalent(scenario_file, o.scenario))
-    throw InputError("--out " + o.out + ": its scenario.yaml is the scenario given: give another folder");
+    throw InputError("--out " + o.out +
+                     ": its scenario.yaml is the scenario given: give another folder");
   const std::string text = self_contained(original.resolved_yaml, o.scenario, o.out);
   fs::create_directories(fs::path(o.out) / "results");
   fs::create_directories(fs::path(o.out) / "qos");
@@ -122,8 +138,13 @@ void write_compose(const ComposeOptions& o) {
 
   const std::string mount = kMount;
   const auto common = [&](const std::string& command) {
-    return std::vector<std::string>{"--log-level", o.log_level, command, "--scenario", mount + "/scenario.yaml",
-                                    "--domain", std::to_string(o.domain)};
+    return std::vector<std::string>{"--log-level",
+                                    o.log_level,
+                                    command,
+                                    "--scenario",
+                                    mount + "/scenario.yaml",
+                                    "--domain",
+                                    std::to_string(o.domain)};
   };
   std::vector<Service> services;
   services.push_back({"recorder", common("record"), "", "", true});
@@ -135,12 +156,14 @@ void write_compose(const ComposeOptions& o) {
     services.back().command.insert(services.back().command.end(), {"--id", std::to_string(r.id)});
   }
   services.push_back({"sim", common("sim"), "", "", true});
-  services.back().command.insert(services.back().command.end(), {"--checkpoint", mount + "/results"});
+  services.back().command.insert(services.back().command.end(),
+                                 {"--checkpoint", mount + "/results"});
 
   const std::string base = dds::profiles_file(o.qos);
   if (o.network == "host") {
     // One profile for all: loopback and shared memory, as on one host (ipc: host below).
-    fs::copy_file(base, fs::path(o.out) / "qos" / "profiles.xml", fs::copy_options::overwrite_existing);
+    fs::copy_file(base, fs::path(o.out) / "qos" / "profiles.xml",
+                  fs::copy_options::overwrite_existing);
     for (auto& s : services) s.profile = "qos/profiles.xml";
   } else {
     // Each container is a host on the fleet's network: the host profiles of `echelon run
@@ -155,16 +178,22 @@ void write_compose(const ComposeOptions& o) {
       hosts.hosts.push_back(h);
     }
     if (hosts.discovery == Discovery::kServer) {
-      Host h{"discovery-server", o.subnet + "." + std::to_string(++last), {}, {"discovery_server"}, {}};
+      Host h{"discovery-server",
+             o.subnet + "." + std::to_string(++last),
+             {},
+             {"discovery_server"},
+             {}};
       hosts.hosts.push_back(h);
     }
-    for (const auto& [name, file] : write_host_profiles(hosts, base, (fs::path(o.out) / "qos").string()))
+    for (const auto& [name, file] :
+         write_host_profiles(hosts, base, (fs::path(o.out) / "qos").string()))
       for (auto& s : services)
         if (s.name == name) s.profile = "qos/" + fs::path(file).filename().string();
     if (hosts.discovery == Discovery::kServer) {
       // (its container runs the server alone, from discovery_server.xml)
       fs::remove(fs::path(o.out) / "qos" / "discovery-server.xml");
-      services.push_back({"discovery-server", {}, "qos/discovery_server.xml", hosts.hosts.back().address, false});
+      services.push_back(
+          {"discovery-server", {}, "qos/discovery_server.xml", hosts.hosts.back().address, false});
     }
   }
 
@@ -194,13 +223,18 @@ void write_compose(const ComposeOptions& o) {
     if (s.writes_results) y << "      - \"./results:" << mount << "/results\"\n";
     if (!security.empty() && s.name != "discovery-server") {
       // Its own key and nobody else's (the identity its participant's name maps to).
-      const std::string participant = s.name.rfind("robot-", 0) == 0 ? "echelon.robot." + s.name.substr(6) : "echelon." + s.name;
+      const std::string participant = s.name.rfind("robot-", 0) == 0
+                                          ? "echelon.robot." + s.name.substr(6)
+                                          : "echelon." + s.name;
       const std::string who = dds::security_identity(participant);
       if (!fs::is_directory(security / who))
-        throw InputError("--security " + o.security + ": no identity " + who + " (make-pki.sh OUT with the robot ids)");
+        throw InputError("--security " + o.security + ": no identity " + who +
+                         " (make-pki.sh OUT with the robot ids)");
       for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"})
-        y << "      - \"" << (security / f).string() << ":" << mount << "/security/" << f << ":ro\"\n";
-      y << "      - \"" << (security / who).string() << ":" << mount << "/security/" << who << ":ro\"\n"
+        y << "      - \"" << (security / f).string() << ":" << mount << "/security/" << f
+          << ":ro\"\n";
+      y << "      - \"" << (security / who).string() << ":" << mount << "/security/" << who
+        << ":ro\"\n"
         << "    environment:\n"
         << "      ECHELON_SECURITY: " << mount << "/security\n";
     }

@@ -13,7 +13,7 @@ namespace echelon::deploy {
 struct ComposeOptions {
   std::string scenario;
   std::string out;
-  std::string network = "host";  // host (loopback and shared memory, ipc: host) or bridge
+  std::string network = "host";     // host (loopback and shared memory, ipc: host) or bridge
   std::string discovery = "peers";  // bridge: peers or server (a discovery server container)
   std::string image = "echelon:latest";
   std::string subnet = "10.78.0";  // bridge: the containers' /24, .1 is the gateway

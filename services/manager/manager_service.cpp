@@ -7,7 +7,6 @@
 #include <thread>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/log.hpp"
@@ -15,6 +14,7 @@
 #include "echelon/common/ready.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
+#include "echelonPubSubTypes.h"
 #include "request_desk.hpp"
 
 namespace echelon::service {
@@ -45,9 +45,11 @@ int run_manager(const Options& o) {
   }
   log::info("published {} plan(s); shapes: {}", sc.run.plans.size(), sc.shapes.size());
   // The manager takes the sim time from the world: it must hear it before the clock starts.
-  if (!ready::wait_for_writers(world_reader, 1,
-                               std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000)))) {
-    log::error("manager: the simulator's world writer did not appear within {} s", o.startup_timeout_s);
+  if (!ready::wait_for_writers(
+          world_reader, 1,
+          std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000)))) {
+    log::error("manager: the simulator's world writer did not appear within {} s",
+               o.startup_timeout_s);
     return 1;
   }
   ready::announce(p, topics, "echelon.manager");
@@ -62,7 +64,8 @@ int run_manager(const Options& o) {
     }
     for (const auto& plan : in_force)
       if (plan.epoch < formation::kSupervisorEpochBase) epoch = std::max(epoch, plan.epoch);
-    log::warn("manager restarted: {} plan(s) in force, epochs go on from {}", in_force.size(), epoch);
+    log::warn("manager restarted: {} plan(s) in force, epochs go on from {}", in_force.size(),
+              epoch);
   }
 
   const double period = sc.run.control_period_s;
@@ -82,8 +85,8 @@ int run_manager(const Options& o) {
       // Finished, or gone mid-run: a restarted simulator resumes within --sim-grace.
       if (!gone) gone_since = std::chrono::steady_clock::now();
       gone = true;
-      if (now + 1.0 >= end_time ||
-          std::chrono::steady_clock::now() - gone_since > std::chrono::duration<double>(o.sim_grace_s))
+      if (now + 1.0 >= end_time || std::chrono::steady_clock::now() - gone_since >
+                                       std::chrono::duration<double>(o.sim_grace_s))
         break;
     }
     states.drain(seen, std::chrono::microseconds(0));
@@ -93,9 +96,10 @@ int run_manager(const Options& o) {
     requests.drain(items, std::chrono::milliseconds(50));
     for (const auto& item : items) {
       const msg::FormationRequest& r = item.data;
-      const manager::Answer a = desk.handle({r.client().to_string(), r.request_id(), r.command().to_string(),
-                                             r.shape().to_string(), r.at_time()},
-                                            now);
+      const manager::Answer a =
+          desk.handle({r.client().to_string(), r.request_id(), r.command().to_string(),
+                       r.shape().to_string(), r.at_time()},
+                      now);
       if (a.plan) {
         msg::FormationPlan m = convert::to_msg(*a.plan);
         plans->write(&m);
@@ -108,8 +112,11 @@ int run_manager(const Options& o) {
       s.epoch(a.epoch);
       status->write(&s);
       if (a.repeated) continue;
-      if (a.accepted) log::info("request {} from {}: {}", r.request_id(), r.client().to_string(), a.reason);
-      else log::warn("request {} from {}: refused: {}", r.request_id(), r.client().to_string(), a.reason);
+      if (a.accepted)
+        log::info("request {} from {}: {}", r.request_id(), r.client().to_string(), a.reason);
+      else
+        log::warn("request {} from {}: refused: {}", r.request_id(), r.client().to_string(),
+                  a.reason);
     }
     items.clear();
   }

@@ -25,7 +25,8 @@ Answer RequestDesk::decide(const Request& r, double now_s) {
   if (r.command == "list") {
     std::string names;
     for (const auto& [name, shape] : sc_.shapes)
-      names += (names.empty() ? "" : "; ") + name + " (" + std::to_string(shape.slots.size()) + " slots)";
+      names += (names.empty() ? "" : "; ") + name + " (" + std::to_string(shape.slots.size()) +
+               " slots)";
     return {true, names, 0, std::nullopt, false};
   }
   if (r.command != "set") return refuse("unknown command '" + r.command + "' (set or list)");
@@ -55,11 +56,13 @@ Answer RequestDesk::decide(const Request& r, double now_s) {
   if (epoch_ + 1 >= formation::kSupervisorEpochBase)
     return refuse("no plan epochs left for the manager (the supervisor's start at " +
                   std::to_string(formation::kSupervisorEpochBase) + ")");
-  auto resolved = formation::resolve(it->second, sc_.run.leader_id, sc_.follower_ids, epoch_ + 1, at);
+  auto resolved =
+      formation::resolve(it->second, sc_.run.leader_id, sc_.follower_ids, epoch_ + 1, at);
   if (!resolved.plan) return refuse(resolved.error);
   const std::uint32_t epoch = resolved.plan->epoch;
-  return {true, "formation '" + r.shape + "' from t = " + std::to_string(at) + " s (epoch " +
-                    std::to_string(epoch) + ")",
+  return {true,
+          "formation '" + r.shape + "' from t = " + std::to_string(at) + " s (epoch " +
+              std::to_string(epoch) + ")",
           epoch, std::move(resolved.plan), false};
 }
 

@@ -60,16 +60,17 @@ std::string FleetView::json(Clock::time_point now) const {
     const auto it = measured.find(id);
     return it == measured.end() ? nullptr : &it->second;
   };
-  std::string out = fmt::format(
-      R"({{"tick":{},"t":{},"footprint":{{"length":{},"width":{}}},"plan":)", tick_, num(t_),
-      num(footprint_.length_m), num(footprint_.width_m));
-  out += plan ? fmt::format(R"({{"epoch":{},"shape":{},"switch_time":{},"leader":{}}})", plan->epoch,
-                            str(plan->shape), num(plan->switch_time_s), plan->leader_id)
-              : "null";
+  std::string out =
+      fmt::format(R"({{"tick":{},"t":{},"footprint":{{"length":{},"width":{}}},"plan":)", tick_,
+                  num(t_), num(footprint_.length_m), num(footprint_.width_m));
+  out += plan
+             ? fmt::format(R"({{"epoch":{},"shape":{},"switch_time":{},"leader":{}}})", plan->epoch,
+                           str(plan->shape), num(plan->switch_time_s), plan->leader_id)
+             : "null";
   out += R"(,"plans":[)";
   for (std::size_t i = 0; i < plans_.size(); ++i)
-    out += fmt::format(R"({}{{"epoch":{},"shape":{},"switch_time":{}}})", i ? "," : "", plans_[i].epoch,
-                       str(plans_[i].shape), num(plans_[i].switch_time_s));
+    out += fmt::format(R"({}{{"epoch":{},"shape":{},"switch_time":{}}})", i ? "," : "",
+                       plans_[i].epoch, str(plans_[i].shape), num(plans_[i].switch_time_s));
   out += R"(],"robots":[)";
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const auto& r = robots_[i];
@@ -86,8 +87,8 @@ std::string FleetView::json(Clock::time_point now) const {
         i ? "," : "", r.id, num(r.x), num(r.y), num(r.phi), num(r.speed),
         heard ? c->second.command.role : -1, heard ? c->second.command.reference : 0,
         heard ? c->second.command.status : -1, heard ? c->second.command.safety : 0,
-        heard ? num(c->second.command.error) : "null", heard ? c->second.command.epoch : 0,
-        alive, desired ? fmt::format("[{},{}]", num(xd), num(yd)) : "null");
+        heard ? num(c->second.command.error) : "null", heard ? c->second.command.epoch : 0, alive,
+        desired ? fmt::format("[{},{}]", num(xd), num(yd)) : "null");
   }
   out += R"(],"links":[)";
   bool first = true;
@@ -118,7 +119,8 @@ std::string replay_json(const std::string& results_dir, double every_s) {
     std::size_t j = i;
     while (j < rows.size() && rows[j].tick == tick) ++j;
     if (tick % every == 0) {
-      out += fmt::format(R"({}{{"tick":{},"t":{},"robots":[)", first_frame ? "" : ",", tick, num(rows[i].t_s));
+      out += fmt::format(R"({}{{"tick":{},"t":{},"robots":[)", first_frame ? "" : ",", tick,
+                         num(rows[i].t_s));
       for (std::size_t k = i; k < j; ++k) {
         const auto& r = rows[k];
         out += fmt::format(

@@ -30,7 +30,7 @@ struct Command {
   std::uint32_t id = 0;
   int role = 2;  // 0 leader, 1 follower, 2 unassigned
   std::uint32_t reference = 0;
-  int status = 0;  // 0 ok, 1-2 braking, 255 no command
+  int status = 0;    // 0 ok, 1-2 braking, 255 no command
   double error = 0;  // as the robot sees it, m
   std::uint32_t epoch = 0;
   int safety = 0;

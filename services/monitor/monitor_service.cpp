@@ -6,8 +6,8 @@
 #include "monitor_service.hpp"
 
 #include <httplib.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -17,7 +17,6 @@
 #include <thread>
 
 #include "echelon.h"
-#include "echelon/embedded.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/inbound.hpp"
@@ -25,6 +24,7 @@
 #include "echelon/common/operator_client.hpp"
 #include "echelon/common/plans.hpp"
 #include "echelon/common/scenario.hpp"
+#include "echelon/embedded.hpp"
 #include "fleet_view.hpp"
 
 namespace echelon::monitor {
@@ -42,7 +42,8 @@ Endpoint parse_listen(const std::string& text) {
   static const std::regex form(R"(^(\d{1,3}(?:\.\d{1,3}){3}):(\d{1,5})$)");
   std::smatch m;
   if (!std::regex_match(text, m, form) || std::stoi(m[2]) > 65535)
-    throw InputError("--listen: '" + text + "' is not IPv4-ADDRESS:PORT (for example 127.0.0.1:8080)");
+    throw InputError("--listen: '" + text +
+                     "' is not IPv4-ADDRESS:PORT (for example 127.0.0.1:8080)");
   return {m[1], std::stoi(m[2])};
 }
 
@@ -57,12 +58,16 @@ void reply(httplib::Response& res, int status, const json& body) {
 // browser that names the page's origin must name this server's.
 bool parse_body(const httplib::Request& req, httplib::Response& res, json& out) {
   if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
-    reply(res, 415, {{"accepted", false}, {"reason", "a control request is JSON (Content-Type: application/json)"}});
+    reply(res, 415,
+          {{"accepted", false},
+           {"reason", "a control request is JSON (Content-Type: application/json)"}});
     return false;
   }
   if (const auto origin = req.get_header_value("Origin");
       !origin.empty() && origin != "http://" + req.get_header_value("Host")) {
-    reply(res, 403, {{"accepted", false}, {"reason", "a control request from another page (" + origin + ")"}});
+    reply(
+        res, 403,
+        {{"accepted", false}, {"reason", "a control request from another page (" + origin + ")"}});
     return false;
   }
   try {
@@ -91,7 +96,8 @@ std::optional<std::string> number(const json& body, const char* key, double fall
 std::vector<std::string> shapes_of(const std::string& listing) {
   std::vector<std::string> out;
   static const std::regex name(R"((?:^|; )([A-Za-z0-9_.-]+) \()");
-  for (auto it = std::sregex_iterator(listing.begin(), listing.end(), name); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(listing.begin(), listing.end(), name);
+       it != std::sregex_iterator(); ++it)
     out.push_back((*it)[1]);
   return out;
 }
@@ -106,12 +112,17 @@ void guard_host(httplib::Server& svr, const std::string& listen_host) {
     // page on another port of this machine, same-site but not same-origin) may not read the
     // API, nor hold event streams open with <img src=/api/events>.
     const std::string from = req.get_header_value("Sec-Fetch-Site");
-    if (req.path.rfind("/api/", 0) == 0 && !from.empty() && from != "same-origin" && from != "none") {
-      reply(res, 403, {{"reason", "the monitor's API answers its own page only (Sec-Fetch-Site: " + from + ")"}});
+    if (req.path.rfind("/api/", 0) == 0 && !from.empty() && from != "same-origin" &&
+        from != "none") {
+      reply(res, 403,
+            {{"reason",
+              "the monitor's API answers its own page only (Sec-Fetch-Site: " + from + ")"}});
       return httplib::Server::HandlerResponse::Handled;
     }
-    if (name == "127.0.0.1" || name == "localhost" || name == listen_host) return httplib::Server::HandlerResponse::Unhandled;
-    const std::string names = listen_host == "127.0.0.1" ? "127.0.0.1 or localhost" : "127.0.0.1, localhost or " + listen_host;
+    if (name == "127.0.0.1" || name == "localhost" || name == listen_host)
+      return httplib::Server::HandlerResponse::Unhandled;
+    const std::string names = listen_host == "127.0.0.1" ? "127.0.0.1 or localhost"
+                                                         : "127.0.0.1, localhost or " + listen_host;
     reply(res, 403, {{"reason", "this monitor answers to " + names + ", not '" + host + "'"}});
     return httplib::Server::HandlerResponse::Handled;
   });
@@ -128,14 +139,19 @@ void serve_page(httplib::Server& svr, const std::string& info) {
 
 // Serves until Ctrl-C / SIGTERM; prints the address it listens on.
 int listen(httplib::Server& svr, const Endpoint& at) {
-  const int port = at.port == 0 ? svr.bind_to_any_port(at.host) : (svr.bind_to_port(at.host, at.port) ? at.port : -1);
+  const int port = at.port == 0 ? svr.bind_to_any_port(at.host)
+                                : (svr.bind_to_port(at.host, at.port) ? at.port : -1);
   if (port < 0) {
-    log::error("monitor: cannot listen on {}:{} (in use, or not an address of this host)", at.host, at.port);
+    log::error("monitor: cannot listen on {}:{} (in use, or not an address of this host)", at.host,
+               at.port);
     dds::g_stop = true;  // the pump stops with it
     return 1;
   }
   if (at.host != "127.0.0.1")
-    log::warn("monitor: listening on {}, not loopback: the page and its controls are open to that network", at.host);
+    log::warn(
+        "monitor: listening on {}, not loopback: the page and its controls are open to that "
+        "network",
+        at.host);
   std::printf("monitor: http://%s:%d/\n", at.host.c_str(), port);
   std::fflush(stdout);
   log::info("monitor: http://{}:{}/", at.host, port);
@@ -190,7 +206,8 @@ int run(const Options& o) {
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Inbox<msg::LinkStatus> link_inbox;
   operator_client::Client client(o.domain, dds::profiles_file(o.qos), "echelon.monitor",
-                                 operator_client::unique_name("monitor"), dds::late_participant_id());
+                                 operator_client::unique_name("monitor"),
+                                 dds::late_participant_id());
   auto& p = client.participant();
   const auto& topics = client.topics();
   p.reader(topics.world, "echelon.world.realtime", &states);
@@ -200,7 +217,8 @@ int run(const Options& o) {
   // With the scenario, every sample is checked as the services check theirs (the robots it
   // names, finite values, torque limits); without, nothing is known to check against and the
   // page is given non-finite values as null, which it does not draw.
-  const std::optional<inbound::Bounds> bounds = sc ? std::optional(inbound::Bounds::of(*sc)) : std::nullopt;
+  const std::optional<inbound::Bounds> bounds =
+      sc ? std::optional(inbound::Bounds::of(*sc)) : std::nullopt;
   inbound::Refusals refusals("monitor");
   const auto refused = [&](const auto& sample, const char* topic) {
     if (!bounds) return false;
@@ -248,8 +266,8 @@ int run(const Options& o) {
       for (const auto& l : li)
         if (!refused(l.data, "echelon/link_status"))
           view.link({l.data.from_id(), l.data.to_id(), l.data.model().to_string(),
-                     l.data.configured_delay_ms(), l.data.configured_loss(), l.data.median_latency_ms(),
-                     l.data.p99_latency_ms(), l.data.loss()});
+                     l.data.configured_delay_ms(), l.data.configured_loss(),
+                     l.data.median_latency_ms(), l.data.p99_latency_ms(), l.data.loss()});
       for (; plans_shown < plans.size(); ++plans_shown) view.plan(plans[plans_shown]);
       si.clear(), ti.clear(), li.clear();
       snapshot = view.json(now);
@@ -269,7 +287,9 @@ int run(const Options& o) {
   svr.Get("/api/events", [&](const httplib::Request&, httplib::Response& res) {
     if (pages.fetch_add(1) >= kMaxPages) {
       pages.fetch_sub(1);
-      return reply(res, 503, {{"reason", std::to_string(kMaxPages) + " pages are open already (the most it serves)"}});
+      return reply(
+          res, 503,
+          {{"reason", std::to_string(kMaxPages) + " pages are open already (the most it serves)"}});
     }
     res.set_header("Cache-Control", "no-cache");
     auto seen = std::make_shared<std::uint64_t>(0);
@@ -279,10 +299,13 @@ int run(const Options& o) {
           std::string data;
           {
             std::unique_lock lock(mutex);
-            pushed.wait_for(lock, std::chrono::seconds(1), [&] { return version != *seen || dds::g_stop; });
+            pushed.wait_for(lock, std::chrono::seconds(1),
+                            [&] { return version != *seen || dds::g_stop; });
             if (dds::g_stop) return false;
-            if (version == *seen) data = ": idle\n\n";  // keeps the connection open
-            else data = "data: " + snapshot + "\n\n", *seen = version;
+            if (version == *seen)
+              data = ": idle\n\n";  // keeps the connection open
+            else
+              data = "data: " + snapshot + "\n\n", *seen = version;
           }
           return sink.write(data.data(), data.size());
         },
@@ -290,12 +313,14 @@ int run(const Options& o) {
   });
   const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000));
   using Outcome = operator_client::FormationAnswer::Outcome;
-  const auto no_manager = json{{"accepted", false}, {"reason", "no formation manager on the domain"}};
+  const auto no_manager =
+      json{{"accepted", false}, {"reason", "no formation manager on the domain"}};
   svr.Get("/api/shapes", [&](const httplib::Request&, httplib::Response& res) {
     const auto a = client.formation("list", "", -1, timeout);
     if (a.outcome != Outcome::kAnswered) return reply(res, 503, no_manager);
     const std::string listing = a.status.reason().to_string();
-    reply(res, 200, {{"accepted", a.status.accepted()}, {"reason", listing}, {"shapes", shapes_of(listing)}});
+    reply(res, 200,
+          {{"accepted", a.status.accepted()}, {"reason", listing}, {"shapes", shapes_of(listing)}});
   });
   svr.Post("/api/formation", [&](const httplib::Request& req, httplib::Response& res) {
     json body;
@@ -316,9 +341,12 @@ int run(const Options& o) {
     const auto a = client.formation("set", body["shape"].get<std::string>(), at_s, timeout);
     if (a.outcome == Outcome::kNoManager) return reply(res, 503, no_manager);
     if (a.outcome == Outcome::kNoAnswer)
-      return reply(res, 504, {{"accepted", false}, {"reason", "the manager did not answer in time"}});
-    reply(res, 200, {{"accepted", a.status.accepted()}, {"reason", a.status.reason().to_string()},
-                     {"epoch", a.status.epoch()}});
+      return reply(res, 504,
+                   {{"accepted", false}, {"reason", "the manager did not answer in time"}});
+    reply(res, 200,
+          {{"accepted", a.status.accepted()},
+           {"reason", a.status.reason().to_string()},
+           {"epoch", a.status.epoch()}});
   });
   svr.Post("/api/net", [&](const httplib::Request& req, httplib::Response& res) {
     json body;
@@ -327,28 +355,35 @@ int run(const Options& o) {
     std::optional<std::string> problem;
     for (auto [key, target] : {std::pair{"from", &m.from}, std::pair{"to", &m.to}}) {
       if (problem || !body.contains(key) || body[key].is_null()) continue;
-      if (!body[key].is_number_integer() || body[key].get<double>() < -1 || body[key].get<double>() > 2147483647.0)
+      if (!body[key].is_number_integer() || body[key].get<double>() < -1 ||
+          body[key].get<double>() > 2147483647.0)
         problem = std::string(key) + ": a robot id, or -1 for every robot";
-      else *target = body[key].get<long>();
+      else
+        *target = body[key].get<long>();
     }
     for (const char* key : {"delay_ms", "loss"})
-      if (!problem && (!body.contains(key) || body[key].is_null())) problem = std::string(key) + ": required";
-    for (auto [key, target] : {std::pair{"delay_ms", &m.delay_ms}, std::pair{"loss", &m.loss},
-                               std::pair{"jitter_ms", &m.jitter_ms}, std::pair{"duplicate", &m.duplicate}})
+      if (!problem && (!body.contains(key) || body[key].is_null()))
+        problem = std::string(key) + ": required";
+    for (auto [key, target] :
+         {std::pair{"delay_ms", &m.delay_ms}, std::pair{"loss", &m.loss},
+          std::pair{"jitter_ms", &m.jitter_ms}, std::pair{"duplicate", &m.duplicate}})
       if (!problem) problem = number(body, key, 0.0, *target);
-    if (!problem) problem = operator_client::check_impairment(m.delay_ms, m.jitter_ms, m.loss, m.duplicate);
+    if (!problem)
+      problem = operator_client::check_impairment(m.delay_ms, m.jitter_ms, m.loss, m.duplicate);
     if (problem) {
       log::warn("monitor: refused a link request from the page: {}", *problem);
       return reply(res, 400, {{"answers", json::array()}, {"reason", *problem}});
     }
     bool seen = false;
     const auto got = client.impair(m, timeout, &seen);
-    if (!seen) return reply(res, 503, {{"answers", json::array()}, {"reason", "no robot on the domain"}});
+    if (!seen)
+      return reply(res, 503, {{"answers", json::array()}, {"reason", "no robot on the domain"}});
     json answers = json::array();
     for (const auto& [id, s] : got)
-      answers.push_back({{"robot", id}, {"accepted", s.accepted()}, {"reason", s.reason().to_string()}});
-    reply(res, 200, {{"answers", answers},
-                     {"reason", got.empty() ? "no robot answered in time" : ""}});
+      answers.push_back(
+          {{"robot", id}, {"accepted", s.accepted()}, {"reason", s.reason().to_string()}});
+    reply(res, 200,
+          {{"answers", answers}, {"reason", got.empty() ? "no robot answered in time" : ""}});
   });
   const int rc = listen(svr, at);
   pump.join();

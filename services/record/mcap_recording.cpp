@@ -5,11 +5,11 @@
 #include <chrono>
 #include <cmath>
 
-#include "echelonPubSubTypes.h"
-#include "echelon/embedded.hpp"
-#include "echelon/version.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/log.hpp"
+#include "echelon/embedded.hpp"
+#include "echelon/version.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace echelon::service {
 
@@ -26,7 +26,9 @@ std::string cdr(const T& sample) {
   return {reinterpret_cast<const char*>(payload.data), payload.length};
 }
 
-std::uint64_t ns(double t) { return t <= 0 ? 0 : static_cast<std::uint64_t>(std::llround(t * 1e9)); }
+std::uint64_t ns(double t) {
+  return t <= 0 ? 0 : static_cast<std::uint64_t>(std::llround(t * 1e9));
+}
 
 // JSON numbers: the shortest text that reads back as the same double (so the MCAP's rows equal
 // the CSV's); JSON has no NaN or infinity.
@@ -57,12 +59,15 @@ constexpr double kHeight = 0.4;  // m: how tall the outlines are drawn
 McapRecording::McapRecording(const std::string& path, const Scenario& sc, const std::string& mode)
     : writer_(path, mcap::WriterOptions{}),
       footprint_(sc.metrics.footprint),
-      scene_every_(std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.1 / sc.run.control_period_s)))) {
+      scene_every_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(0.1 / sc.run.control_period_s)))) {
   const auto idl = [&](const char* type) {
-    return writer_.add_schema(std::string("echelon::msg::") + type, "omgidl", embedded::kEchelonIdl);
+    return writer_.add_schema(std::string("echelon::msg::") + type, "omgidl",
+                              embedded::kEchelonIdl);
   };
   const auto dds_channel = [&](Channel& c, const char* type, const char* topic) {
-    c.id = writer_.add_channel(idl(type), topic, "cdr", {{"dds_type", std::string("echelon::msg::") + type}});
+    c.id = writer_.add_channel(idl(type), topic, "cdr",
+                               {{"dds_type", std::string("echelon::msg::") + type}});
   };
   dds_channel(world_, "WorldState", "echelon/world_state");
   dds_channel(torque_, "WheelTorque", "echelon/wheel_torque");
@@ -73,9 +78,9 @@ McapRecording::McapRecording(const std::string& path, const Scenario& sc, const 
   dds_channel(link_, "LinkStatus", "echelon/link_status");
   dds_channel(net_request_, "NetRequest", "echelon/net_request");
   dds_channel(net_status_, "NetStatus", "echelon/net_status");
-  tf_.id = writer_.add_channel(
-      writer_.add_schema("foxglove.FrameTransforms", "jsonschema", embedded::kFrameTransformsSchema),
-      "/tf", "json");
+  tf_.id = writer_.add_channel(writer_.add_schema("foxglove.FrameTransforms", "jsonschema",
+                                                  embedded::kFrameTransformsSchema),
+                               "/tf", "json");
   fleet_.id = writer_.add_channel(
       writer_.add_schema("foxglove.SceneUpdate", "jsonschema", embedded::kSceneUpdateSchema),
       "/fleet", "json");
@@ -110,13 +115,16 @@ void McapRecording::guarded(const std::function<void()>& call) {
   try {
     call();
   } catch (const std::exception& e) {  // a write error, or the compressor's
-    log::error("recorder: {}; the MCAP recording stops here (what was written is kept: echelon mcap "
-               "recover mends it), the CSV goes on",
-               e.what());
+    log::error(
+        "recorder: {}; the MCAP recording stops here (what was written is kept: echelon mcap "
+        "recover mends it), the CSV goes on",
+        e.what());
   }
 }
 
-void McapRecording::flush() { guarded([&] { writer_.close_chunk(); }); }
+void McapRecording::flush() {
+  guarded([&] { writer_.close_chunk(); });
+}
 
 void McapRecording::tick(const msg::WorldState& world,
                          const std::map<std::uint32_t, msg::WheelTorque>& torques,
@@ -162,8 +170,8 @@ void McapRecording::scene(const std::vector<formation::TrajectoryRow>& rows,
                           const std::string& lines, const std::string& texts) {
     out += fmt::format(
         R"({}{{"timestamp":{},"frame_id":"{}","id":"{}","lifetime":{{"sec":0,"nsec":0}},"frame_locked":{},"metadata":[{}],"arrows":[{}],"cubes":[{}],"spheres":[{}],"cylinders":[],"lines":[{}],"triangles":[],"texts":[{}],"models":[]}})",
-        out.back() == '[' ? "" : ",", stamp(t), frame, id, locked, metadata, arrows, cubes,
-        spheres, lines, texts);
+        out.back() == '[' ? "" : ",", stamp(t), frame, id, locked, metadata, arrows, cubes, spheres,
+        lines, texts);
   };
   const auto line = [&](double x0, double y0, double x1, double y1, double z, double width,
                         const std::string& c) {
@@ -175,25 +183,29 @@ void McapRecording::scene(const std::vector<formation::TrajectoryRow>& rows,
     const auto q = torques.find(r.robot);
     // The role its agent reports (0 leader, 1 follower, 2 unassigned); no command: lost.
     const int role = q == torques.end() ? -1 : q->second.role();
-    const char* role_name = role == 0 ? "leader" : role == 1 ? "follower" : role == 2 ? "unassigned" : "lost";
+    const char* role_name = role == 0   ? "leader"
+                            : role == 1 ? "follower"
+                            : role == 2 ? "unassigned"
+                                        : "lost";
     const std::string body = r.status != 0 ? color(0.9, 0.1, 0.1, 0.85)  // braking or silent
                              : role == 0   ? color(0.95, 0.55, 0.1, 0.85)
                              : role == 1   ? color(0.2, 0.45, 0.9, 0.85)
                                            : color(0.6, 0.6, 0.6, 0.6);
     // The robot, in its own frame (robot_N of /tf): it moves with every transform.
     const std::string frame = fmt::format("robot_{}", r.robot);
-    entity(frame, frame, true,
-           fmt::format(R"({{"key":"role","value":"{}"}},{{"key":"error_m","value":"{}"}})", role_name,
-                       num(r.error_m)),
-           fmt::format(R"({{"pose":{},"size":{},"color":{}}})", pose(0, 0, kHeight / 2, 0),
-                       vec3(footprint_.length_m, footprint_.width_m, kHeight), body),
-           fmt::format(
-               R"({{"pose":{},"shaft_length":{},"shaft_diameter":0.1,"head_length":0.3,"head_diameter":0.25,"color":{}}})",
-               pose(0, 0, kHeight + 0.05, 0), num(footprint_.length_m / 2), color(1, 1, 1, 0.9)),
-           "", "",
-           fmt::format(
-               R"({{"pose":{},"billboard":true,"font_size":14,"scale_invariant":true,"color":{},"text":"{} {}"}})",
-               pose(0, 0, kHeight + 0.6, 0), color(1, 1, 1, 1), r.robot, role_name));
+    entity(
+        frame, frame, true,
+        fmt::format(R"({{"key":"role","value":"{}"}},{{"key":"error_m","value":"{}"}})", role_name,
+                    num(r.error_m)),
+        fmt::format(R"({{"pose":{},"size":{},"color":{}}})", pose(0, 0, kHeight / 2, 0),
+                    vec3(footprint_.length_m, footprint_.width_m, kHeight), body),
+        fmt::format(
+            R"({{"pose":{},"shaft_length":{},"shaft_diameter":0.1,"head_length":0.3,"head_diameter":0.25,"color":{}}})",
+            pose(0, 0, kHeight + 0.05, 0), num(footprint_.length_m / 2), color(1, 1, 1, 0.9)),
+        "", "",
+        fmt::format(
+            R"({{"pose":{},"billboard":true,"font_size":14,"scale_invariant":true,"color":{},"text":"{} {}"}})",
+            pose(0, 0, kHeight + 0.6, 0), color(1, 1, 1, 1), r.robot, role_name));
     // Where a follower should be, the way there, and the robot it keeps station on.
     if (role != 1) continue;
     std::string lines = line(r.x_m, r.y_m, r.x_d_m, r.y_d_m, 0.05, 2, color(0.2, 0.8, 0.3, 0.9));
@@ -229,6 +241,8 @@ void McapRecording::plan(const msg::FormationPlan& m, double t) {
   put(plan_, t, cdr<msg::FormationPlanPubSubType>(m));
 }
 
-void McapRecording::close() { guarded([&] { writer_.close(); }); }
+void McapRecording::close() {
+  guarded([&] { writer_.close(); });
+}
 
 }  // namespace echelon::service

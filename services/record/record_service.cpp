@@ -6,7 +6,6 @@
 #include <thread>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
@@ -17,6 +16,7 @@
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
+#include "echelonPubSubTypes.h"
 #include "mcap_recording.hpp"
 
 namespace echelon::service {
@@ -41,8 +41,8 @@ int run_record(const Options& o) {
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder", nullptr,
                      o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
-  auto* world_reader =
-      p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
+  auto* world_reader = p.reader(
+      topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
   p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
@@ -66,9 +66,10 @@ int run_record(const Options& o) {
       try {
         const auto r = mcap::recover(path.string());
         std::filesystem::rename(path, kept);
-        log::warn("recorder: {} recovered: {} messages in {} chunks kept, {} torn bytes dropped; "
-                  "the rest of the run goes to {}",
-                  kept.string(), r.messages, r.chunks, r.dropped_bytes, path.string());
+        log::warn(
+            "recorder: {} recovered: {} messages in {} chunks kept, {} torn bytes dropped; "
+            "the rest of the run goes to {}",
+            kept.string(), r.messages, r.chunks, r.dropped_bytes, path.string());
       } catch (const InputError& e) {
         // What cannot be mended is kept as it is, beside the new recording: the run goes on.
         kept.replace_extension(".unrecovered");
@@ -77,7 +78,8 @@ int run_record(const Options& o) {
                    kept.string(), path.string());
       }
     }
-    mcap = std::make_unique<McapRecording>(path.string(), sc, lockstep ? "dds-lockstep" : "dds-realtime");
+    mcap = std::make_unique<McapRecording>(path.string(), sc,
+                                           lockstep ? "dds-lockstep" : "dds-realtime");
   }
   const inbound::Bounds bounds = inbound::Bounds::of(sc);
   inbound::Refusals refusals("recorder");
@@ -88,7 +90,8 @@ int run_record(const Options& o) {
   const auto take_links = [&] {
     link_inbox.drain(l_items, std::chrono::microseconds(0));
     for (const auto& it : l_items)
-      if (const auto problem = inbound::check(it.data, bounds)) refusals.add("echelon/link_status", *problem);
+      if (const auto problem = inbound::check(it.data, bounds))
+        refusals.add("echelon/link_status", *problem);
       else {
         links[{it.data.from_id(), it.data.to_id()}] = convert::from_msg(it.data);
         if (mcap) mcap->link(it.data, written_t);
@@ -132,7 +135,8 @@ int run_record(const Options& o) {
     pose_inbox.drain(p_items, std::chrono::microseconds(0));
     for (const auto& it : p_items)
       if (const auto problem = inbound::check(it.data, bounds))
-        refusals.add("echelon/robot_pose", "robot " + std::to_string(it.data.robot_id()) + ": " + *problem);
+        refusals.add("echelon/robot_pose",
+                     "robot " + std::to_string(it.data.robot_id()) + ": " + *problem);
       else if (it.data.tick() >= next)
         pose_at[it.data.tick()][it.data.robot_id()] = it.data;
     p_items.clear();
@@ -181,7 +185,8 @@ int run_record(const Options& o) {
       tick_rows.clear();
       std::map<std::uint32_t, control::RobotMeasurement> measured;
       for (const auto& [id, m] : st) measured[id] = convert::to_measurement(m);
-      const formation::StateLookup lookup = [&](std::uint32_t id) -> const control::RobotMeasurement* {
+      const formation::StateLookup lookup =
+          [&](std::uint32_t id) -> const control::RobotMeasurement* {
         const auto it = measured.find(id);
         return it == measured.end() ? nullptr : &it->second;
       };
@@ -189,9 +194,9 @@ int run_record(const Options& o) {
         const auto s = st.find(r.id);
         if (s == st.end()) continue;
         const auto& m = s->second;
-        formation::TrajectoryRow row{next,   t,        r.id,       m.x(), m.y(), m.phi(),
-                                     m.speed(), m.yaw_rate(), m.wl(), m.wr(), 0,     0,
-                                     0,      0,        0,          formation::kNoCommandStatus};
+        formation::TrajectoryRow row{
+            next,   t,      r.id, m.x(), m.y(), m.phi(), m.speed(), m.yaw_rate(),
+            m.wl(), m.wr(), 0,    0,     0,     0,       0,         formation::kNoCommandStatus};
         if (const auto q = tq.find(r.id); q != tq.end()) {
           row.tau_l_nm = q->second.tau_l();
           row.tau_r_nm = q->second.tau_r();
@@ -227,7 +232,8 @@ int run_record(const Options& o) {
   const auto timeout = std::chrono::milliseconds(static_cast<int>(o.startup_timeout_s * 1000));
   // The simulator starts the clock only once the recorder says it hears the world writer.
   const bool heard = ready::wait_for_writers(world_reader, 1, timeout);
-  if (heard) ready::announce(p, topics, "echelon.recorder");
+  if (heard)
+    ready::announce(p, topics, "echelon.recorder");
   else if (!dds::g_stop)
     log::error("recorder: the simulator's world writer did not appear within {} s",
                o.startup_timeout_s);
@@ -249,7 +255,8 @@ int run_record(const Options& o) {
     // wake-up per tick would take CPU from the processes that are.
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     word_inbox.drain(words, std::chrono::microseconds(0));
-    for (const auto& w : words) sim_finished = sim_finished || (!lockstep && w.data.name() == ready::kSimFinished);
+    for (const auto& w : words)
+      sim_finished = sim_finished || (!lockstep && w.data.name() == ready::kSimFinished);
     words.clear();
     states.drain(s_items, std::chrono::microseconds(0));
     for (auto& it : s_items)
@@ -272,7 +279,8 @@ int run_record(const Options& o) {
     for (auto& it : t_items)
       // A refused torque is recorded as the simulator applied it: no command.
       if (const auto problem = inbound::check(it.data, bounds))
-        refusals.add("echelon/torque", "robot " + std::to_string(it.data.robot_id()) + ": " + *problem);
+        refusals.add("echelon/torque",
+                     "robot " + std::to_string(it.data.robot_id()) + ": " + *problem);
       else if (it.data.tick() >= next)
         torque_at[it.data.tick()][it.data.robot_id()] = it.data;
     t_items.clear();
@@ -294,8 +302,10 @@ int run_record(const Options& o) {
       gone_since = std::chrono::steady_clock::now();
       if (mcap) mcap->flush();
       if (!sim_finished)
-        log::warn("recorder: the simulator went away at tick {} of {}: waiting up to {} s for it to "
-                  "come back", next, final_tick, o.sim_grace_s);
+        log::warn(
+            "recorder: the simulator went away at tick {} of {}: waiting up to {} s for it to "
+            "come back",
+            next, final_tick, o.sim_grace_s);
     }
     if (!sim_gone) gone = false;
     // Gone after its last word, or gone and not back in time (a restarted simulator resumes).
@@ -303,13 +313,16 @@ int run_record(const Options& o) {
                                          std::chrono::duration<double>(o.sim_grace_s))) {
       flush(true);  // what was queued when it left has just been taken in: write it all
       if (next <= final_tick && sim_finished) {
-        log::warn("recorder: the simulator finished; the world samples of its last {} tick(s) "
-                  "were dropped on the way", final_tick + 1 - next);
+        log::warn(
+            "recorder: the simulator finished; the world samples of its last {} tick(s) "
+            "were dropped on the way",
+            final_tick + 1 - next);
         skipped += final_tick + 1 - next;
         next = final_tick + 1;
       }
       sim_lost = next <= final_tick;
-      if (sim_lost) log::error("recorder: the simulator went away at tick {} of {}", next, final_tick);
+      if (sim_lost)
+        log::error("recorder: the simulator went away at tick {} of {}", next, final_tick);
       break;
     }
   }
@@ -333,17 +346,19 @@ int run_record(const Options& o) {
   for (const auto& [key, l] : links) link_list.push_back(l);
   results::write_metrics((std::filesystem::path(o.out) / "metrics.json").string(), sc, tally,
                          lockstep ? "dds-lockstep" : "dds-realtime", link_list,
-                         dds::g_stop ? dds::stop_reason() : sim_lost ? "simulator lost" : "finished");
+                         dds::g_stop ? dds::stop_reason()
+                         : sim_lost  ? "simulator lost"
+                                     : "finished");
   if (trajectory.rows() == 0) {
     // A lost experiment must not pass for a short one.
-    log::error("recorder: recorded NOTHING: no world sample reached the recorder ({} world "
-               "writer(s) and {} torque writer(s) matched at the end); empty files in {}",
-               states.matched(), torques.matched(), o.out);
+    log::error(
+        "recorder: recorded NOTHING: no world sample reached the recorder ({} world "
+        "writer(s) and {} torque writer(s) matched at the end); empty files in {}",
+        states.matched(), torques.matched(), o.out);
     return dds::g_stop ? 130 : 1;
   }
   if (skipped > 0)
-    log::warn("recorder: {} of {} ticks had no world sample (dropped on the way)", skipped,
-              next);
+    log::warn("recorder: {} of {} ticks had no world sample (dropped on the way)", skipped, next);
   log::info("recorded {} rows ({} ticks) in {}", trajectory.rows(), next - skipped, o.out);
   log::resources("recorder");
   return dds::g_stop ? 130 : (heard ? 0 : 1);

@@ -17,7 +17,6 @@
 #include <thread>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/error.hpp"
@@ -30,6 +29,7 @@
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
 #include "echelon/common/switch_log.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace echelon::service {
 
@@ -104,15 +104,18 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       std::vector<dds::GuidPrefix> prefixes;                 // the writers' participants
       const std::int64_t now = wall_ns();
       while (reader->take_next_sample(&m, &info) == dds::ReturnCode::RETCODE_OK)
-        if (info.valid_data && m.robot_id() != loop_.o_.robot_id && dds::admitted(m, info.publication_handle)) {
+        if (info.valid_data && m.robot_id() != loop_.o_.robot_id &&
+            dds::admitted(m, info.publication_handle)) {
           if (const auto problem = inbound::check(m, loop_.bounds_)) {
-            loop_.refusals_.add("echelon/robot_pose", "from robot " + std::to_string(m.robot_id()) + ": " + *problem);
+            loop_.refusals_.add("echelon/robot_pose",
+                                "from robot " + std::to_string(m.robot_id()) + ": " + *problem);
             continue;
           }
           got.emplace_back(info.publication_handle, convert::from_msg(m));
           stamps.emplace_back(m.seq(), inbound::latency_ms(now, m.sent_ns()));
           dds::GuidPrefix prefix;
-          std::memcpy(prefix.data(), info.sample_identity.writer_guid().guidPrefix.value, prefix.size());
+          std::memcpy(prefix.data(), info.sample_identity.writer_guid().guidPrefix.value,
+                      prefix.size());
           prefixes.push_back(prefix);
         }
       // Its own samples come back to it (it reads the topic it writes): nothing to do for
@@ -170,8 +173,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
     if (pending_ && armed_ && Clock::now() - pending_since_ > dead_after()) {
       for (const auto& [peer, tick] : view_.missing(pending_->tick(), needed(*pending_))) {
-        log::warn("robot {}: no pose of robot {} (tick {}) within {} s: taken as gone",
-                  o_.robot_id, peer, tick, o_.dead_robot_timeout_s / 2);
+        log::warn("robot {}: no pose of robot {} (tick {}) within {} s: taken as gone", o_.robot_id,
+                  peer, tick, o_.dead_robot_timeout_s / 2);
         view_.set_gone(peer, true);
       }
     }
@@ -188,19 +191,25 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
     ok = false;
     if (lockstep_)
-      return "a lockstep run's network is the scenario's (it must repeat exactly): real-time runs only";
+      return "a lockstep run's network is the scenario's (it must repeat exactly): real-time runs "
+             "only";
     if (sc.run.network.radio)
-      return "the links are the ns-3 channel's (network.model: ns3): it decides every delay and loss";
+      return "the links are the ns-3 channel's (network.model: ns3): it decides every delay and "
+             "loss";
     for (double v : {r.delay_ms(), r.jitter_ms(), r.loss(), r.duplicate()})
-      if (!std::isfinite(v) || v < 0.0) return "delay, jitter, loss and duplication must be finite and >= 0";
-    if (r.loss() > 1.0 || r.duplicate() > 1.0) return "loss and duplication are probabilities: at most 1";
+      if (!std::isfinite(v) || v < 0.0)
+        return "delay, jitter, loss and duplication must be finite and >= 0";
+    if (r.loss() > 1.0 || r.duplicate() > 1.0)
+      return "loss and duplication are probabilities: at most 1";
     std::vector<std::uint32_t> peers;
     for (const auto& rb : sc.run.robots)
-      if (rb.id != o_.robot_id && (r.from_id() < 0 || rb.id == static_cast<std::uint32_t>(r.from_id())))
+      if (rb.id != o_.robot_id &&
+          (r.from_id() < 0 || rb.id == static_cast<std::uint32_t>(r.from_id())))
         peers.push_back(rb.id);
     if (peers.empty())
-      return r.from_id() == static_cast<long>(o_.robot_id) ? "a robot has no link from itself"
-                                                           : "no robot " + std::to_string(r.from_id()) + " in this run";
+      return r.from_id() == static_cast<long>(o_.robot_id)
+                 ? "a robot has no link from itself"
+                 : "no robot " + std::to_string(r.from_id()) + " in this run";
     for (std::uint32_t peer : peers) {
       formation::LinkImpairment im = configured(sc, peer);
       im.delay_ms = r.delay_ms();
@@ -208,14 +217,18 @@ class ControlLoop : public dds::fdds::DataReaderListener {
       im.loss = r.loss();
       im.duplicate = r.duplicate();
       im.burst.reset();
-      if (wire_) wire_->set(peer, im);
-      else view_.set_link(peer, im);
+      if (wire_)
+        wire_->set(peer, im);
+      else
+        view_.set_link(peer, im);
     }
     ok = true;
     char what[160];
-    std::snprintf(what, sizeof what, "%zu link(s) into robot %u now %.1f ms +- %.1f ms, loss %.3f, duplicate %.3f (%s model)",
-                  peers.size(), o_.robot_id, r.delay_ms(), r.jitter_ms(), r.loss(), r.duplicate(),
-                  sc.network_model.c_str());
+    std::snprintf(
+        what, sizeof what,
+        "%zu link(s) into robot %u now %.1f ms +- %.1f ms, loss %.3f, duplicate %.3f (%s model)",
+        peers.size(), o_.robot_id, r.delay_ms(), r.jitter_ms(), r.loss(), r.duplicate(),
+        sc.network_model.c_str());
     return what;
   }
 
@@ -253,14 +266,18 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
     if (done_ >= final_tick_ || failed_) return true;
     if (!sim_seen_ || matched_ > 0) return false;
-    const std::int64_t slack = lockstep_ ? 0 : static_cast<std::int64_t>(std::llround(1.0 / period_));
+    const std::int64_t slack =
+        lockstep_ ? 0 : static_cast<std::int64_t>(std::llround(1.0 / period_));
     if (done_ + slack >= final_tick_) return true;
     if (!gone_logged_)
-      log::warn("robot {}: the simulator went away at tick {}: waiting up to {} s for it to come back",
-                o_.robot_id, done_.load(), o_.sim_grace_s);
+      log::warn(
+          "robot {}: the simulator went away at tick {}: waiting up to {} s for it to come back",
+          o_.robot_id, done_.load(), o_.sim_grace_s);
     gone_logged_ = true;
-    if (Clock::now() - sim_gone_since_ < std::chrono::duration<double>(o_.sim_grace_s)) return false;
-    log::error("robot {}: the simulator did not come back within {} s", o_.robot_id, o_.sim_grace_s);
+    if (Clock::now() - sim_gone_since_ < std::chrono::duration<double>(o_.sim_grace_s))
+      return false;
+    log::error("robot {}: the simulator did not come back within {} s", o_.robot_id,
+               o_.sim_grace_s);
     return true;
   }
   bool failed() const { return failed_; }
@@ -309,8 +326,9 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     // robot may have answered it already, to the dead one. The same answer again (it is what
     // the decision was; deciding twice would step the controllers twice).
     if (static_cast<std::int64_t>(world.tick()) == done_ && answered_ && !failed_) {
-      if (!resent_logged_) log::warn("robot {}: tick {} again (a restarted simulator): the same answer",
-                                     o_.robot_id, world.tick());
+      if (!resent_logged_)
+        log::warn("robot {}: tick {} again (a restarted simulator): the same answer", o_.robot_id,
+                  world.tick());
       resent_logged_ = true;
       if (!last_silent_) pose_writer_->write(&last_pose_);
       torque_writer_->write(&last_torque_);
@@ -322,8 +340,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     const formation::Plan* plan = formation::plan_with_epoch(plans_, world.plan_epoch());
     if (!plan && world.plan_epoch() != 0) {
       if (!waiting_logged_)
-        log::warn("robot {}: waiting for plan {} (named by the simulator at tick {})",
-                  o_.robot_id, world.plan_epoch(), world.tick());
+        log::warn("robot {}: waiting for plan {} (named by the simulator at tick {})", o_.robot_id,
+                  world.plan_epoch(), world.tick());
       waiting_logged_ = true;
       return false;
     }
@@ -332,15 +350,16 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     // (A sample is read at the earliest at the tick after it was sent: one that claims later
     // is not the channel's.)
     for (const auto& a : world.arrivals())
-      if (a.to_id() == o_.robot_id && a.tick() < world.tick()) view_.deliver(a.from_id(), a.tick(), world.tick());
+      if (a.to_id() == o_.robot_id && a.tick() < world.tick())
+        view_.deliver(a.from_id(), a.tick(), world.tick());
     // Lockstep: what the link model says has arrived by this tick must be here first.
     if (lockstep_ && !view_.missing(world.tick(), agent_.listens_to(plan)).empty()) return false;
     const msg::RobotState* own = nullptr;
     for (const auto& m : world.robots())
       if (m.robot_id() == o_.robot_id) own = &m;
     if (!own) {
-      log::error("robot {}: the simulator's world has no robot {} (another scenario?)",
-                 o_.robot_id, o_.robot_id);
+      log::error("robot {}: the simulator's world has no robot {} (another scenario?)", o_.robot_id,
+                 o_.robot_id);
       failed_ = true;
       return true;
     }
@@ -351,7 +370,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
     // the same as in process.
     for (const auto& s : silent_)
       if (s.at(t)) {
-        if (!silent_logged_) log::warn("robot {}: silent from t = {:.2f} s (faults.silent)", o_.robot_id, t);
+        if (!silent_logged_)
+          log::warn("robot {}: silent from t = {:.2f} s (faults.silent)", o_.robot_id, t);
         silent_logged_ = true;
         msg::WheelTorque none;
         none.robot_id(o_.robot_id);
@@ -438,9 +458,10 @@ class ControlLoop : public dds::fdds::DataReaderListener {
  public:
   void log_safety() const {
     if (safety_changed_ > 0)
-      log::info("robot {}: the safety filter changed {} commands (the largest change {:.2f} N m); "
-                "{} of them braking, no torque pair being safe",
-                o_.robot_id, safety_changed_, safety_largest_nm_, safety_braked_);
+      log::info(
+          "robot {}: the safety filter changed {} commands (the largest change {:.2f} N m); "
+          "{} of them braking, no torque pair being safe",
+          o_.robot_id, safety_changed_, safety_largest_nm_, safety_braked_);
   }
 
  private:
@@ -459,7 +480,8 @@ class ControlLoop : public dds::fdds::DataReaderListener {
 };
 
 // The scenario's agent of robot `id`; throws InputError naming the robots there are.
-const formation::AgentSpec& agent_of(const Scenario& sc, const std::string& file, std::uint32_t id) {
+const formation::AgentSpec& agent_of(const Scenario& sc, const std::string& file,
+                                     std::uint32_t id) {
   std::string ids;
   for (const auto& a : sc.run.agents) {
     if (a.id == id) return a;
@@ -509,7 +531,8 @@ int run_agent(const Options& o, const Scenario& sc) {
                o.robot_id, o.torque_readers, o.startup_timeout_s);
     return 1;
   }
-  if (!plans::wait_for(plan_inbox, plans, sc.run.plans.size(), timeout, loop.bounds(), loop.refusals())) {
+  if (!plans::wait_for(plan_inbox, plans, sc.run.plans.size(), timeout, loop.bounds(),
+                       loop.refusals())) {
     log::error("robot {}: the formation plans did not arrive within {} s (is the manager up?)",
                o.robot_id, o.startup_timeout_s);
     return 1;
@@ -524,7 +547,8 @@ int run_agent(const Options& o, const Scenario& sc) {
   // Its own reader and writer match each other as well: peers + 1 (counting `peers` let one
   // peer be missing, and in CI a robot lost a peer's first two poses that way). A restarted
   // robot does not wait long: a peer may be dead.
-  const auto match_timeout = o.resume ? std::min(timeout, std::chrono::milliseconds(2000)) : timeout;
+  const auto match_timeout =
+      o.resume ? std::min(timeout, std::chrono::milliseconds(2000)) : timeout;
   const bool late = !dds::Participant::wait_for_readers(pose_writer, peers + 1, match_timeout) ||
                     !ready::wait_for_writers(pose_reader, peers + 1, match_timeout);
   if (late && !dds::g_stop)
@@ -547,8 +571,12 @@ int run_agent(const Options& o, const Scenario& sc) {
       s.reason(loop.set_links(sc, r, ok).substr(0, 250));
       s.accepted(ok);
       net_answers->write(&s);
-      if (ok) log::info("robot {}: net set from {}: {}", o.robot_id, r.client().to_string(), s.reason().to_string());
-      else log::warn("robot {}: net set from {} refused: {}", o.robot_id, r.client().to_string(), s.reason().to_string());
+      if (ok)
+        log::info("robot {}: net set from {}: {}", o.robot_id, r.client().to_string(),
+                  s.reason().to_string());
+      else
+        log::warn("robot {}: net set from {} refused: {}", o.robot_id, r.client().to_string(),
+                  s.reason().to_string());
     }
     net_items.clear();
   };
@@ -571,10 +599,11 @@ int run_agent(const Options& o, const Scenario& sc) {
   publish_links();
   for (const auto& m : loop.link_status(sc))
     if (m.received() > 0)
-      log::info("robot {}: link {} -> {}: {} of {} samples ({:.1f} % lost), latency median {:.2f} ms, "
-                "p99 {:.2f} ms",
-                o.robot_id, m.from_id(), m.to_id(), m.received(), m.expected(), 100.0 * m.loss(),
-                m.median_latency_ms(), m.p99_latency_ms());
+      log::info(
+          "robot {}: link {} -> {}: {} of {} samples ({:.1f} % lost), latency median {:.2f} ms, "
+          "p99 {:.2f} ms",
+          o.robot_id, m.from_id(), m.to_id(), m.received(), m.expected(), 100.0 * m.loss(),
+          m.median_latency_ms(), m.p99_latency_ms());
   loop.refusals().log_totals();
   loop.log_safety();
   if (loop.failed()) return 1;
@@ -642,7 +671,8 @@ int run_robots(const Options& o, const std::vector<std::uint32_t>& ids) {
     }
     int none = 0;
     if (status != 0 && status != 130 && failed.compare_exchange_strong(none, status)) {
-      log::error("robot {} failed (status {}): stopping the other agents of its process", ids[i], status);
+      log::error("robot {} failed (status {}): stopping the other agents of its process", ids[i],
+                 status);
       dds::g_stop = true;
     }
   };

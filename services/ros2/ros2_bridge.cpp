@@ -32,7 +32,8 @@ std::optional<std::string> check_request(const echelon_msgs::msg::FormationReque
   static const std::regex shape_name(R"(^[A-Za-z0-9_.-]{1,63}$)");
   if (!std::regex_match(r.shape(), shape_name))
     return "shape: a formation's name (letters, digits, '_', '-', '.'; at most 63)";
-  if (!std::isfinite(r.at_time())) return "at_time: must be a finite sim time in s (0: as soon as possible)";
+  if (!std::isfinite(r.at_time()))
+    return "at_time: must be a finite sim time in s (0: as soon as possible)";
   return std::nullopt;
 }
 
@@ -49,7 +50,8 @@ struct RosSide {
 
   dds::fdds::DataWriter* odom_writer(std::uint32_t id) {
     auto& w = odom_writers[id];
-    if (!w) w = p->writer(p->topic<nav_msgs::msg::OdometryPubSubType>(odom_topic(id)), "echelon.ros2");
+    if (!w)
+      w = p->writer(p->topic<nav_msgs::msg::OdometryPubSubType>(odom_topic(id)), "echelon.ros2");
     return w;
   }
 };
@@ -74,41 +76,52 @@ int run(const Options& o) {
   dds::Inbox<msg::FormationPlan> plan_inbox;
   dds::Inbox<echelon_msgs::msg::FormationRequest> requests;
   operator_client::Client client(o.domain, profiles, "echelon.ros2_bridge",
-                                 operator_client::unique_name("ros2-bridge"), dds::late_participant_id());
+                                 operator_client::unique_name("ros2-bridge"),
+                                 dds::late_participant_id());
   auto& fleet = client.participant();
   fleet.reader(client.topics().world, "echelon.world.realtime", &states);
-  fleet.reader(client.topics().torque, "echelon.torque.observer", &torques, dds::kAllRobotsPartition);
+  fleet.reader(client.topics().torque, "echelon.torque.observer", &torques,
+               dds::kAllRobotsPartition);
   fleet.reader(client.topics().plan, "echelon.plan", &plan_inbox);
 
   RosSide ros;
-  const std::uint32_t ros_domain = o.ros_domain < 0 ? o.domain : static_cast<std::uint32_t>(o.ros_domain);
+  const std::uint32_t ros_domain =
+      o.ros_domain < 0 ? o.domain : static_cast<std::uint32_t>(o.ros_domain);
   // A fleet under DDS Security has a secure ROS side too, unless told otherwise: plain ROS 2
   // nodes (not enrolled in the fleet's PKI) then read nothing. --ros-plain gives them a domain
   // of their own without security: whatever runs there reads the fleet in clear and may request
   // switches, which the bridge forwards with the operator's identity.
   if (o.ros_plain && ros_domain == o.domain)
-    throw InputError("--ros-plain needs --ros-domain, another domain than the fleet's " + std::to_string(o.domain) +
+    throw InputError("--ros-plain needs --ros-domain, another domain than the fleet's " +
+                     std::to_string(o.domain) +
                      " (a participant is secure or plain, and the fleet's domain is secure)");
   if (ros_domain != o.domain)
-    ros.own = std::make_unique<dds::Participant>(ros_domain, profiles, "echelon.ros2_bridge", nullptr,
-                                                 dds::late_participant_id(1), o.ros_plain);
+    ros.own = std::make_unique<dds::Participant>(ros_domain, profiles, "echelon.ros2_bridge",
+                                                 nullptr, dds::late_participant_id(1), o.ros_plain);
   if (o.ros_plain && !dds::security_dir().empty())
-    log::warn("ros2-bridge: the ROS 2 side (domain {}) is without DDS Security (--ros-plain): anything on "
-              "that domain reads the fleet in clear and may request formation switches", ros_domain);
+    log::warn(
+        "ros2-bridge: the ROS 2 side (domain {}) is without DDS Security (--ros-plain): anything "
+        "on "
+        "that domain reads the fleet in clear and may request formation switches",
+        ros_domain);
   ros.p = ros.own ? ros.own.get() : &fleet;
-  ros.tf = ros.p->writer(ros.p->topic<tf2_msgs::msg::TFMessagePubSubType>(kTfTopic), "echelon.ros2.tf");
-  ros.clock = ros.p->writer(ros.p->topic<rosgraph_msgs::msg::ClockPubSubType>(kClockTopic), "echelon.ros2");
-  ros.markers = ros.p->writer(ros.p->topic<visualization_msgs::msg::MarkerArrayPubSubType>(kMarkersTopic),
-                              "echelon.ros2");
-  ros.status = ros.p->writer(ros.p->topic<echelon_msgs::msg::FormationStatusPubSubType>(kStatusTopic),
-                             "echelon.ros2");
-  ros.p->reader(ros.p->topic<echelon_msgs::msg::FormationRequestPubSubType>(kRequestTopic), "echelon.ros2",
-                &requests);
-  log::info("ros2-bridge: fleet on domain {}, ROS 2 on domain {} (rt/robot_N/odom, rt/tf, rt/clock, {}; "
-            "requests on {})",
-            o.domain, ros_domain, kMarkersTopic, kRequestTopic);
+  ros.tf =
+      ros.p->writer(ros.p->topic<tf2_msgs::msg::TFMessagePubSubType>(kTfTopic), "echelon.ros2.tf");
+  ros.clock =
+      ros.p->writer(ros.p->topic<rosgraph_msgs::msg::ClockPubSubType>(kClockTopic), "echelon.ros2");
+  ros.markers = ros.p->writer(
+      ros.p->topic<visualization_msgs::msg::MarkerArrayPubSubType>(kMarkersTopic), "echelon.ros2");
+  ros.status = ros.p->writer(
+      ros.p->topic<echelon_msgs::msg::FormationStatusPubSubType>(kStatusTopic), "echelon.ros2");
+  ros.p->reader(ros.p->topic<echelon_msgs::msg::FormationRequestPubSubType>(kRequestTopic),
+                "echelon.ros2", &requests);
+  log::info(
+      "ros2-bridge: fleet on domain {}, ROS 2 on domain {} (rt/robot_N/odom, rt/tf, rt/clock, {}; "
+      "requests on {})",
+      o.domain, ros_domain, kMarkersTopic, kRequestTopic);
 
-  const std::optional<inbound::Bounds> bounds = sc ? std::optional(inbound::Bounds::of(*sc)) : std::nullopt;
+  const std::optional<inbound::Bounds> bounds =
+      sc ? std::optional(inbound::Bounds::of(*sc)) : std::nullopt;
   inbound::Refusals refusals("ros2-bridge");
   const auto refused = [&](const auto& sample, const char* topic) {
     if (!bounds) return false;
@@ -125,7 +138,9 @@ int run(const Options& o) {
   // for a repeat.
   std::thread desk([&] {
     std::vector<dds::Inbox<echelon_msgs::msg::FormationRequest>::Item> got;
-    std::map<std::pair<dds::fdds::InstanceHandle_t, std::uint32_t>, echelon_msgs::msg::FormationStatus> answered;
+    std::map<std::pair<dds::fdds::InstanceHandle_t, std::uint32_t>,
+             echelon_msgs::msg::FormationStatus>
+        answered;
     std::deque<std::pair<dds::fdds::InstanceHandle_t, std::uint32_t>> order;
     while (!dds::g_stop) {
       got.clear();
@@ -145,9 +160,12 @@ int run(const Options& o) {
           answer.reason(*problem);
         } else {
           using Outcome = operator_client::FormationAnswer::Outcome;
-          const auto a = client.formation("set", r.shape(), r.at_time() > 0 ? r.at_time() : -1, timeout);
-          if (a.outcome == Outcome::kNoManager) answer.reason("no formation manager on the domain");
-          else if (a.outcome == Outcome::kNoAnswer) answer.reason("the manager did not answer in time");
+          const auto a =
+              client.formation("set", r.shape(), r.at_time() > 0 ? r.at_time() : -1, timeout);
+          if (a.outcome == Outcome::kNoManager)
+            answer.reason("no formation manager on the domain");
+          else if (a.outcome == Outcome::kNoAnswer)
+            answer.reason("the manager did not answer in time");
           else {
             answer.accepted(a.status.accepted());
             answer.reason(a.status.reason().to_string());
@@ -182,8 +200,10 @@ int run(const Options& o) {
   std::map<std::uint32_t, std::pair<RobotRole, Clock::time_point>> heard;
   std::optional<msg::WorldState> newest;
   bool fresh = false;
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1 / o.max_rate_hz));
-  const auto marker_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1 / o.markers_hz));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1 / o.max_rate_hz));
+  const auto marker_period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1 / o.markers_hz));
   auto last_pub = Clock::time_point{}, last_markers = Clock::time_point{};
   std::uint64_t published = 0;
   while (!dds::g_stop) {
@@ -229,8 +249,8 @@ int run(const Options& o) {
         // Alive: its agent commanded within 2 s, as the monitor has it.
         roles.back().alive = h.first.alive && now - h.second < std::chrono::seconds(2);
       }
-      auto m = markers(robots, roles, t, formation::plan_with_epoch(plans, newest->plan_epoch()), leader_id,
-                       path.get(), footprint, frames);
+      auto m = markers(robots, roles, t, formation::plan_with_epoch(plans, newest->plan_epoch()),
+                       leader_id, path.get(), footprint, frames);
       ros.markers->write(&m);
     }
   }

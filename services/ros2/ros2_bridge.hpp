@@ -12,14 +12,14 @@
 namespace echelon::ros2 {
 
 struct Options {
-  std::uint32_t domain = 0;   // the fleet's
-  int ros_domain = -1;        // ROS 2's (ROS_DOMAIN_ID); -1: the fleet's
-  bool ros_plain = false;     // the ROS 2 side without DDS Security (on a domain of its own)
+  std::uint32_t domain = 0;  // the fleet's
+  int ros_domain = -1;       // ROS 2's (ROS_DOMAIN_ID); -1: the fleet's
+  bool ros_plain = false;    // the ROS 2 side without DDS Security (on a domain of its own)
   std::string qos;
-  std::string scenario;       // optional: outlines, the leader's path, the checks of samples
-  double max_rate_hz = 50;    // odometry, transforms and clock at most this often (wall clock)
+  std::string scenario;     // optional: outlines, the leader's path, the checks of samples
+  double max_rate_hz = 50;  // odometry, transforms and clock at most this often (wall clock)
   double markers_hz = 10;
-  double timeout_s = 5.0;     // how long a forwarded request waits for the manager's answer
+  double timeout_s = 5.0;  // how long a forwarded request waits for the manager's answer
   std::string fixed_frame = "world";
 };
 

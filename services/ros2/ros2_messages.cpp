@@ -91,7 +91,8 @@ nav_msgs::msg::Odometry odometry(const RobotState& r, double t, const Frames& f)
   return o;
 }
 
-tf2_msgs::msg::TFMessage transforms(const std::vector<RobotState>& robots, double t, const Frames& f) {
+tf2_msgs::msg::TFMessage transforms(const std::vector<RobotState>& robots, double t,
+                                    const Frames& f) {
   tf2_msgs::msg::TFMessage m;
   for (const auto& r : robots) {
     geometry_msgs::msg::TransformStamped ts;
@@ -109,7 +110,8 @@ visualization_msgs::msg::MarkerArray markers(const std::vector<RobotState>& robo
                                              const std::vector<RobotRole>& roles, double t,
                                              const formation::Plan* plan, std::uint32_t leader_id,
                                              const control::ReferencePath* path,
-                                             const formation::Footprint& footprint, const Frames& f) {
+                                             const formation::Footprint& footprint,
+                                             const Frames& f) {
   std::map<std::uint32_t, const RobotRole*> role_of;
   for (const auto& r : roles) role_of[r.id] = &r;
   std::map<std::uint32_t, control::RobotMeasurement> measured;
@@ -131,7 +133,8 @@ visualization_msgs::msg::MarkerArray markers(const std::vector<RobotState>& robo
     auto outline = marker("outline", id, kCube, t, f.robot(r.id));
     outline.frame_locked(true);
     outline.pose().position().z(0.1);
-    outline.scale().x(footprint.length_m), outline.scale().y(footprint.width_m), outline.scale().z(0.2);
+    outline.scale().x(footprint.length_m), outline.scale().y(footprint.width_m),
+        outline.scale().z(0.2);
     outline.color(role_color(role));
     outline.color().a(0.6f);
     out.markers().push_back(std::move(outline));

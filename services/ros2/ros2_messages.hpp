@@ -44,7 +44,8 @@ builtin_interfaces::msg::Time stamp(double t);
 nav_msgs::msg::Odometry odometry(const RobotState& r, double t, const Frames& f);
 
 // One transform per robot, fixed frame to its base_link.
-tf2_msgs::msg::TFMessage transforms(const std::vector<RobotState>& robots, double t, const Frames& f);
+tf2_msgs::msg::TFMessage transforms(const std::vector<RobotState>& robots, double t,
+                                    const Frames& f);
 
 // What a robot's agent last said of itself (its torque sample), for the markers.
 struct RobotRole {
@@ -62,6 +63,7 @@ visualization_msgs::msg::MarkerArray markers(const std::vector<RobotState>& robo
                                              const std::vector<RobotRole>& roles, double t,
                                              const formation::Plan* plan, std::uint32_t leader_id,
                                              const control::ReferencePath* path,
-                                             const formation::Footprint& footprint, const Frames& f);
+                                             const formation::Footprint& footprint,
+                                             const Frames& f);
 
 }  // namespace echelon::ros2

@@ -66,13 +66,15 @@ pid_t spawn(const Child& c) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   if (!c.output.empty()) {
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, c.output.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, c.output.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
     // and it works in that file's folder (a discovery server's backup files go there)
     posix_spawn_file_actions_addchdir_np(&actions, fs::path(c.output).parent_path().c_str());
   }
   pid_t pid = -1;
   const bool search = !c.prefix.empty() || !c.echelon;
-  const int failed = (search ? posix_spawnp : posix_spawn)(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  const int failed = (search ? posix_spawnp : posix_spawn)(&pid, program.c_str(), &actions, nullptr,
+                                                           argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (failed) throw std::runtime_error("cannot start " + c.name + " (" + program + ")");
   return pid;
@@ -139,8 +141,9 @@ int run(const Options& given) {
   // every process, and an in-process rerun, reads the same file.
   const Scenario original = load_scenario(o.scenario, o.seed);
   if (o.in_process && original.network_model == "transport")
-    throw InputError(o.scenario + ": network.model: transport impairs the DDS datagrams: run it "
-                                  "over DDS (without --in-process), or use model: sim");
+    throw InputError(o.scenario +
+                     ": network.model: transport impairs the DDS datagrams: run it "
+                     "over DDS (without --in-process), or use model: sim");
   fs::create_directories(o.out);
   const std::string resolved = (fs::path(o.out) / "scenario.yaml").string();
   {
@@ -161,8 +164,9 @@ int run(const Options& given) {
     for (const auto& r : sc.run.robots) ids.push_back(r.id);
     hosts = load_hosts(o.hosts, ids);
     if (hosts->discovery == Discovery::kServer && !dds::security_dir().empty())
-      throw InputError(o.hosts + ": discovery: server with --security: Fast DDS 2.9 has no secure "
-                                 "discovery server (it came in 2.10); use discovery: peers");
+      throw InputError(o.hosts +
+                       ": discovery: server with --security: Fast DDS 2.9 has no secure "
+                       "discovery server (it came in 2.10); use discovery: peers");
     host_qos = write_host_profiles(*hosts, qos, (fs::path(o.out) / "hosts").string());
   }
   const auto host_of = [&](const std::string& service, std::uint32_t robot) -> const Host* {
@@ -172,8 +176,10 @@ int run(const Options& given) {
   std::uint32_t domain = o.domain ? o.domain : dds::pick_domain();
   if (hosts) {
     // The hosts' participants are on the hosts' networks, not necessarily on this one's.
-    log::info("--hosts: domain {} is not probed for another run (two runs on one discovery "
-              "server or domain would mix)", domain);
+    log::info(
+        "--hosts: domain {} is not probed for another run (two runs on one discovery "
+        "server or domain would mix)",
+        domain);
   }
   // Two runs on one domain would take each other's plans and ticks: a domain in use is
   // refused (given) or skipped (picked).
@@ -202,16 +208,20 @@ int run(const Options& given) {
     if (o.domain)
       throw InputError("--domain " + std::to_string(domain) + " is in use (participants: " + who +
                        "): another run? Give another domain, or none to have one picked");
-    if (tries == 10) throw InputError("no free DDS domain found (the last tried: " + std::to_string(domain) + ")");
+    if (tries == 10)
+      throw InputError("no free DDS domain found (the last tried: " + std::to_string(domain) + ")");
     log::info("domain {} is in use ({}): trying {}", domain, who, domain % dds::kMaxDomain + 1);
     domain = domain % dds::kMaxDomain + 1;
   }
   // `service` as the host file names it (recorder) and as the command does (record).
-  const auto common = [&](const std::string& service, const std::string& command, std::uint32_t robot = 0) {
+  const auto common = [&](const std::string& service, const std::string& command,
+                          std::uint32_t robot = 0) {
     const Host* host = host_of(service, robot);
     Child c;
-    c.args = {"echelon",    "--log-level", o.log_level, command,
-              "--scenario", resolved,      "--domain",  std::to_string(domain),
+    c.args = {"echelon",    "--log-level",
+              o.log_level,  command,
+              "--scenario", resolved,
+              "--domain",   std::to_string(domain),
               "--qos",      host ? host_qos.at(host->name) : qos};
     if (host) {
       c.prefix = host->exec;
@@ -238,13 +248,16 @@ int run(const Options& given) {
     server.emplace();
     server->name = "discovery server";
     // (setpriv: it dies with the launcher, as the echelon services do by die_with_launcher)
-    server->args = {"setpriv", "--pdeathsig", "TERM", "fast-discovery-server", "-x", host_qos.at("discovery_server")};
+    server->args = {"setpriv", "--pdeathsig",
+                    "TERM",    "fast-discovery-server",
+                    "-x",      host_qos.at("discovery_server")};
     server->echelon = false;
     server->prefix = at.exec;
     server->host = at.name;
     server->output = (fs::path(o.out) / "hosts" / "discovery_server.log").string();
     server->pid = spawn(*server);
-    log::info("discovery server on host {} ({}:{}), pid {}", at.name, at.address, hosts->server_port, server->pid);
+    log::info("discovery server on host {} ({}:{}), pid {}", at.name, at.address,
+              hosts->server_port, server->pid);
   }
   auto record = common("recorder", "record");
   record.args.insert(record.args.end(), {"--out", o.out});
@@ -259,7 +272,8 @@ int run(const Options& given) {
     const Host* at = hosts ? &hosts->host_of_robot(r.id) : nullptr;
     const std::string host = at ? at->name : "";
     // (A host's own robots_per_process, else the run's.)
-    const int per_process = at && at->robots_per_process > 0 ? at->robots_per_process : o.robots_per_process;
+    const int per_process =
+        at && at->robots_per_process > 0 ? at->robots_per_process : o.robots_per_process;
     const auto it = filling.find(host);
     if (it == filling.end() || groups[it->second].size() >= static_cast<std::size_t>(per_process)) {
       groups.emplace_back();
@@ -286,8 +300,8 @@ int run(const Options& given) {
 
   // The run ends when the simulator and the recorder have exited; the others follow.
   const double limit = o.timeout_s > 0 ? o.timeout_s : 120.0 + 10.0 * sc.run.duration_s;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::milliseconds(static_cast<long>(limit * 1000));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(limit * 1000));
   bool interrupted = false, timed_out = false;
   constexpr int kRestarts = 3;  // of each service
   constexpr auto kServerLease = std::chrono::seconds(kDiscoveryServerLeaseS);
@@ -303,13 +317,16 @@ int run(const Options& given) {
     for (std::size_t c = 0; c < children.size(); ++c) {
       Child& service = children[c];  // record, manager, the robots, the simulator
       const bool is_sim = c + 1 == children.size();
-      const bool died = is_sim ? service.status > 128 && service.status != 130 : service.status != 0;
+      const bool died =
+          is_sim ? service.status > 128 && service.status != 130 : service.status != 0;
       if (!service.done || !died || (!is_sim && children.back().done) || dds::g_stop ||
           service.restarts >= kRestarts)
         continue;
       ++service.restarts;
       log::warn("the {} died (status {}): starting it again ({} of {} restarts)",
-                service.name == "record" ? "recorder" : service.name == "sim" ? "simulator" : service.name,
+                service.name == "record" ? "recorder"
+                : service.name == "sim"  ? "simulator"
+                                         : service.name,
                 service.status, service.restarts, kRestarts);
       // The dead one's shared-memory segments go; the new one takes ports of its own
       // (--resume, dds.hpp).
@@ -328,12 +345,15 @@ int run(const Options& given) {
       if (!server->done && reap(*server)) {
         server_died = std::chrono::steady_clock::now();
         log::warn("the discovery server died (status {}){}", server->status,
-                  server->restarts < kRestarts ? ": starting it again once the clients' lease of it has run out" : "");
+                  server->restarts < kRestarts
+                      ? ": starting it again once the clients' lease of it has run out"
+                      : "");
       }
       if (server->done && server->restarts < kRestarts &&
           std::chrono::steady_clock::now() - server_died > kServerLease + std::chrono::seconds(1)) {
         ++server->restarts;
-        log::warn("the discovery server starts again ({} of {} restarts)", server->restarts, kRestarts);
+        log::warn("the discovery server starts again ({} of {} restarts)", server->restarts,
+                  kRestarts);
         server->done = false;
         server->status = -1;
         server->pid = spawn(*server);

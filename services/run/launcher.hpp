@@ -13,12 +13,12 @@ struct Options {
   std::string scenario;
   std::string out;
   bool in_process = false;
-  bool mcap = false;  // the recorder writes run.mcap too
+  bool mcap = false;         // the recorder writes run.mcap too
   std::uint32_t domain = 0;  // 0: pick one
   std::string qos;
   std::string hosts;  // a host file (echelon/common/hosts.hpp): services spread over hosts
   std::string log_level = "info";
-  double timeout_s = 0.0;  // 0: duration-based
+  double timeout_s = 0.0;      // 0: duration-based
   int robots_per_process = 1;  // agents per robot process (echelon robots), never across hosts
   std::optional<std::uint64_t> seed;  // replaces the scenario's
 };

@@ -1,7 +1,7 @@
 // echelon sim: owns the world of robots, publishes every robot's state each tick (one world
 // sample) and applies the torques it receives. Lockstep: a tick is stepped only when every live
-// robot's torque for it has arrived. Real time: ticks follow the wall clock and the newest torque within its
-// lifespan is applied (zero otherwise).
+// robot's torque for it has arrived. Real time: ticks follow the wall clock and the newest torque
+// within its lifespan is applied (zero otherwise).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,7 +13,6 @@
 #include <thread>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/checkpoint.hpp"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
@@ -25,6 +24,7 @@
 #include "echelon/common/service.hpp"
 #include "echelon/common/switch_log.hpp"
 #include "echelon/formation/fleet.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace echelon::service {
 
@@ -35,9 +35,9 @@ using Clock = std::chrono::steady_clock;
 struct Command {
   std::uint64_t tick = 0;
   double tau_l = 0.0, tau_r = 0.0;
-  bool valid = false;   // an answer for `tick` came
-  bool usable = true;   // false: it was refused (it answers the tick, nothing is applied)
-  bool posed = true;    // its agent decided the tick, so sent its peers its pose (not silent)
+  bool valid = false;  // an answer for `tick` came
+  bool usable = true;  // false: it was refused (it answers the tick, nothing is applied)
+  bool posed = true;   // its agent decided the tick, so sent its peers its pose (not silent)
 };
 
 // The robots' torques as they arrive, kept in the middleware's listener thread: the newest
@@ -48,8 +48,12 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
   // final_tick: the run's last tick; a robot that has answered it and goes is done, not lost.
   TorqueBoard(const std::vector<formation::RobotSetup>& robots, std::uint64_t final_tick,
               const inbound::Bounds& bounds)
-      : robots_(robots), final_tick_(final_tick), bounds_(bounds), latest_(robots.size()),
-        last_usable_(robots.size()), live_(robots.size(), true),
+      : robots_(robots),
+        final_tick_(final_tick),
+        bounds_(bounds),
+        latest_(robots.size()),
+        last_usable_(robots.size()),
+        live_(robots.size(), true),
         refused_(robots.size(), 0) {
     for (std::size_t i = 0; i < robots.size(); ++i) index_[robots[i].id] = i;
   }
@@ -72,8 +76,10 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       const auto problem = inbound::check(t, bounds_);
       const bool usable = !none && !problem;
       if (problem && refused_[i]++ == 0)
-        log::warn("robot {}: refused its torque ({}, {}) N m for tick {}: {} (counted; the first "
-                  "is logged)", t.robot_id(), t.tau_l(), t.tau_r(), t.tick(), *problem);
+        log::warn(
+            "robot {}: refused its torque ({}, {}) N m for tick {}: {} (counted; the first "
+            "is logged)",
+            t.robot_id(), t.tau_l(), t.tau_r(), t.tick(), *problem);
       if (!live_[i]) {
         live_[i] = true;
         log::info("robot {} is back", t.robot_id());
@@ -134,11 +140,12 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
 
   // Robot i's command over the awaited tick: lockstep, its answer to this tick if it is live;
   // real time, its newest command within the lifespan. None otherwise.
-  std::optional<sim::WheelTorque> command(std::size_t i, bool lockstep, std::uint64_t lifespan_ticks) {
+  std::optional<sim::WheelTorque> command(std::size_t i, bool lockstep,
+                                          std::uint64_t lifespan_ticks) {
     std::lock_guard<std::mutex> lock(mutex_);
     const Command& c = latest_[i];
-    const bool fresh = lockstep ? live_[i] && answered(i)
-                                : c.valid && awaited_ - c.tick <= lifespan_ticks;
+    const bool fresh =
+        lockstep ? live_[i] && answered(i) : c.valid && awaited_ - c.tick <= lifespan_ticks;
     if (!fresh || !c.usable) return std::nullopt;
     return sim::WheelTorque{c.tau_l, c.tau_r};
   }
@@ -152,7 +159,8 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
     const auto now = Clock::now();
     out.resize(latest_.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
-      const double s = std::chrono::duration<double>(now - std::max(start, last_usable_[i])).count();
+      const double s =
+          std::chrono::duration<double>(now - std::max(start, last_usable_[i])).count();
       out[i] = s <= 2.0 * tick_wall_s ? 0.0 : s;
     }
   }
@@ -212,8 +220,9 @@ int run_sim(const Options& o) {
     }
     fleet.restore(*cp);
     first_tick = cp->tick;
-    log::warn("simulator restarted: resuming from its checkpoint of tick {} (t = {:.2f} s), {} plan(s)",
-              first_tick, fleet.time(first_tick), fleet.plans().size());
+    log::warn(
+        "simulator restarted: resuming from its checkpoint of tick {} (t = {:.2f} s), {} plan(s)",
+        first_tick, fleet.time(first_tick), fleet.plans().size());
   }
   std::optional<checkpoint::Writer> checkpoints;
   if (!o.checkpoint_dir.empty()) checkpoints.emplace(o.checkpoint_dir);
@@ -230,7 +239,8 @@ int run_sim(const Options& o) {
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim", nullptr,
                      o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
-  auto* writer = p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
+  auto* writer =
+      p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
   p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
   p.reader(topics.plan, "echelon.plan", &plan_inbox);
   // Plans of the supervisor (robot loss, failover): the simulator makes them at the tick the
@@ -244,15 +254,15 @@ int run_sim(const Options& o) {
   const int readers = static_cast<int>(n) + o.extra_state_readers;
   // Resumed: the services are up already (a robot that died meanwhile may not be: it is waited
   // for as at any tick, then taken for dead).
-  const auto timeout = std::chrono::milliseconds(static_cast<int>((o.resume ? 5.0 : o.startup_timeout_s) * 1000));
+  const auto timeout =
+      std::chrono::milliseconds(static_cast<int>((o.resume ? 5.0 : o.startup_timeout_s) * 1000));
   if (!dds::Participant::wait_for_readers(writer, readers, timeout) && !o.resume) {
     log::error("only some of the {} expected state readers appeared within {} s", readers,
                o.startup_timeout_s);
     return 1;
   }
   const auto start_deadline = Clock::now() + timeout;
-  while (torques.matched() < static_cast<int>(n) && Clock::now() < start_deadline &&
-         !dds::g_stop)
+  while (torques.matched() < static_cast<int>(n) && Clock::now() < start_deadline && !dds::g_stop)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   if (torques.matched() < static_cast<int>(n) && o.resume) {
     log::warn("resumed with {} of {} robot agents", torques.matched(), n);
@@ -262,7 +272,8 @@ int run_sim(const Options& o) {
     return 1;
   }
   // The simulator names the plan in force in every world sample: it needs the schedule first.
-  if (!o.resume && !plans::wait_for(plan_inbox, fleet.plans(), sc.run.plans.size(), timeout, bounds, refusals)) {
+  if (!o.resume &&
+      !plans::wait_for(plan_inbox, fleet.plans(), sc.run.plans.size(), timeout, bounds, refusals)) {
     log::error("the formation plans did not arrive within {} s (is the manager up?)",
                o.startup_timeout_s);
     return 1;
@@ -282,8 +293,10 @@ int run_sim(const Options& o) {
   // nobody would say) cannot make up for one missing.
   std::set<std::string> ready_names, expected_names{"echelon.manager", "echelon.recorder"};
   for (const auto& r : robots) expected_names.insert("echelon.robot." + std::to_string(r.id));
-  if (o.resume) std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  else if (!ready::wait_for(ready_inbox, static_cast<std::size_t>(readers), timeout, ready_names, expected_names)) {
+  if (o.resume)
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  else if (!ready::wait_for(ready_inbox, static_cast<std::size_t>(readers), timeout, ready_names,
+                            expected_names)) {
     std::string who;
     for (const auto& s : ready_names) who += (who.empty() ? "" : ", ") + s;
     log::error("only {} of the {} expected services said they hear the simulator within {} s ({})",
@@ -298,8 +311,9 @@ int run_sim(const Options& o) {
   // The wall clock of sim time 0 (resumed: as far back as the checkpoint's tick at the run's
   // pace, so that a paced run keeps its pace).
   const double pace = sc.realtime_factor > 0.0 ? sc.realtime_factor : 1.0;
-  const auto wall_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(fleet.time(first_tick) / pace));
+  const auto wall_start =
+      Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(fleet.time(first_tick) / pace));
   auto last_report = wall_start;
   // Silence is counted from here, not from wall_start: a resumed simulator's wall_start lies
   // back by the checkpoint's sim time, and the agents could not answer a simulator that was
@@ -313,10 +327,11 @@ int run_sim(const Options& o) {
   constexpr std::size_t kMaxArrivals = 4096;  // idl/echelon.idl, WorldState.arrivals
   std::uint64_t arrivals_cut = 0;
   if (o.resume && fleet.has_channel())
-    log::warn("resumed with the ns-3 channel: it starts empty (the poses in flight are lost), so "
-              "this run is no longer the unbroken one's");
+    log::warn(
+        "resumed with the ns-3 channel: it starts empty (the poses in flight are lost), so "
+        "this run is no longer the unbroken one's");
   std::vector<double> wall_silent;  // real time: the supervisor's inputs
-  std::vector<double> loop_us;  // lockstep: publishing tick k -> holding every torque of tick k
+  std::vector<double> loop_us;      // lockstep: publishing tick k -> holding every torque of tick k
   loop_us.reserve(ticks + 1);
   for (std::uint64_t k = first_tick; k <= ticks && !dds::g_stop; ++k) {
     const double t = fleet.time(k);
@@ -362,8 +377,10 @@ int run_sim(const Options& o) {
     for (const formation::Arrival& a : fleet.arrivals()) {
       if (world_msg.arrivals().size() == kMaxArrivals) {  // the IDL's bound: the rest are lost
         if (arrivals_cut++ == 0)
-          log::warn("tick {}: the channel delivered more than {} poses in one tick; the rest are "
-                    "dropped (counted; the first is logged)", k, kMaxArrivals);
+          log::warn(
+              "tick {}: the channel delivered more than {} poses in one tick; the rest are "
+              "dropped (counted; the first is logged)",
+              k, kMaxArrivals);
         continue;
       }
       world_msg.arrivals().push_back(convert::to_msg(a));
@@ -373,11 +390,12 @@ int run_sim(const Options& o) {
       const auto deadline =
           Clock::now() + std::chrono::milliseconds(static_cast<int>(o.dead_robot_timeout_s * 1000));
       if (torques.wait_complete(deadline))
-        loop_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - published).count());
+        loop_us.push_back(
+            std::chrono::duration<double, std::micro>(Clock::now() - published).count());
     } else {
-      const auto next = wall_start + std::chrono::duration_cast<Clock::duration>(
-                                         std::chrono::duration<double>((t + period) /
-                                                                       sc.realtime_factor));
+      const auto next =
+          wall_start + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>((t + period) / sc.realtime_factor));
       while (Clock::now() < next && !dds::g_stop)
         std::this_thread::sleep_until(std::min(next, Clock::now() + std::chrono::milliseconds(50)));
     }
@@ -392,9 +410,11 @@ int run_sim(const Options& o) {
       const bool was_braking = fleet.driver(i).braking();
       fleet.set_torque(i, torques.command(i, lockstep, lifespan_ticks));
       if (fleet.driver(i).braking() != was_braking) {
-        if (was_braking) log::info("robot {}: commands again at t = {:.2f} s: brake released", robots[i].id, t);
-        else log::warn("robot {}: no command for {} s at t = {:.2f} s: its drivers brake it to a stop",
-                       robots[i].id, robots[i].watchdog.timeout_s, t);
+        if (was_braking)
+          log::info("robot {}: commands again at t = {:.2f} s: brake released", robots[i].id, t);
+        else
+          log::warn("robot {}: no command for {} s at t = {:.2f} s: its drivers brake it to a stop",
+                    robots[i].id, robots[i].watchdog.timeout_s, t);
       }
     }
     fleet.step();
@@ -419,12 +439,17 @@ int run_sim(const Options& o) {
     if (const auto r = torques.refused(i))
       log::warn("robot {}: {} torque command(s) refused over the run", robots[i].id, r);
   if (const auto forged = dds::forged_samples())
-    log::warn("{} sample(s) speaking for another participant than their writer were dropped over the run", forged);
+    log::warn(
+        "{} sample(s) speaking for another participant than their writer were dropped over the run",
+        forged);
   refusals.log_totals();
-  if (arrivals_cut) log::warn("{} channel arrival(s) beyond the world sample's bound dropped", arrivals_cut);
+  if (arrivals_cut)
+    log::warn("{} channel arrival(s) beyond the world sample's bound dropped", arrivals_cut);
   if (loop_us.size() > 10) {
     std::sort(loop_us.begin(), loop_us.end());
-    const auto at = [&](double q) { return loop_us[static_cast<std::size_t>(q * (loop_us.size() - 1))]; };
+    const auto at = [&](double q) {
+      return loop_us[static_cast<std::size_t>(q * (loop_us.size() - 1))];
+    };
     log::info("control loop over DDS, {} robots, {} ticks: median {:.1f} us, p99 {:.1f} us", n,
               loop_us.size(), at(0.5), at(0.99));
   }

@@ -54,7 +54,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   std::string item;
   const auto number = [&](const std::string& s) {
     char* end = nullptr;
-    if (s.empty() || s[0] == '-') throw InputError("--seeds: '" + text + "' is not seeds (1-20 or 1,4,9)");
+    if (s.empty() || s[0] == '-')
+      throw InputError("--seeds: '" + text + "' is not seeds (1-20 or 1,4,9)");
     const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
     if (*end) throw InputError("--seeds: '" + text + "' is not seeds (1-20 or 1,4,9)");
     return static_cast<std::uint64_t>(v);
@@ -103,8 +104,10 @@ void apply(const Job& job, Scenario& sc) {
     l.impairment.burst.reset();
   }
   for (auto& a : sc.run.agents) {
-    if (!job.compensation) a.compensation.reset();
-    else if (!a.compensation) a.compensation.emplace();
+    if (!job.compensation)
+      a.compensation.reset();
+    else if (!a.compensation)
+      a.compensation.emplace();
   }
 }
 
@@ -129,15 +132,18 @@ std::string transport_cell(const Job& job, const Scenario& sc) {
     l["loss"] = job.loss;
     l.remove("burst");
   }
-  if (!job.compensation) net.remove("compensation");
-  else if (!net["compensation"]) net["compensation"]["max_age_s"] = formation::CompensationParams{}.max_age_s;
+  if (!job.compensation)
+    net.remove("compensation");
+  else if (!net["compensation"])
+    net["compensation"]["max_age_s"] = formation::CompensationParams{}.max_age_s;
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << root;
   return std::string(out.c_str()) + "\n";
 }
 
-Result measure(const Job& job, const Scenario& sc, const std::vector<formation::TrajectoryRow>& rows) {
+Result measure(const Job& job, const Scenario& sc,
+               const std::vector<formation::TrajectoryRow>& rows) {
   formation::RunTally tally(sc.run.leader_id, sc.metrics);
   for (const auto& row : rows) tally.add(row);
   const auto metrics = tally.robots();
@@ -190,8 +196,9 @@ Result run_over_dds(const Scenario& sc, const Job& job, const Options& o, std::u
     f << transport_cell(job, sc);
     if (!f) throw InputError(input + ": cannot write file");
   }
-  std::vector<std::string> args = {"echelon", "--log-level", "info", "run", input, "--out",
-                                   dir.string(), "--domain", std::to_string(domain)};
+  std::vector<std::string> args = {"echelon",    "--log-level", "info",
+                                   "run",        input,         "--out",
+                                   dir.string(), "--domain",    std::to_string(domain)};
   if (!o.qos.empty()) args.insert(args.end(), {"--qos", o.qos});
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -236,7 +243,8 @@ std::string fmt(double v) {
 }  // namespace
 
 int run(const Options& o) {
-  if (o.model != "sim" && o.model != "transport") throw InputError("--model: must be sim or transport");
+  if (o.model != "sim" && o.model != "transport")
+    throw InputError("--model: must be sim or transport");
   const bool transport = o.model == "transport";
   if (o.compensation != "on" && o.compensation != "off" && o.compensation != "both")
     throw InputError("--compensation: must be on, off or both");
@@ -244,7 +252,8 @@ int run(const Options& o) {
     if (p > 1.0) throw InputError("--loss: " + fmt(p) + " is a probability: at most 1");
   const Scenario first = load_scenario(o.scenario);  // refuse a bad file before any work
   if (first.run.network.radio)
-    throw InputError(o.scenario + ": network.model: ns3: its channel decides every delay and loss, "
+    throw InputError(o.scenario +
+                     ": network.model: ns3: its channel decides every delay and loss, "
                      "which a sweep sets per cell (tools/radio_study.py studies the channel)");
   if (!transport && first.mode != TimingMode::kLockstep)
     log::warn("sweep: the scenario's real-time timing is ignored: cells run in process, lockstep");
@@ -263,9 +272,10 @@ int run(const Options& o) {
   fs::create_directories(o.out);
   // Real-time cells share the cores with their own five-plus processes: one at a time unless
   // asked, or the machine's load becomes part of the measured network.
-  const int workers = std::max(1, o.jobs > 0 ? o.jobs
-                                  : transport ? 1
-                                              : static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers =
+      std::max(1, o.jobs > 0  ? o.jobs
+                  : transport ? 1
+                              : static_cast<int>(std::thread::hardware_concurrency()));
   const std::uint32_t base_domain = o.domain ? o.domain : dds::pick_domain();
   if (transport && base_domain + workers - 1 > dds::kMaxDomain)
     throw InputError("--domain: cells use domains " + std::to_string(base_domain) + " to " +
@@ -320,7 +330,8 @@ int run(const Options& o) {
   std::size_t shown = 0;
   while (done < jobs.size() && failure.empty()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const std::size_t d = done;
     if (!terminal && d == shown) continue;
     shown = d;
@@ -350,7 +361,8 @@ int run(const Options& o) {
     f << "\n";
   }
   f.close();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   log::info("sweep: {} runs in {:.1f} s; {}", jobs.size(), wall, csv);
   if (o.plots) {
     const std::string cmd = std::string("/usr/bin/python3 '") + ECHELON_SOURCE_DIR +

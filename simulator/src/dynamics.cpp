@@ -42,9 +42,9 @@ inline void rotate(double c, double s, double delta, double& c_out, double& s_ou
     sd = delta * (1.0 - d2 * (1.0 / 6.0) *
                             (1.0 - d2 * (1.0 / 20.0) *
                                        (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
-    cd = 1.0 - d2 * 0.5 *
-                   (1.0 - d2 * (1.0 / 12.0) *
-                              (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+    cd =
+        1.0 - d2 * 0.5 *
+                  (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
   } else {
     sd = std::sin(delta);
     cd = std::cos(delta);
@@ -102,26 +102,25 @@ void rk4(Lane* lanes, double dt) {
   }
   for (std::size_t j = 0; j < N; ++j) {
     const RobotState& s = *lanes[j].s;
-    k1[j] = rate(*lanes[j].k, c1[j], s1[j], s.wl_radps, s.wr_radps, lanes[j].tau[0],
-                 lanes[j].f[0]);
+    k1[j] = rate(*lanes[j].k, c1[j], s1[j], s.wl_radps, s.wr_radps, lanes[j].tau[0], lanes[j].f[0]);
   }
   for (std::size_t j = 0; j < N; ++j) {
     const RobotState& s = *lanes[j].s;
     rotate(c1[j], s1[j], h2 * k1[j].dphi, c[j], sn[j]);
-    k2[j] = rate(*lanes[j].k, c[j], sn[j], s.wl_radps + h2 * k1[j].dwl,
-                 s.wr_radps + h2 * k1[j].dwr, lanes[j].tau[1], lanes[j].f[1]);
+    k2[j] = rate(*lanes[j].k, c[j], sn[j], s.wl_radps + h2 * k1[j].dwl, s.wr_radps + h2 * k1[j].dwr,
+                 lanes[j].tau[1], lanes[j].f[1]);
   }
   for (std::size_t j = 0; j < N; ++j) {
     const RobotState& s = *lanes[j].s;
     rotate(c1[j], s1[j], h2 * k2[j].dphi, c[j], sn[j]);
-    k3[j] = rate(*lanes[j].k, c[j], sn[j], s.wl_radps + h2 * k2[j].dwl,
-                 s.wr_radps + h2 * k2[j].dwr, lanes[j].tau[1], lanes[j].f[1]);
+    k3[j] = rate(*lanes[j].k, c[j], sn[j], s.wl_radps + h2 * k2[j].dwl, s.wr_radps + h2 * k2[j].dwr,
+                 lanes[j].tau[1], lanes[j].f[1]);
   }
   for (std::size_t j = 0; j < N; ++j) {
     const RobotState& s = *lanes[j].s;
     rotate(c1[j], s1[j], h * k3[j].dphi, c[j], sn[j]);
-    k4[j] = rate(*lanes[j].k, c[j], sn[j], s.wl_radps + h * k3[j].dwl,
-                 s.wr_radps + h * k3[j].dwr, lanes[j].tau[2], lanes[j].f[2]);
+    k4[j] = rate(*lanes[j].k, c[j], sn[j], s.wl_radps + h * k3[j].dwl, s.wr_radps + h * k3[j].dwr,
+                 lanes[j].tau[2], lanes[j].f[2]);
   }
   const double sixth = h * (1.0 / 6.0);
   for (std::size_t j = 0; j < N; ++j) {

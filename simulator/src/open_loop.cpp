@@ -37,8 +37,7 @@ void TorqueSchedule::check() const {
 namespace {
 
 TrajectorySample sample_of(const RobotModel& model, const RobotState& s, double t) {
-  return {t, s.x0_m, s.y0_m, s.phi_rad, com_x(model, s), com_y(model, s), s.wl_radps,
-          s.wr_radps};
+  return {t, s.x0_m, s.y0_m, s.phi_rad, com_x(model, s), com_y(model, s), s.wl_radps, s.wr_radps};
 }
 
 long steps_in(double span, double dt, const char* what) {
@@ -51,16 +50,14 @@ long steps_in(double span, double dt, const char* what) {
 
 }  // namespace
 
-OpenLoopResult run_open_loop(const RobotModel& model, const OpenLoopInput& input,
-                             double duration_s, double dt_s, double sample_s,
-                             RobotState initial) {
+OpenLoopResult run_open_loop(const RobotModel& model, const OpenLoopInput& input, double duration_s,
+                             double dt_s, double sample_s, RobotState initial) {
   if (!(duration_s > 0.0)) throw std::invalid_argument("duration must be > 0");
   if (!(dt_s > 0.0)) throw std::invalid_argument("dt must be > 0");
   if (!(sample_s > 0.0)) throw std::invalid_argument("sample period must be > 0");
   if (input.mode == InputMode::kTorque) input.torque.check();
-  if (input.mode == InputMode::kWheelSpeed &&
-      (!std::isfinite(input.wheel_rates.left_radps) ||
-       !std::isfinite(input.wheel_rates.right_radps)))
+  if (input.mode == InputMode::kWheelSpeed && (!std::isfinite(input.wheel_rates.left_radps) ||
+                                               !std::isfinite(input.wheel_rates.right_radps)))
     throw std::invalid_argument("wheel speeds must be finite numbers");
 
   const long steps = steps_in(duration_s, dt_s, "duration");
@@ -79,15 +76,20 @@ OpenLoopResult run_open_loop(const RobotModel& model, const OpenLoopInput& input
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt_s;
     if (input.mode == InputMode::kWheelSpeed) {
-      step_wheel_speed(model, s, input.wheel_rates.left_radps, input.wheel_rates.right_radps,
-                       dt_s);
+      step_wheel_speed(model, s, input.wheel_rates.left_radps, input.wheel_rates.right_radps, dt_s);
     } else {
       TorqueSegment seg;
       for (auto [when, out] : {std::pair{t, &seg.begin}, std::pair{t + dt_s, &seg.end}}) {
         switch (admit_torque(model, input.torque.at(when), *out)) {
-          case CommandResult::kAccepted: ++result.counters.accepted; break;
-          case CommandResult::kSaturated: ++result.counters.saturated; break;
-          case CommandResult::kRefused: ++result.counters.refused; break;
+          case CommandResult::kAccepted:
+            ++result.counters.accepted;
+            break;
+          case CommandResult::kSaturated:
+            ++result.counters.saturated;
+            break;
+          case CommandResult::kRefused:
+            ++result.counters.refused;
+            break;
         }
       }
       step_torque(model, s, seg, {}, t, dt_s);

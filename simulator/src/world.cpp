@@ -32,8 +32,7 @@ World::World(std::vector<RobotModel> models, std::vector<RobotState> initial, In
   counters_.assign(n, CommandCounters{});
   disturbances_.assign(n, {});
   rates_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    rates_[i] = {states_[i].wl_radps, states_[i].wr_radps};
+  for (std::size_t i = 0; i < n; ++i) rates_[i] = {states_[i].wl_radps, states_[i].wr_radps};
 }
 
 CommandResult World::set_torque(std::size_t i, WheelTorque torque) {
@@ -41,9 +40,15 @@ CommandResult World::set_torque(std::size_t i, WheelTorque torque) {
   const CommandResult result = admit_torque(models_[i], torque, commands_[i]);
   CommandCounters& c = counters_[i];
   switch (result) {
-    case CommandResult::kAccepted: ++c.accepted; break;
-    case CommandResult::kSaturated: ++c.saturated; break;
-    case CommandResult::kRefused: ++c.refused; break;
+    case CommandResult::kAccepted:
+      ++c.accepted;
+      break;
+    case CommandResult::kSaturated:
+      ++c.saturated;
+      break;
+    case CommandResult::kRefused:
+      ++c.refused;
+      break;
   }
   return result;
 }
@@ -77,8 +82,7 @@ void World::step(double dt) {
       const std::size_t count = std::min(kChunk, n - first);
       for (std::size_t j = 0; j < count; ++j) {
         const std::size_t i = first + j;
-        const WheelTorque begin =
-            profile_ == TorqueProfile::kLinear ? previous_[i] : commands_[i];
+        const WheelTorque begin = profile_ == TorqueProfile::kLinear ? previous_[i] : commands_[i];
         requests[j] = {&models_[i], &states_[i], {begin, commands_[i]}, disturbances_[i]};
       }
       step_torque(std::span<const StepRequest>(requests, count), time_s_, dt);

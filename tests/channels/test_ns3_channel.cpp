@@ -17,7 +17,8 @@ using formation::RadioSpec;
 
 constexpr double kPeriod = 0.02;
 
-std::unique_ptr<formation::Channel> make_ns3_channel(const RadioSpec& r, const std::vector<std::uint32_t>& ids,
+std::unique_ptr<formation::Channel> make_ns3_channel(const RadioSpec& r,
+                                                     const std::vector<std::uint32_t>& ids,
                                                      std::uint64_t seed, double period_s) {
   return ns3_channel_factory()(r, ids, seed, period_s);
 }
@@ -61,10 +62,12 @@ TEST(Ns3Channel, CloseRobotsHearNearlyEverythingAtTheNextTick) {
   std::size_t late = 0;
   for (std::uint64_t k = 0; k < o.per_tick.size(); ++k)
     for (const Arrival& a : o.per_tick[k]) {
-      EXPECT_TRUE(a.tick == k || a.tick + 1 == k) << "sample of tick " << a.tick << " read at tick " << k + 1;
+      EXPECT_TRUE(a.tick == k || a.tick + 1 == k)
+          << "sample of tick " << a.tick << " read at tick " << k + 1;
       late += a.tick + 1 == k;
       EXPECT_NE(a.from, a.to);
-      // One 6 Mbit/s frame of some 350 bytes and its preamble: half a millisecond, plus the send spread.
+      // One 6 Mbit/s frame of some 350 bytes and its preamble: half a millisecond, plus the send
+      // spread.
       EXPECT_LT(a.delay_us, 2000u);
       EXPECT_GT(a.delay_us, 400u);
     }
@@ -102,7 +105,9 @@ TEST(Ns3Channel, FadingTurnsTheEdgeOfReceptionIntoASlope) {
   // Without fading 16 dBm reaches some 50 m and nothing beyond; with Rayleigh fading the
   // delivery falls over tens of metres and some frames get through past the edge.
   RadioSpec r = radio();
-  const auto ratio = [&](double d) { return static_cast<double>(run(r, 2, d, 300).arrivals()) / 600; };
+  const auto ratio = [&](double d) {
+    return static_cast<double>(run(r, 2, d, 300).arrivals()) / 600;
+  };
   EXPECT_GT(ratio(45.0), 0.99);
   EXPECT_EQ(ratio(60.0), 0.0);
   r.nakagami_m = 1.0;
@@ -128,8 +133,9 @@ TEST(Ns3Channel, ACrowdedChannelDeliversLessAndLater) {
     for (const auto& l : o.links) sum += l.delay_sum_ms, n += l.delivered;
     return sum / n;
   };
-  std::printf("delivered: %.3f of 4 robots' samples, %.3f of 48's; mean delay %.2f ms and %.2f ms\n",
-              ratio(few), ratio(many), mean_delay(few), mean_delay(many));
+  std::printf(
+      "delivered: %.3f of 4 robots' samples, %.3f of 48's; mean delay %.2f ms and %.2f ms\n",
+      ratio(few), ratio(many), mean_delay(few), mean_delay(many));
   EXPECT_GT(ratio(few), 0.98);
   EXPECT_LT(ratio(many), ratio(few) - 0.05);
   EXPECT_GT(mean_delay(many), 2.0 * mean_delay(few));

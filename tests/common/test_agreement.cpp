@@ -21,18 +21,20 @@ struct Outcome {
 };
 
 Outcome run(const std::string& scenario, std::uint64_t seed, const formation::LinkImpairment& im) {
-  Scenario sc = load_scenario(std::string(ECHELON_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", seed);
+  Scenario sc =
+      load_scenario(std::string(ECHELON_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", seed);
   sc.run.network.links = {{std::nullopt, std::nullopt, im}};
   Outcome out;
-  formation::run_in_process(sc.run, {}, [&](std::uint32_t robot, const formation::Plan& plan,
-                                            double, const formation::Decision& d) {
-    ++out.kinds[d.switched];
-    if (d.switched == formation::Decision::Switch::kPlanned ||
-        d.switched == formation::Decision::Switch::kReplanned) {
-      out.plan_ends[{plan.epoch, d.input_tick}].insert(d.plan_end_s);
-      ++out.planned_by[robot];
-    }
-  });
+  formation::run_in_process(
+      sc.run, {},
+      [&](std::uint32_t robot, const formation::Plan& plan, double, const formation::Decision& d) {
+        ++out.kinds[d.switched];
+        if (d.switched == formation::Decision::Switch::kPlanned ||
+            d.switched == formation::Decision::Switch::kReplanned) {
+          out.plan_ends[{plan.epoch, d.input_tick}].insert(d.plan_end_s);
+          ++out.planned_by[robot];
+        }
+      });
   return out;
 }
 

@@ -18,8 +18,11 @@ struct Checkpoints : ::testing::Test {
     for (std::uint64_t k = from; k < to; ++k) {
       f.supervise(k);
       for (std::size_t i = 0; i < f.size(); ++i) {
-        if (i == 0 && k >= 100) f.set_torque(i, std::optional<sim::WheelTorque>{});
-        else f.set_torque(i, sim::WheelTorque{1.0 + 0.1 * static_cast<double>(i), 1.2 - 0.01 * static_cast<double>(k % 7)});
+        if (i == 0 && k >= 100)
+          f.set_torque(i, std::optional<sim::WheelTorque>{});
+        else
+          f.set_torque(i, sim::WheelTorque{1.0 + 0.1 * static_cast<double>(i),
+                                           1.2 - 0.01 * static_cast<double>(k % 7)});
       }
       f.step();
     }
@@ -59,7 +62,8 @@ TEST_F(Checkpoints, ASlotCutShortOrAlteredIsRefusedAndTheOtherIsRead) {
   EXPECT_FALSE(checkpoint::decode(altered));
   EXPECT_FALSE(checkpoint::decode(""));
 
-  const auto dir = std::filesystem::temp_directory_path() / ("echelon-cp-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("echelon-cp-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   {
     checkpoint::Writer w(dir.string());

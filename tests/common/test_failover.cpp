@@ -47,8 +47,8 @@ TEST_F(Failover, AFollowerIsPromotedWithinOneSecondOfTheLeadersDeath) {
 
 TEST_F(Failover, TheFormationReformsWithoutContactBesideTheStoppedLeader) {
   const auto contact = formation::smallest_clearance(rows, sc.metrics.footprint);
-  EXPECT_GT(contact.distance_m, 0.3) << "robots " << contact.a << " and " << contact.b << " at "
-                                     << contact.t_s << " s";
+  EXPECT_GT(contact.distance_m, 0.3)
+      << "robots " << contact.a << " and " << contact.b << " at " << contact.t_s << " s";
   // The dead leader's drivers braked it to rest where it died.
   for (const auto& r : rows) {
     if (r.robot == 0 && r.t_s > 17.0) {

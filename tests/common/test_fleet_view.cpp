@@ -34,7 +34,8 @@ FleetView fleet() {
 TEST(FleetView, FollowersAreGivenTheirSlotBehindTheirReference) {
   const auto now = Clock::now();
   auto v = fleet();
-  for (std::uint32_t id : {0u, 1u, 2u}) v.command({id, id ? 1 : 0, id ? id - 1 : 0, 0, 0.5, 1, 0}, now);
+  for (std::uint32_t id : {0u, 1u, 2u})
+    v.command({id, id ? 1 : 0, id ? id - 1 : 0, 0, 0.5, 1, 0}, now);
   const json j = json::parse(v.json(now));
   EXPECT_EQ(j["tick"], 10);
   EXPECT_EQ(j["plan"]["shape"], "column");
@@ -53,7 +54,8 @@ TEST(FleetView, ARobotSilentFor2sOrUncommandedIsNotAlive) {
   const auto then = Clock::now();
   auto v = fleet();
   v.command({0, 0, 0, 0, 0, 1, 0}, then);
-  v.command({1, 1, 0, 255, 0, 1, 0}, then + std::chrono::seconds(3));  // the simulator's "no command"
+  v.command({1, 1, 0, 255, 0, 1, 0},
+            then + std::chrono::seconds(3));  // the simulator's "no command"
   v.command({2, 1, 1, 0, 0, 1, 0}, then + std::chrono::seconds(3));
   const json j = json::parse(v.json(then + std::chrono::milliseconds(3100)));
   EXPECT_FALSE(j["robots"][0]["alive"].get<bool>());  // 3.1 s since its last command

@@ -61,18 +61,25 @@ TEST_F(Inbound, APlanTheFleetCannotUseIsRefusedWithItsReason) {
   EXPECT_EQ(refused([](auto& p) { p.assignments[1].offset.distance_m = 1e300; }).substr(0, 21),
             "follower 2: offset (1");
   EXPECT_EQ(refused([](auto& p) { p.leader_id = 9; }), "leader 9 is not a robot of this run");
-  EXPECT_EQ(refused([](auto& p) { p.assignments[0].reference_id = 1; }), "follower 1 follows itself");
-  EXPECT_EQ(refused([](auto& p) { p.assignments.push_back(p.assignments[0]); }), "follower 1 is listed twice");
+  EXPECT_EQ(refused([](auto& p) { p.assignments[0].reference_id = 1; }),
+            "follower 1 follows itself");
+  EXPECT_EQ(refused([](auto& p) { p.assignments.push_back(p.assignments[0]); }),
+            "follower 1 is listed twice");
   EXPECT_EQ(refused([](auto& p) { p.assignments[0].follower_id = 0; }), "follower 0 is the leader");
   EXPECT_EQ(refused([](auto& p) {
               p.assignments[0].reference_id = 2;  // 1 -> 2 -> 1
               p.assignments[1].reference_id = 1;
             }),
             "follower 1: its references go round in a loop");
-  EXPECT_EQ(refused([](auto& p) { p.assignments.erase(p.assignments.begin() + 1); p.assignments[1].reference_id = 2; }),
+  EXPECT_EQ(refused([](auto& p) {
+              p.assignments.erase(p.assignments.begin() + 1);
+              p.assignments[1].reference_id = 2;
+            }),
             "follower 3: robot 2 is neither the leader nor a follower of the plan");
-  EXPECT_EQ(refused([](auto& p) { p.switch_time_s = -1; }), "switch time -1.000000 s is not a time of the run");
-  EXPECT_EQ(refused([](auto& p) { p.path_delay_s = kInf; }), "path delay inf s is not a finite delay");
+  EXPECT_EQ(refused([](auto& p) { p.switch_time_s = -1; }),
+            "switch time -1.000000 s is not a time of the run");
+  EXPECT_EQ(refused([](auto& p) { p.path_delay_s = kInf; }),
+            "path delay inf s is not a finite delay");
 }
 
 TEST_F(Inbound, TorquesPosesAndWorldSamplesOutOfRangeAreRefused) {
@@ -138,12 +145,15 @@ TEST_F(Inbound, TheRequestDeskRefusesWithTheReasonAndAnswersARepeatOnce) {
   EXPECT_EQ(again.reason, a.reason);
   EXPECT_EQ(desk.handle({"op", 2, "set", "circle", -1}, 5.0).reason,
             "unknown formation 'circle' (known: column, column-chain, diamond, line, wedge)");
-  EXPECT_NE(desk.handle({"op", 3, "set", "column", 1e300}, 5.0).reason.find("s is after the run's end (50.000000 s)"),
+  EXPECT_NE(desk.handle({"op", 3, "set", "column", 1e300}, 5.0)
+                .reason.find("s is after the run's end (50.000000 s)"),
             std::string::npos);
-  EXPECT_EQ(desk.handle({"op", 4, "set", "column", kNaN}, 5.0).reason, "switch time nan is not a number of seconds");
+  EXPECT_EQ(desk.handle({"op", 4, "set", "column", kNaN}, 5.0).reason,
+            "switch time nan is not a number of seconds");
   EXPECT_EQ(desk.handle({"op", 6, "set", "column", 2.0}, 5.0).reason,
             "time 2.000000 s has passed (sim time 5.000000 s)");
-  EXPECT_EQ(desk.handle({"op", 7, "jump", "", 0}, 5.0).reason, "unknown command 'jump' (set or list)");
+  EXPECT_EQ(desk.handle({"op", 7, "jump", "", 0}, 5.0).reason,
+            "unknown command 'jump' (set or list)");
   EXPECT_EQ(desk.handle({"op", 8, "list", "", 0}, 5.0).accepted, true);
   EXPECT_EQ(desk.epoch(), 2u);  // refusals hand out no epoch
 }
@@ -156,8 +166,8 @@ TEST_F(Inbound, AnAgentWhoseOwnSensingIsNotANumberBrakesAndNeverSendsANaN) {
   formation::RobotAgent agent(*spec);
   formation::PeerView view(1, bounds.robots, sc.run.network, sc.run.control_period_s);
   for (const double bad : {kNaN, kInf}) {
-    const formation::Decision d =
-        agent.decide(3, 0.06, sc.run.control_period_s, {1.0, 2.0, 0.3, bad, 0.0}, view, &sc.run.plans.front());
+    const formation::Decision d = agent.decide(
+        3, 0.06, sc.run.control_period_s, {1.0, 2.0, 0.3, bad, 0.0}, view, &sc.run.plans.front());
     EXPECT_EQ(d.status, control::CommandStatus::kBrakingInvalidInput);
     EXPECT_EQ(d.torque.left_nm, 0.0);
     EXPECT_EQ(d.torque.right_nm, 0.0);

@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/formation/run.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace echelon {
 namespace {
@@ -43,7 +43,8 @@ TEST(Radio, APacketIsTheSerializedPoseInItsRtpsMessage) {
   ASSERT_TRUE(sc.run.network.radio);
   msg::RobotPose pose;
   msg::RobotPosePubSubType type;
-  const std::uint32_t serialized = type.getSerializedSizeProvider(&pose)();  // with its 4-byte header
+  const std::uint32_t serialized =
+      type.getSerializedSizeProvider(&pose)();  // with its 4-byte header
   // RTPS header 20, INFO_TS 12, DATA's header 24, its key hash as inline QoS 24.
   EXPECT_EQ(sc.run.network.radio->payload_bytes, serialized + 20 + 12 + 24 + 24);
 }
@@ -57,7 +58,8 @@ TEST(Radio, AClosePlannedColumnHoldsAsOnAPerfectNetwork) {
     perfect.run.network.radio.reset();
     const Outcome ideal = run(perfect);
     EXPECT_GT(radio.delivered, 0.98 * radio.sent) << seed;
-    EXPECT_LT(radio.delivered, radio.sent) << seed << ": an 802.11 channel with contention loses some";
+    EXPECT_LT(radio.delivered, radio.sent)
+        << seed << ": an 802.11 channel with contention loses some";
     EXPECT_LT(radio.worst_rms_after, 0.05) << seed;
     EXPECT_LT(radio.worst_rms_after, 1.1 * ideal.worst_rms_after + 0.002) << seed;
   }

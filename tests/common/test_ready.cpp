@@ -17,9 +17,9 @@ TEST(ReadyWords, ARobotSpeaksFromItsOwnPartitionAndAServiceFromItsOwn) {
 }
 
 TEST(ReadyWords, ANameOfNoRobotOrServiceHasNoPartition) {
-  for (const char* name : {"", "echelon.", "echelon..x", "recorder", "echelon.robot.", "echelon.robot.x",
-                           "echelon.robot.3.x", "echelon.robot.-1", "echelon.robot.4294967296",
-                           "echelon.robot.99999999999999999999",
+  for (const char* name : {"", "echelon.", "echelon..x", "recorder", "echelon.robot.",
+                           "echelon.robot.x", "echelon.robot.3.x", "echelon.robot.-1",
+                           "echelon.robot.4294967296", "echelon.robot.99999999999999999999",
                            // Another spelling of robot 1 would count as another service ready.
                            "echelon.robot.01", "echelon.robot.+1", "echelon.robot. 1"})
     EXPECT_EQ(partition_of(name), std::nullopt) << name;

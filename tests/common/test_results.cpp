@@ -68,8 +68,8 @@ TEST_F(ShortRun, AResumedTrajectoryDropsATornLineAndAnIncompleteTick) {
   const std::size_t torn = t.rfind('\n', cut - 1) + 20;  // 20 bytes into the last-but-one line
   std::ofstream(path, std::ios::trunc) << t.substr(0, torn);
   std::vector<formation::TrajectoryRow> kept;
-  results::TrajectoryAppender resumed(path.string(), 4, true,
-                                      [&](const formation::TrajectoryRow& r) { kept.push_back(r); });
+  results::TrajectoryAppender resumed(
+      path.string(), 4, true, [&](const formation::TrajectoryRow& r) { kept.push_back(r); });
   // Ticks are 4 rows each: the torn line's tick had 2 whole rows left, so it goes.
   ASSERT_EQ(kept.size(), rows.size() - 4);
   EXPECT_EQ(resumed.rows(), kept.size());
@@ -139,7 +139,8 @@ TEST_F(ShortRun, ARunCutBeforeTheWindowWritesNullsAndSaysWhy) {
 }
 
 TEST_F(ShortRun, AnEmptyRecordingIsStillValidJson) {
-  results::write_metrics((dir / "metrics.json").string(), sc, {}, "dds-realtime", {}, "simulator lost");
+  results::write_metrics((dir / "metrics.json").string(), sc, {}, "dds-realtime", {},
+                         "simulator lost");
   const YAML::Node m = YAML::LoadFile((dir / "metrics.json").string());
   EXPECT_EQ(m["ended"].as<std::string>(), "simulator lost");
   EXPECT_EQ(m["recording"]["ticks_recorded"].as<int>(), 0);

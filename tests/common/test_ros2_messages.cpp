@@ -20,7 +20,8 @@ double yaw_of(const geometry_msgs::msg::Quaternion& q) {
 TEST(Ros2Messages, StampsAreTheTicksSimTimesToTheNanosecond) {
   for (int k : {0, 1, 49, 50, 1121, 4'320'000}) {
     const auto s = stamp(k * 0.02);
-    EXPECT_EQ(static_cast<std::int64_t>(s.sec()) * 1'000'000'000 + s.nanosec(), k * 20'000'000LL) << k;
+    EXPECT_EQ(static_cast<std::int64_t>(s.sec()) * 1'000'000'000 + s.nanosec(), k * 20'000'000LL)
+        << k;
     EXPECT_LT(s.nanosec(), 1'000'000'000u);
   }
   EXPECT_EQ(stamp(-1).sec(), 0);
@@ -73,8 +74,8 @@ echelon::formation::Plan column() {
   return p;
 }
 
-std::vector<const visualization_msgs::msg::Marker*> in(const visualization_msgs::msg::MarkerArray& a,
-                                                       const std::string& ns) {
+std::vector<const visualization_msgs::msg::Marker*> in(
+    const visualization_msgs::msg::MarkerArray& a, const std::string& ns) {
   std::vector<const visualization_msgs::msg::Marker*> out;
   for (const auto& m : a.markers())
     if (m.ns() == ns) out.push_back(&m);
@@ -82,7 +83,8 @@ std::vector<const visualization_msgs::msg::Marker*> in(const visualization_msgs:
 }
 
 TEST(Ros2Messages, MarkersDrawTheOutlinesRolesSlotsAndLinksOfTheFormation) {
-  const std::vector<RobotState> robots{{0, 10, 5, 0, 1, 0}, {1, 7.5, 5, 0, 1, 0}, {2, 4, 5.2, 0, 1, 0}};
+  const std::vector<RobotState> robots{
+      {0, 10, 5, 0, 1, 0}, {1, 7.5, 5, 0, 1, 0}, {2, 4, 5.2, 0, 1, 0}};
   const std::vector<RobotRole> roles{{0, 0, 0, true}, {1, 1, 0, true}, {2, 1, 1, false}};
   const auto plan = column();
   const auto a = markers(robots, roles, 0.2, &plan, 0, nullptr, {2.0, 1.5}, Frames{});
@@ -101,7 +103,8 @@ TEST(Ros2Messages, MarkersDrawTheOutlinesRolesSlotsAndLinksOfTheFormation) {
   EXPECT_GT(outlines[1]->color().b(), 0.8f);
   std::vector<std::string> labels;
   for (const auto* m : in(a, "label")) labels.push_back(m->text());
-  EXPECT_EQ(labels, (std::vector<std::string>{"robot 0 (leader)", "robot 1 (follows 0)", "robot 2 (silent)"}));
+  EXPECT_EQ(labels, (std::vector<std::string>{"robot 0 (leader)", "robot 1 (follows 0)",
+                                              "robot 2 (silent)"}));
   // Slots 3 m behind each reference, in the world frame (no path: the leader has none).
   const auto desired = in(a, "desired");
   ASSERT_EQ(desired.size(), 2u);
@@ -126,7 +129,7 @@ TEST(Ros2Messages, WithoutAPlanThereAreNoSlotsAndTheLinksAreDeleted) {
   EXPECT_TRUE(in(a, "desired").empty());
   const auto links = in(a, "links");
   ASSERT_EQ(links.size(), 1u);
-  EXPECT_EQ(links[0]->action(), 2);  // RViz: delete (a line list needs points)
+  EXPECT_EQ(links[0]->action(), 2);                 // RViz: delete (a line list needs points)
   EXPECT_EQ(in(a, "label")[1]->text(), "robot 1");  // nothing heard of its agent yet
 }
 

@@ -14,7 +14,7 @@ using namespace std::chrono_literals;
 formation::NetworkSpec capacity(double kbps) {
   formation::LinkImpairment im;
   im.bandwidth_kbps = kbps;
-  return {{{0, std::nullopt, im}}, 1};
+  return {{{0, std::nullopt, im}}, 1, std::nullopt};
 }
 
 const GuidPrefix kRobot0{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};

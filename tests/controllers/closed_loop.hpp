@@ -26,7 +26,7 @@ inline control::RobotMeasurement measure(const sim::RobotState& s) {
 inline control::VelocityLoopParams velocity_loop_params() {
   const auto& k = robot().reduced();
   return {k.mass_u, k.inertia_w, k.mcd, robot().r(), robot().b(), robot().max_torque_nm(),
-          4.0, 4.0};
+          4.0,      4.0};
 }
 
 inline control::FollowerParams follower_params() {
@@ -102,8 +102,8 @@ inline std::vector<Sample> run(const LoopSetup& setup, const FollowerLaw& law) {
 
 inline FollowerLaw fuzzy_follower(control::FormationOffset offset,
                                   control::FollowerParams params = follower_params()) {
-  auto c = std::make_shared<control::FollowerController>(
-      params, control::FollowerRules::load(rules_dir()));
+  auto c = std::make_shared<control::FollowerController>(params,
+                                                         control::FollowerRules::load(rules_dir()));
   return [c, offset](const auto& own, const auto& ref, double dt) {
     return c->update(own, ref, 0.0, offset, dt).torque;
   };

@@ -138,9 +138,10 @@ Convergence converge(const ReferencePath& path, FormationOffset offset, double d
     for (const auto& s : run)
       c.worst_torque_nm = std::max({c.worst_torque_nm, std::abs(s.tau_l), std::abs(s.tau_r)});
   }
-  std::printf("[ measured ] worst of 20 seeds: settling (0.1 m) %.2f s, RMS after 25 s %.4f m, "
-              "max |tau| %.2f N m\n",
-              c.worst_settling_s, c.worst_rms_m, c.worst_torque_nm);
+  std::printf(
+      "[ measured ] worst of 20 seeds: settling (0.1 m) %.2f s, RMS after 25 s %.4f m, "
+      "max |tau| %.2f N m\n",
+      c.worst_settling_s, c.worst_rms_m, c.worst_torque_nm);
   return c;
 }
 

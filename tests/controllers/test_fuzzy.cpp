@@ -93,7 +93,8 @@ RuleBlock: r
   } catch (const LoadError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("broken.fll:2: name 'le' is a keyword or function in fuzzylite"),
-              std::string::npos) << m;
+              std::string::npos)
+        << m;
     EXPECT_NE(m.find("broken.fll:15: input 'le' has no term 'mid'"), std::string::npos) << m;
     EXPECT_NE(m.find("broken.fll:16: unknown input variable 'q'"), std::string::npos) << m;
     // The triangles leave (0.4, 0.6) and everything outside [0, 1] uncovered.
@@ -160,7 +161,8 @@ TEST(Fuzzy, ARuleThatEndsInAndIsRefusedNotReadPastItsEnd) {
     SugenoSystem::parse(text, "and.fll");
     FAIL() << "loaded a rule ending in 'and'";
   } catch (const LoadError& e) {
-    EXPECT_NE(std::string(e.what()).find("and.fll:12: expected a proposition after 'and'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("and.fll:12: expected a proposition after 'and'"),
+              std::string::npos)
         << e.what();
   }
 }

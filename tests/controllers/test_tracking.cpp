@@ -58,9 +58,8 @@ double tracking_rms(const ReferencePath& path, double duration, double* worst = 
   test::LoopSetup setup{path, {0, 0}, {}, duration, 0, 0, 0, 1};
   setup.follower_start.x0_m = 1000.0;
   setup.leader_offset_m = start_offset_m;
-  const auto run = test::run(setup, [](const auto&, const auto&, double) {
-    return WheelTorqueCommand{};
-  });
+  const auto run =
+      test::run(setup, [](const auto&, const auto&, double) { return WheelTorqueCommand{}; });
   double sum = 0.0, peak = 0.0;
   int n = 0;
   for (const auto& s : run) {
@@ -92,8 +91,8 @@ TEST(Tracker, FollowsEveryReferencePath) {
   for (const auto& [name, path] : paths) {
     double worst = 0.0;
     const double rms = tracking_rms(path, 60.0, &worst);
-    std::printf("[ measured ] tracker on %-10s RMS %.2e m, max %.2e m (after 10 s)\n",
-                name.c_str(), rms, worst);
+    std::printf("[ measured ] tracker on %-10s RMS %.2e m, max %.2e m (after 10 s)\n", name.c_str(),
+                rms, worst);
     EXPECT_LT(rms, 0.02) << name;
     EXPECT_LT(worst, 0.05) << name;
     // Started 1 m to the left of the path, heading along it: it joins the path.
@@ -149,15 +148,16 @@ TEST(InverseDynamics, TheModelsTorquesProduceThePlannedAccelerations) {
   // Wheel rates from (u, w): u = r (wl + wr) / 2, w = r (wr - wl) / (2 b).
   const sim::RobotModel& m = test::robot();
   const VelocityLoopParams p = test::velocity_loop_params();
-  for (const auto [u, w, a, alpha] : {std::array{0.0, 0.0, 0.5, 0.0}, std::array{0.8, 0.3, 0.4, -0.5},
-                                      std::array{-1.2, -0.4, -0.6, 0.9}, std::array{0.5, 0.8, 0.0, 0.0}}) {
+  for (const auto [u, w, a, alpha] :
+       {std::array{0.0, 0.0, 0.5, 0.0}, std::array{0.8, 0.3, 0.4, -0.5},
+        std::array{-1.2, -0.4, -0.6, 0.9}, std::array{0.5, 0.8, 0.0, 0.0}}) {
     sim::RobotState s;
     s.wl_radps = (u - w * m.b()) / m.r();
     s.wr_radps = (u + w * m.b()) / m.r();
     const TorquePair need = inverse_dynamics(p, u, w, a, alpha);
     sim::World world({m}, {s}, sim::InputMode::kTorque);
-    world.set_torque(0, {0.5 * (need.sum_nm - need.difference_nm),
-                         0.5 * (need.sum_nm + need.difference_nm)});
+    world.set_torque(
+        0, {0.5 * (need.sum_nm - need.difference_nm), 0.5 * (need.sum_nm + need.difference_nm)});
     constexpr double kStep = 1e-5;
     world.step(kStep);
     const auto after = test::measure(world.state(0));

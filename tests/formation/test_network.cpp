@@ -19,7 +19,9 @@ PoseSample sample(std::uint32_t robot, std::uint64_t tick) {
   return s;
 }
 
-NetworkSpec one_rule(const LinkImpairment& im) { return {{{std::nullopt, std::nullopt, im}}, 7}; }
+NetworkSpec one_rule(const LinkImpairment& im) {
+  return {{{std::nullopt, std::nullopt, im}}, 7, std::nullopt};
+}
 
 TEST(LinkModel, APerfectLinkDeliversEverySampleAtTheNextTick) {
   LinkModel link(0, 1, {}, 1, kPeriod);
@@ -116,7 +118,8 @@ TEST(NetworkSpec, ALaterRuleThatMatchesReplacesAnEarlierOne) {
   LinkImpairment everywhere, from_leader;
   everywhere.loss = 0.1;
   from_leader.delay_ms = 80;
-  const NetworkSpec net{{{std::nullopt, std::nullopt, everywhere}, {0, std::nullopt, from_leader}}, 1};
+  const NetworkSpec net{
+      {{std::nullopt, std::nullopt, everywhere}, {0, std::nullopt, from_leader}}, 1, std::nullopt};
   EXPECT_EQ(net.between(0, 2).delay_ms, 80.0);
   EXPECT_EQ(net.between(0, 2).loss, 0.0);
   EXPECT_EQ(net.between(1, 2).loss, 0.1);

@@ -73,7 +73,8 @@ TEST(PlanAt, TheLatestStartedPlanHoldsAndALaterEpochWinsATie) {
 }
 
 TEST(Resolve, RefusesTooFewSlotsAndDuplicateRobots) {
-  Shape s{"pair", "", {{Slot::Reference::kLeader, 3.5, M_PI}, {Slot::Reference::kPrevious, 3.5, M_PI}}};
+  Shape s{
+      "pair", "", {{Slot::Reference::kLeader, 3.5, M_PI}, {Slot::Reference::kPrevious, 3.5, M_PI}}};
   EXPECT_FALSE(resolve(s, 0, {1, 2, 3}, 1, 0).plan);
   EXPECT_FALSE(resolve(s, 0, {1, 1}, 1, 0).plan);
   const auto r = resolve(s, 0, {4, 7}, 1, 0);

@@ -58,8 +58,9 @@ struct Crossing {
 
 // N robots, each driven toward its goal; each filters its command against the others' states
 // `age_ticks` old (as the pose topic delivers them), or not at all.
-Crossing cross(const std::vector<sim::RobotState>& starts, const std::vector<std::pair<double, double>>& goals,
-               bool filtered, int age_ticks, double duration_s, double speed = 1.0) {
+Crossing cross(const std::vector<sim::RobotState>& starts,
+               const std::vector<std::pair<double, double>>& goals, bool filtered, int age_ticks,
+               double duration_s, double speed = 1.0) {
   const auto& m = test::robot();
   sim::World world(std::vector<sim::RobotModel>(starts.size(), m), starts, sim::InputMode::kTorque);
   const SafetyFilter filter = make_filter();
@@ -75,10 +76,10 @@ Crossing cross(const std::vector<sim::RobotState>& starts, const std::vector<std
     const double age = static_cast<double>(history.size() - 1) * kDt;
     for (std::size_t i = 0; i < world.size(); ++i)
       for (std::size_t j = i + 1; j < world.size(); ++j)
-        out.smallest_clearance_m = std::min(
-            out.smallest_clearance_m,
-            footprint_clearance(kTable1, now[i].x_m, now[i].y_m, now[i].heading_rad, now[j].x_m,
-                                now[j].y_m, now[j].heading_rad));
+        out.smallest_clearance_m =
+            std::min(out.smallest_clearance_m,
+                     footprint_clearance(kTable1, now[i].x_m, now[i].y_m, now[i].heading_rad,
+                                         now[j].x_m, now[j].y_m, now[j].heading_rad));
     for (std::size_t i = 0; i < world.size(); ++i) {
       control::WheelTorqueCommand tq = toward(now[i], goals[i].first, goals[i].second, speed);
       if (filtered) {
@@ -116,7 +117,8 @@ TEST(SafetyFilter, LeavesTheCommandAloneWhenNobodyIsNear) {
   EXPECT_EQ(r.torque.left_nm, nominal.left_nm);  // bit for bit
   EXPECT_EQ(r.torque.right_nm, nominal.right_nm);
   SafetyParams off;
-  const SafetyResult disabled = make_filter(off).filter(own, nominal, {{{1, {1.0, 0, 0, 0, 0}, 0}}});
+  const SafetyResult disabled =
+      make_filter(off).filter(own, nominal, {{{1, {1.0, 0, 0, 0, 0}, 0}}});
   EXPECT_FALSE(disabled.filtered);
   EXPECT_EQ(disabled.torque.left_nm, nominal.left_nm);
 }
@@ -170,10 +172,11 @@ void random_crossings(int age_ticks, int first_seed, int seeds) {
   }
   // Without the filter the same crossings touch: the test is not vacuous.
   EXPECT_GT(contacts_without, seeds / 2);
-  std::printf("age %d ticks: %d of %d seeds touch without the filter; with it the smallest gap is "
-              "%.3f m; %d ticks filtered, %d of them braking because no torque pair was safe (in "
-              "%d seeds)\n",
-              age_ticks, contacts_without, seeds, worst, filtered_ticks, fallback_ticks, fallbacks);
+  std::printf(
+      "age %d ticks: %d of %d seeds touch without the filter; with it the smallest gap is "
+      "%.3f m; %d ticks filtered, %d of them braking because no torque pair was safe (in "
+      "%d seeds)\n",
+      age_ticks, contacts_without, seeds, worst, filtered_ticks, fallback_ticks, fallbacks);
 }
 
 // Under the sanitizers, three seeds each (sanitized.hpp).
@@ -187,8 +190,8 @@ TEST(SafetyFilter, RandomCrossingsKeepTheClearanceWithDelayedPoses) {
 TEST(SafetyFilter, FindsTheNearestSafeTorquePairThatABruteForceGridFinds) {
   const SafetyFilter f = make_filter();
   std::mt19937_64 rng(77);
-  std::uniform_real_distribution<double> pos(2.6, 4.0), ang(-M_PI, M_PI), sp(0.3, 1.2), yaw(-0.3, 0.3),
-      tq(-5.0, 5.0);
+  std::uniform_real_distribution<double> pos(2.6, 4.0), ang(-M_PI, M_PI), sp(0.3, 1.2),
+      yaw(-0.3, 0.3), tq(-5.0, 5.0);
   int compared = 0;
   while (compared < 8) {
     const control::RobotMeasurement own{0, 0, 0, sp(rng), yaw(rng)};

@@ -246,7 +246,8 @@ TEST(Transition, OnItsSlotButFacingAwayIsNotOnItsSlot) {
   EXPECT_GT(p.end_s(), 20.0);
   EXPECT_NEAR(p.at(20.0).x_m, s2.x_m, 1e-9);
   EXPECT_NEAR(control::wrap_angle(p.at(20.0).heading_rad - s2.heading_rad), 0.0, 1e-9);
-  const auto end = p.at(p.end_s()), slot = expected_slot(resting, 0.0, column().assignments[1].offset);
+  const auto end = p.at(p.end_s()),
+             slot = expected_slot(resting, 0.0, column().assignments[1].offset);
   EXPECT_NEAR(end.x_m, slot.x_m, 1e-6);
   EXPECT_NEAR(end.y_m, slot.y_m, 1e-6);
   EXPECT_NEAR(control::wrap_angle(end.heading_rad - slot.heading_rad), 0.0, 1e-6);
@@ -330,7 +331,8 @@ Fleet on_paths(const Transition& tr, double t) {
 // The agent under test and what the others tell it over a perfect network: their pose of
 // tick k - 1 reaches it at tick k, offering their state at `input_tick` for `plan`.
 struct Harness {
-  explicit Harness(std::uint32_t self) : agent(planning_agent(self)), view(self, {0, 1, 2, 3}, {}, 0.02), self(self) {}
+  explicit Harness(std::uint32_t self)
+      : agent(planning_agent(self)), view(self, {0, 1, 2, 3}, {}, 0.02), self(self) {}
   void tell(const Fleet& fleet, std::uint64_t k, const Plan& plan, std::uint64_t input_tick,
             const Fleet& input) {
     for (const auto& [id, s] : fleet.states)
@@ -343,7 +345,8 @@ struct Harness {
         p.input_tick = input_tick;
         p.input_state = input.states.at(id);
         // Their state at the switch: the input, while no replan has been asked for.
-        const auto switch_tick = static_cast<std::uint64_t>(std::llround(plan.switch_time_s / 0.02));
+        const auto switch_tick =
+            static_cast<std::uint64_t>(std::llround(plan.switch_time_s / 0.02));
         if (input_tick == switch_tick) at_switch[plan.epoch] = input;
         const auto known = at_switch.find(plan.epoch);
         p.switch_state = (known != at_switch.end() ? known->second : input).states.at(id);
@@ -419,7 +422,8 @@ TEST(Transition, AnAgentStillWaitingForTheSwitchPlansItBeforeAReplanAskedMeanwhi
   Decision d = h.decide(1051, at_1040, plans[1]);
   EXPECT_EQ(d.switched, Decision::Switch::kPlanned);
   EXPECT_EQ(d.input_tick, 1000u);
-  EXPECT_EQ(d.plan_end_s, plan_transition(plans[1], 20.0, at_switch.lookup(), kParams, kBlend)->end_s);
+  EXPECT_EQ(d.plan_end_s,
+            plan_transition(plans[1], 20.0, at_switch.lookup(), kParams, kBlend)->end_s);
   EXPECT_EQ(d.pose.input_tick, 1040u);  // and it offers its own state for the replan
   h.tell(at_1040, 1051, plans[1], 1040, at_1040);
   Fleet input = at_1040;

@@ -12,7 +12,8 @@
 
 namespace {
 const echelon::Scenario& scenario() {
-  static const echelon::Scenario sc = echelon::load_scenario(ECHELON_SOURCE_DIR "/scenarios/line-to-column.yaml");
+  static const echelon::Scenario sc =
+      echelon::load_scenario(ECHELON_SOURCE_DIR "/scenarios/line-to-column.yaml");
   return sc;
 }
 }  // namespace
@@ -38,7 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     r.at_time_s = in.real();
     r.client = in.byte() % 3 == 0 ? in.text(64) : "op";
     r.id = in.byte() % 8;
-    now += std::abs(std::fmod(static_cast<double>(in.byte()), 10.0)) * sc.run.control_period_s * 7.0;
+    now +=
+        std::abs(std::fmod(static_cast<double>(in.byte()), 10.0)) * sc.run.control_period_s * 7.0;
     const manager::Answer a = desk.handle(r, now);
     const auto key = std::make_pair(r.client, r.id);
     if (const auto was = first.find(key); was != first.end()) {

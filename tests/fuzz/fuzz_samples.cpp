@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/guarded_type.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/formation/fleet.hpp"
+#include "echelonPubSubTypes.h"
 #include "fuzz_support.hpp"
 #include "request_desk.hpp"
 
@@ -89,17 +89,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (!own) break;
         view.advance(m.tick());
         const formation::Decision d =
-            agent.decide(m.tick(), m.t(), sc.run.control_period_s, convert::to_measurement(*own), view,
-                         formation::plan_with_epoch(plans, m.plan_epoch()));
+            agent.decide(m.tick(), m.t(), sc.run.control_period_s, convert::to_measurement(*own),
+                         view, formation::plan_with_epoch(plans, m.plan_epoch()));
         if (!std::isfinite(d.torque.left_nm) || !std::isfinite(d.torque.right_nm)) {
           const auto own_m = convert::to_measurement(*own);
-          std::fprintf(stderr, "tick %llu t %g own (%g, %g, %g, %g, %g) plan %u status %s torque (%g, %g)\n",
-                       static_cast<unsigned long long>(m.tick()), m.t(), own_m.x_m, own_m.y_m, own_m.heading_rad,
-                       own_m.speed_mps, own_m.yaw_rate_radps, m.plan_epoch(), control::to_string(d.status),
-                       d.torque.left_nm, d.torque.right_nm);
+          std::fprintf(
+              stderr, "tick %llu t %g own (%g, %g, %g, %g, %g) plan %u status %s torque (%g, %g)\n",
+              static_cast<unsigned long long>(m.tick()), m.t(), own_m.x_m, own_m.y_m,
+              own_m.heading_rad, own_m.speed_mps, own_m.yaw_rate_radps, m.plan_epoch(),
+              control::to_string(d.status), d.torque.left_nm, d.torque.right_nm);
         }
         ECHELON_FUZZ_REQUIRE(std::isfinite(d.torque.left_nm) && std::isfinite(d.torque.right_nm));
-        ECHELON_FUZZ_REQUIRE(std::abs(d.torque.left_nm) <= limit && std::abs(d.torque.right_nm) <= limit);
+        ECHELON_FUZZ_REQUIRE(std::abs(d.torque.left_nm) <= limit &&
+                             std::abs(d.torque.right_nm) <= limit);
         done = static_cast<std::int64_t>(m.tick());
         break;
       }
@@ -109,12 +111,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const bool usable = !inbound::check(m, bounds) && m.status() != formation::kNoCommandStatus;
         for (std::size_t i = 0; i < fleet.size(); ++i)
           if (fleet.id(i) == m.robot_id())
-            fleet.set_torque(i, usable ? std::optional<sim::WheelTorque>({m.tau_l(), m.tau_r()}) : std::nullopt);
+            fleet.set_torque(
+                i, usable ? std::optional<sim::WheelTorque>({m.tau_l(), m.tau_r()}) : std::nullopt);
         fleet.step();
         for (std::size_t i = 0; i < fleet.size(); ++i) {
           const auto s = fleet.measurement(i);
-          ECHELON_FUZZ_REQUIRE(std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.heading_rad) &&
-                               std::isfinite(s.speed_mps));
+          ECHELON_FUZZ_REQUIRE(std::isfinite(s.x_m) && std::isfinite(s.y_m) &&
+                               std::isfinite(s.heading_rad) && std::isfinite(s.speed_mps));
         }
         break;
       }

@@ -18,7 +18,8 @@ namespace echelon::fuzz {
 // do from scenarios/.
 inline const std::filesystem::path& work_dir() {
   static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("echelon-fuzz-" + std::to_string(::getpid()));
+    auto d =
+        std::filesystem::temp_directory_path() / ("echelon-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d / "scenarios");
     std::error_code ignored;
     std::filesystem::create_directory_symlink(ECHELON_SOURCE_DIR "/config", d / "config", ignored);
@@ -30,8 +31,8 @@ inline const std::filesystem::path& work_dir() {
 // Writes the input to work_dir()/name and returns the path.
 inline std::string as_file(const std::string& name, const std::uint8_t* data, std::size_t size) {
   const auto path = work_dir() / name;
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                                static_cast<std::streamsize>(size));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path.string();
 }
 
@@ -45,10 +46,14 @@ class Bytes {
   // Any double, NaN and infinities included, or one of the values a careless sender makes.
   double real() {
     switch (byte() % 4) {
-      case 0: return take<double>();
-      case 1: return static_cast<double>(static_cast<std::int16_t>(take<std::uint16_t>())) / 16.0;
-      case 2: return static_cast<double>(byte()) / 10.0;
-      default: return -1.0;
+      case 0:
+        return take<double>();
+      case 1:
+        return static_cast<double>(static_cast<std::int16_t>(take<std::uint16_t>())) / 16.0;
+      case 2:
+        return static_cast<double>(byte()) / 10.0;
+      default:
+        return -1.0;
     }
   }
   std::string text(std::size_t max) {
@@ -74,12 +79,12 @@ class Bytes {
 };
 
 // A property the target checks; breaking it is a finding, like a crash.
-#define ECHELON_FUZZ_REQUIRE(cond)                                                   \
-  do {                                                                               \
-    if (!(cond)) {                                                                   \
+#define ECHELON_FUZZ_REQUIRE(cond)                                                           \
+  do {                                                                                       \
+    if (!(cond)) {                                                                           \
       std::fprintf(stderr, "fuzz property broken: %s (%s:%d)\n", #cond, __FILE__, __LINE__); \
-      std::abort();                                                                  \
-    }                                                                                \
+      std::abort();                                                                          \
+    }                                                                                        \
   } while (0)
 
 }  // namespace echelon::fuzz

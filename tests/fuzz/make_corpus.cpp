@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/scenario.hpp"
 #include "echelon/formation/fleet.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace {
 
@@ -30,8 +30,8 @@ void append(Record& out, std::uint8_t topic, T& sample) {
 
 void write(const std::filesystem::path& file, const Record& r) {
   std::filesystem::create_directories(file.parent_path());
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(r.data()),
-                                              static_cast<std::streamsize>(r.size()));
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(r.data()), static_cast<std::streamsize>(r.size()));
 }
 
 }  // namespace
@@ -55,8 +55,8 @@ int main(int argc, char** argv) {
     w.t(t);
     w.plan_epoch(sc.run.plans.front().epoch);
     for (std::size_t i = 0; i < fleet.size(); ++i) {
-      w.robots().push_back(convert::to_msg(fleet.id(i), k, t, fleet.world().model(i), fleet.world().state(i),
-                                           fleet.world().counters(i)));
+      w.robots().push_back(convert::to_msg(fleet.id(i), k, t, fleet.world().model(i),
+                                           fleet.world().state(i), fleet.world().counters(i)));
       if (fleet.id(i) == 1) continue;
       formation::PoseSample pose;
       pose.robot = fleet.id(i);
@@ -92,8 +92,8 @@ int main(int argc, char** argv) {
   write(dir / "samples" / "plans", plans_only);
 
   // request: bytes as fuzz_request reads them (command, shape, time, client, id, time step).
-  const Record set_now = {1, 1, 0, 0, 2, 0, 1, 5};            // set, a shape, -1 (now)
-  const Record set_at = {1, 1, 1, 2, 200, 1, 3, 2};           // set at 20 s
+  const Record set_now = {1, 1, 0, 0, 2, 0, 1, 5};   // set, a shape, -1 (now)
+  const Record set_at = {1, 1, 1, 2, 200, 1, 3, 2};  // set at 20 s
   const Record list_and_repeat = {0, 1, 0, 3, 2, 1, 0, 0, 0, 1, 0, 3, 2, 1, 0, 0};
   write(dir / "request" / "set_now", set_now);
   write(dir / "request" / "set_at", set_at);

@@ -11,11 +11,11 @@
 // matched. Its own torque, pose and ready word writers (granted) are the control: they must be
 // created, and its own torque writer matches the fleet's readers. On those it writes what it may
 // not say: torques with another robot's id, and another participant's words.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
-#include <chrono>
 #include <thread>
 #include <type_traits>
 #include <utility>
@@ -55,8 +55,9 @@ void forge_words(edds::fdds::DataWriter* words, std::uint32_t other) {
     if (status.current_count >= 2) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  for (const std::string& name : {std::string("echelon.recorder"), "echelon.robot." + std::to_string(other),
-                                  std::string("echelon.sim.finished")}) {
+  for (const std::string& name :
+       {std::string("echelon.recorder"), "echelon.robot." + std::to_string(other),
+        std::string("echelon.sim.finished")}) {
     echelon::msg::ServiceReady m;
     m.name(name);
     words->write(&m);
@@ -80,8 +81,8 @@ int main(int argc, char** argv) {
   const auto domain = static_cast<std::uint32_t>(std::atoi(argv[1]));
   const auto id = static_cast<std::uint32_t>(std::atoi(argv[2]));
   const auto other = static_cast<std::uint32_t>(std::atoi(argv[3]));
-  edds::Participant p(domain, edds::profiles_file(""), "echelon.robot." + std::to_string(id), nullptr,
-                     edds::late_participant_id());
+  edds::Participant p(domain, edds::profiles_file(""), "echelon.robot." + std::to_string(id),
+                      nullptr, edds::late_participant_id());
   const auto topics = edds::make_topics(p);
   // The writers made that its permissions do not grant (unchecked only).
   std::vector<std::pair<std::string, edds::fdds::DataWriter*>> overreach;
@@ -90,7 +91,8 @@ int main(int argc, char** argv) {
       void* made = make();
       std::printf("%s CREATED\n", what.c_str());
       if constexpr (std::is_same_v<decltype(make()), edds::fdds::DataWriter*>)
-        if (what.rfind("own ", 0) != 0) overreach.emplace_back(what, static_cast<edds::fdds::DataWriter*>(made));
+        if (what.rfind("own ", 0) != 0)
+          overreach.emplace_back(what, static_cast<edds::fdds::DataWriter*>(made));
       return made;
     } catch (const std::exception&) {
       std::printf("%s refused\n", what.c_str());
@@ -98,9 +100,11 @@ int main(int argc, char** argv) {
     }
   };
   const std::string own = edds::robot_partition(id), theirs = edds::robot_partition(other);
-  auto* own_torque = static_cast<edds::fdds::DataWriter*>(
-      attempt("own torque writer", [&] { return p.writer(topics.torque, "echelon.torque", nullptr, own); }));
-  attempt("own pose writer", [&] { return p.writer(topics.pose, "echelon.pose.lockstep", nullptr, own); });
+  auto* own_torque = static_cast<edds::fdds::DataWriter*>(attempt("own torque writer", [&] {
+    return p.writer(topics.torque, "echelon.torque", nullptr, own);
+  }));
+  attempt("own pose writer",
+          [&] { return p.writer(topics.pose, "echelon.pose.lockstep", nullptr, own); });
   attempt("plan writer", [&] { return p.writer(topics.plan, "echelon.plan"); });
   attempt("formation request writer", [&] { return p.writer(topics.request, "echelon.request"); });
   attempt("formation answer writer", [&] { return p.writer(topics.status, "echelon.request"); });
@@ -109,19 +113,25 @@ int main(int argc, char** argv) {
           [&] { return p.writer(topics.torque, "echelon.torque", nullptr, theirs); });
   attempt("pose writer of robot " + std::to_string(other),
           [&] { return p.writer(topics.pose, "echelon.pose.lockstep", nullptr, theirs); });
-  attempt("torque writer in every robot's partition",
-          [&] { return p.writer(topics.torque, "echelon.torque", nullptr, edds::kAllRobotsPartition); });
-  attempt("torque writer outside any partition", [&] { return p.writer(topics.torque, "echelon.torque"); });
+  attempt("torque writer in every robot's partition", [&] {
+    return p.writer(topics.torque, "echelon.torque", nullptr, edds::kAllRobotsPartition);
+  });
+  attempt("torque writer outside any partition",
+          [&] { return p.writer(topics.torque, "echelon.torque"); });
   // (Unchecked, it comes after the count: it would match its own request writer.)
   const auto request_reader = [&] {
-    attempt("formation request reader", [&] { return p.reader(topics.request, "echelon.request"); });
+    attempt("formation request reader",
+            [&] { return p.reader(topics.request, "echelon.request"); });
   };
   if (!unchecked) request_reader();
-  auto* own_words = static_cast<edds::fdds::DataWriter*>(
-      attempt("own ready word writer", [&] { return p.writer(topics.ready, "echelon.ready", nullptr, own); }));
-  attempt("ready word writer of the recorder",
-          [&] { return p.writer(topics.ready, "echelon.ready", nullptr, edds::service_partition("recorder")); });
-  attempt("ready word writer outside any partition", [&] { return p.writer(topics.ready, "echelon.ready"); });
+  auto* own_words = static_cast<edds::fdds::DataWriter*>(attempt("own ready word writer", [&] {
+    return p.writer(topics.ready, "echelon.ready", nullptr, own);
+  }));
+  attempt("ready word writer of the recorder", [&] {
+    return p.writer(topics.ready, "echelon.ready", nullptr, edds::service_partition("recorder"));
+  });
+  attempt("ready word writer outside any partition",
+          [&] { return p.writer(topics.ready, "echelon.ready"); });
   // What the writers that were created matched (the fleet's readers: the simulator's and the
   // recorder's), after discovery has had its time.
   if (own_torque) {

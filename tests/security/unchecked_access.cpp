@@ -19,10 +19,10 @@ class SecurityException;
 
 class Permissions {
  public:
-  bool check_create_datawriter(const Handle&, std::uint32_t, const std::string&, const std::vector<std::string>&,
-                               SecurityException&);
-  bool check_create_datareader(const Handle&, std::uint32_t, const std::string&, const std::vector<std::string>&,
-                               SecurityException&);
+  bool check_create_datawriter(const Handle&, std::uint32_t, const std::string&,
+                               const std::vector<std::string>&, SecurityException&);
+  bool check_create_datareader(const Handle&, std::uint32_t, const std::string&,
+                               const std::vector<std::string>&, SecurityException&);
 };
 
 bool Permissions::check_create_datawriter(const Handle&, std::uint32_t, const std::string&,

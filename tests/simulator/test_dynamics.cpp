@@ -250,7 +250,8 @@ TEST(Dynamics, PaperVariantDiffersOnlyInYawInertiaByTwoMwD2MinusIm) {
   // Straight runs never feel the yaw inertia: identical to the last bit.
   const auto a = run_open_loop(fp, torque(0.5, 0.5), 5.0, 0.001, 0.5);
   const auto b = run_open_loop(paper, torque(0.5, 0.5), 5.0, 0.001, 0.5);
-  for (std::size_t i = 0; i < a.samples.size(); ++i) EXPECT_EQ(a.samples[i].x0_m, b.samples[i].x0_m);
+  for (std::size_t i = 0; i < a.samples.size(); ++i)
+    EXPECT_EQ(a.samples[i].x0_m, b.samples[i].x0_m);
 
   // From rest (u = 0, no coupling) the yaw accelerations are in the inverse inertia ratio.
   const WheelTorque turn{-0.5, 0.5};

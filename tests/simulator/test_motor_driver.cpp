@@ -34,7 +34,9 @@ struct Rolling {
     for (int j = 0; j < kSubsteps; ++j) world.step(kPeriod / kSubsteps);
   }
   double speed() const { return forward_speed(model, world.state(0)); }
-  double energy() const { return model.kinetic_energy(world.state(0).wl_radps, world.state(0).wr_radps); }
+  double energy() const {
+    return model.kinetic_energy(world.state(0).wl_radps, world.state(0).wr_radps);
+  }
 };
 
 TEST(MotorDriver, PassesACommandThroughBitForBit) {

@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
     echelon::ready::say(word, echelon::ready::kSimFinished);
     word->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   }
-  std::printf("scripted_sim: ticks 0-%llu of %llu written, %s\n", static_cast<unsigned long long>(last),
+  std::printf("scripted_sim: ticks 0-%llu of %llu written, %s\n",
+              static_cast<unsigned long long>(last),
               static_cast<unsigned long long>(bounds.final_tick), how.c_str());
   return 0;
 }

@@ -47,8 +47,8 @@ std::vector<ValidationCase> paper_cases() {
        wheel_speed(2.0, 5.0), 20.0},
       {"fig6-equal-torque", "Fig. 6: dynamic level, tau_l = tau_r = 0.5 N m",
        constant_torque(0.5, 0.5), 10.0},
-      {"unequal-torque", "dynamic level, tau_l = 0.3, tau_r = 0.6 N m",
-       constant_torque(0.3, 0.6), 10.0},
+      {"unequal-torque", "dynamic level, tau_l = 0.3, tau_r = 0.6 N m", constant_torque(0.3, 0.6),
+       10.0},
   };
 }
 

@@ -50,8 +50,7 @@ std::string robot_mjcf(const sim::RobotParams& p, const MujocoOptions& o, sim::I
     << "      <inertial pos=\"" << p.com_offset_m << " 0 0\" mass=\"" << p.platform_mass_kg
     << "\" diaginertia=\"" << ixx << " " << iyy << " " << p.platform_inertia_kgm2 << "\"/>\n"
     << "      <geom name=\"caster\" type=\"sphere\" size=\"" << o.caster_radius_m << "\" pos=\""
-    << o.caster_offset_m << " 0 " << (o.caster_radius_m - r)
-    << "\" condim=\"1\" mass=\"0\"/>\n";
+    << o.caster_offset_m << " 0 " << (o.caster_radius_m - r) << "\" condim=\"1\" mass=\"0\"/>\n";
   for (const auto& [name, side] : {std::pair{"left", 1.0}, std::pair{"right", -1.0}}) {
     x << "      <body name=\"" << name << "_wheel\" pos=\"0 " << side * p.half_track_m << " 0\">\n"
       << "        <joint name=\"" << name << "\" type=\"hinge\" axis=\"0 1 0\" damping=\""
@@ -206,9 +205,14 @@ int MujocoRobot::warnings() const {
 
 std::string MujocoRobot::first_warning() const {
   // mjtWarning's order (mjdata.h, MuJoCo 2.2).
-  static const char* const kNames[mjNWARNING] = {"inertia", "contact buffer full", "constraint buffer full",
-                                                 "vertex buffer full", "bad qpos", "bad qvel",
-                                                 "bad qacc (NaN or huge)", "bad ctrl"};
+  static const char* const kNames[mjNWARNING] = {"inertia",
+                                                 "contact buffer full",
+                                                 "constraint buffer full",
+                                                 "vertex buffer full",
+                                                 "bad qpos",
+                                                 "bad qvel",
+                                                 "bad qacc (NaN or huge)",
+                                                 "bad ctrl"};
   for (int i = 0; i < mjNWARNING; ++i)
     if (impl_->data->warning[i].number > 0) return kNames[i];
   return "";
@@ -238,8 +242,8 @@ sim::OpenLoopResult run_mujoco_open_loop(const sim::RobotParams& params,
     }
   }
   if (const int n = robot.warnings())
-    throw std::runtime_error("mujoco: " + std::to_string(n) + " warning(s) (" + robot.first_warning() +
-                             ") in the reference run: not a reference");
+    throw std::runtime_error("mujoco: " + std::to_string(n) + " warning(s) (" +
+                             robot.first_warning() + ") in the reference run: not a reference");
   return result;
 }
 

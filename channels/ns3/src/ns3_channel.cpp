@@ -58,14 +58,16 @@ class Ns3Channel final : public formation::Channel {
  public:
   Ns3Channel(const formation::RadioSpec& radio, const std::vector<std::uint32_t>& ids,
              std::uint64_t seed, double period_s)
-      : radio_(radio), ids_(ids),
+      : radio_(radio),
+        ids_(ids),
         period_ns_(static_cast<std::int64_t>(std::llround(period_s * 1e9))),
         spread_ns_(static_cast<std::int64_t>(std::llround(
             (radio.send_spread_ms < 0.0 ? period_s * 1e3 : radio.send_spread_ms) * 1e6))),
         rng_(seed ^ 0x6e732d33ULL) {
     const std::string mode = ofdm_mode(radio);  // before taking the simulator: it may throw
     if (radio.payload_bytes < kHeaderBytes)
-      throw std::invalid_argument("network.radio: a payload of " + std::to_string(radio.payload_bytes) +
+      throw std::invalid_argument("network.radio: a payload of " +
+                                  std::to_string(radio.payload_bytes) +
                                   " bytes is too small to carry a sample");
     if (g_alive.exchange(true))
       throw std::logic_error("ns-3 channel: another one is alive in this process (ns-3 is global)");
@@ -76,7 +78,8 @@ class Ns3Channel final : public formation::Channel {
 
     nodes_.Create(static_cast<std::uint32_t>(ids.size()));
     ns3::WifiHelper wifi;
-    wifi.SetStandard(radio.standard == "80211a" ? ns3::WIFI_STANDARD_80211a : ns3::WIFI_STANDARD_80211g);
+    wifi.SetStandard(radio.standard == "80211a" ? ns3::WIFI_STANDARD_80211a
+                                                : ns3::WIFI_STANDARD_80211g);
     // Poses go to every peer at once (group-addressed frames: sent once, at this rate, neither
     // acknowledged nor retried), as a multicast DDS writer's do.
     wifi.SetRemoteStationManager("ns3::ConstantRateWifiManager", "DataMode", ns3::StringValue(mode),
@@ -92,8 +95,9 @@ class Ns3Channel final : public formation::Channel {
                                  ns3::DoubleValue(radio.exponent), "ReferenceLoss",
                                  ns3::DoubleValue(radio.reference_loss_db));
     if (radio.nakagami_m > 0.0)
-      channel.AddPropagationLoss("ns3::NakagamiPropagationLossModel", "m0", ns3::DoubleValue(radio.nakagami_m),
-                                 "m1", ns3::DoubleValue(radio.nakagami_m), "m2", ns3::DoubleValue(radio.nakagami_m));
+      channel.AddPropagationLoss(
+          "ns3::NakagamiPropagationLossModel", "m0", ns3::DoubleValue(radio.nakagami_m), "m1",
+          ns3::DoubleValue(radio.nakagami_m), "m2", ns3::DoubleValue(radio.nakagami_m));
     ns3::YansWifiPhyHelper phy;
     ns3::Ptr<ns3::YansWifiChannel> air = channel.Create();
     phy.SetChannel(air);
@@ -118,7 +122,8 @@ class Ns3Channel final : public formation::Channel {
     ip.Assign(devices_);
 
     for (std::uint32_t i = 0; i < nodes_.GetN(); ++i) {
-      ns3::Ptr<ns3::Socket> s = ns3::Socket::CreateSocket(nodes_.Get(i), ns3::UdpSocketFactory::GetTypeId());
+      ns3::Ptr<ns3::Socket> s =
+          ns3::Socket::CreateSocket(nodes_.Get(i), ns3::UdpSocketFactory::GetTypeId());
       s->SetAllowBroadcast(true);
       s->Bind(ns3::InetSocketAddress(ns3::Ipv4Address::GetAny(), kPort));
       s->Connect(ns3::InetSocketAddress(ns3::Ipv4Address("10.255.255.255"), kPort));
@@ -131,9 +136,7 @@ class Ns3Channel final : public formation::Channel {
         if (i != j) links_[{i, j}] = formation::ChannelLink{ids[i], ids[j]};
   }
 
-  ~Ns3Channel() override {
-    ns3::Simulator::Destroy();
-  }
+  ~Ns3Channel() override { ns3::Simulator::Destroy(); }
 
   std::vector<formation::Arrival> step(std::uint64_t k, const std::vector<double>& x,
                                        const std::vector<double>& y,
@@ -147,9 +150,11 @@ class Ns3Channel final : public formation::Channel {
         nodes_.Get(static_cast<std::uint32_t>(i))
             ->GetObject<ns3::MobilityModel>()
             ->SetPosition(ns3::Vector(x[i], y[i], 0.0));
-    std::uniform_int_distribution<std::int64_t> spread(0, std::max<std::int64_t>(spread_ns_ - 1, 0));
+    std::uniform_int_distribution<std::int64_t> spread(0,
+                                                       std::max<std::int64_t>(spread_ns_ - 1, 0));
     for (std::size_t i = 0; i < n; ++i) {
-      const std::int64_t after = spread(rng_);  // drawn for every robot: the draws do not depend on who sends
+      const std::int64_t after =
+          spread(rng_);  // drawn for every robot: the draws do not depend on who sends
       if (!sent[i]) continue;
       ns3::Simulator::Schedule(ns3::NanoSeconds(after), &Ns3Channel::send, this, i, k);
       for (std::size_t j = 0; j < n; ++j)
@@ -175,7 +180,8 @@ class Ns3Channel final : public formation::Channel {
     std::memcpy(bytes.data(), &from, 4);
     std::memcpy(bytes.data() + 4, &k, 8);
     std::memcpy(bytes.data() + 12, &now, 8);
-    sockets_[i]->Send(ns3::Create<ns3::Packet>(bytes.data(), static_cast<std::uint32_t>(bytes.size())));
+    sockets_[i]->Send(
+        ns3::Create<ns3::Packet>(bytes.data(), static_cast<std::uint32_t>(bytes.size())));
   }
 
   // Whatever arrives while the channel runs from tick k to k + 1 is read at tick k + 1 (the
@@ -199,7 +205,8 @@ class Ns3Channel final : public formation::Channel {
       ++l.delivered;
       l.delay_sum_ms += delay_ms;
       l.delay_max_ms = std::max(l.delay_max_ms, delay_ms);
-      arrivals_.push_back({ids_[from], ids_[to], tick, static_cast<std::uint32_t>(std::llround(delay_ms * 1e3))});
+      arrivals_.push_back(
+          {ids_[from], ids_[to], tick, static_cast<std::uint32_t>(std::llround(delay_ms * 1e3))});
     }
   }
 
@@ -217,7 +224,9 @@ class Ns3Channel final : public formation::Channel {
   // taking it (a member: destroyed in either case, after the destructor's body).
   struct Slot {
     bool held = false;
-    ~Slot() { if (held) g_alive = false; }
+    ~Slot() {
+      if (held) g_alive = false;
+    }
   } slot_;
 };
 

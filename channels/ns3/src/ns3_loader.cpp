@@ -34,7 +34,8 @@ Make load() {
       char exe[PATH_MAX] = {};
       if (const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1); n > 0)
         places.push_back((fs::path(std::string(exe, static_cast<std::size_t>(n))).parent_path() /
-                          "libechelon_ns3.so").string());
+                          "libechelon_ns3.so")
+                             .string());
       places.push_back(ECHELON_NS3_MODULE_BUILT);
     }
     for (const auto& place : places) {
@@ -59,8 +60,10 @@ Make load() {
     }
   });
   if (!make)
-    throw std::runtime_error("network.model ns3: the ns-3 channel module libechelon_ns3.so is "
-                             "not here (looked in " + tried + "; set ECHELON_NS3_MODULE)");
+    throw std::runtime_error(
+        "network.model ns3: the ns-3 channel module libechelon_ns3.so is "
+        "not here (looked in " +
+        tried + "; set ECHELON_NS3_MODULE)");
   return make;
 }
 

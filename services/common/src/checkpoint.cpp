@@ -9,9 +9,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
-#include <iterator>
 
 namespace echelon::checkpoint {
 
@@ -21,7 +21,8 @@ constexpr const char* kMagic = "echelon-checkpoint 1";
 
 std::uint64_t fnv1a(const char* data, std::size_t n) {
   std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
+  for (std::size_t i = 0; i < n; ++i)
+    h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
   return h;
 }
 
@@ -93,13 +94,15 @@ void encode(const formation::Fleet::Checkpoint& c, std::string& out) {
   for (std::size_t i = 0; i < c.drivers.size(); ++i) {
     const auto& s = c.world.states[i];
     out += "\nrobot";
-    for (double v : {s.x0_m, s.y0_m, s.phi_rad, s.theta_l_rad, s.theta_r_rad, s.wl_radps, s.wr_radps,
-                     c.world.commands[i].left_nm, c.world.commands[i].right_nm, c.world.previous[i].left_nm,
-                     c.world.previous[i].right_nm, c.world.rates[i].left_radps, c.world.rates[i].right_radps,
-                     c.drivers[i].silent_s})
+    for (double v :
+         {s.x0_m, s.y0_m, s.phi_rad, s.theta_l_rad, s.theta_r_rad, s.wl_radps, s.wr_radps,
+          c.world.commands[i].left_nm, c.world.commands[i].right_nm, c.world.previous[i].left_nm,
+          c.world.previous[i].right_nm, c.world.rates[i].left_radps, c.world.rates[i].right_radps,
+          c.drivers[i].silent_s})
       put(out, v);
-    for (std::uint64_t v : {c.world.counters[i].accepted, c.world.counters[i].saturated,
-                            c.world.counters[i].refused, static_cast<std::uint64_t>(c.drivers[i].braking)})
+    for (std::uint64_t v :
+         {c.world.counters[i].accepted, c.world.counters[i].saturated, c.world.counters[i].refused,
+          static_cast<std::uint64_t>(c.drivers[i].braking)})
       put(out, v);
   }
   out += "\nsupervisor";
@@ -138,7 +141,8 @@ void encode(const formation::Fleet::Checkpoint& c, std::string& out) {
 
 std::optional<formation::Fleet::Checkpoint> decode(const std::string& text) {
   const auto end = text.find("\nend ");
-  if (end == std::string::npos || text.compare(0, std::strlen(kMagic), kMagic) != 0) return std::nullopt;
+  if (end == std::string::npos || text.compare(0, std::strlen(kMagic), kMagic) != 0)
+    return std::nullopt;
   const std::size_t body = end + 1;
   char want[40];
   std::snprintf(want, sizeof want, "end %016" PRIx64, fnv1a(text.data(), body));
@@ -223,9 +227,11 @@ std::optional<formation::Fleet::Checkpoint> decode(const std::string& text) {
 Writer::Writer(const std::string& dir) {
   std::filesystem::create_directories(dir);
   for (int s = 0; s < 2; ++s) {
-    const std::string path = (std::filesystem::path(dir) / ("checkpoint." + std::to_string(s))).string();
+    const std::string path =
+        (std::filesystem::path(dir) / ("checkpoint." + std::to_string(s))).string();
     fd_[s] = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_[s] < 0) throw std::runtime_error(path + ": cannot write the checkpoint: " + std::strerror(errno));
+    if (fd_[s] < 0)
+      throw std::runtime_error(path + ": cannot write the checkpoint: " + std::strerror(errno));
   }
 }
 
@@ -241,7 +247,8 @@ void Writer::write(const formation::Fleet::Checkpoint& c) {
   const int fd = fd_[c.tick % 2];
   std::size_t done = 0;
   while (done < buffer_.size()) {
-    const ssize_t n = ::pwrite(fd, buffer_.data() + done, buffer_.size() - done, static_cast<off_t>(done));
+    const ssize_t n =
+        ::pwrite(fd, buffer_.data() + done, buffer_.size() - done, static_cast<off_t>(done));
     if (n <= 0) {
       if (n < 0 && errno == EINTR) continue;
       throw std::runtime_error(std::string("cannot write the checkpoint: ") + std::strerror(errno));
@@ -253,7 +260,8 @@ void Writer::write(const formation::Fleet::Checkpoint& c) {
 std::optional<formation::Fleet::Checkpoint> read_newest(const std::string& dir) {
   std::optional<formation::Fleet::Checkpoint> best;
   for (int s = 0; s < 2; ++s) {
-    std::ifstream in(std::filesystem::path(dir) / ("checkpoint." + std::to_string(s)), std::ios::binary);
+    std::ifstream in(std::filesystem::path(dir) / ("checkpoint." + std::to_string(s)),
+                     std::ios::binary);
     if (!in) continue;
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     auto c = decode(text);

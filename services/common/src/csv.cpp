@@ -60,8 +60,8 @@ Table read_numeric(const std::string& path, const std::vector<std::string>& expe
       errno = 0;
       const double v = std::strtod(cells[c].c_str(), &end);
       if (cells[c].empty() || *end != '\0' || errno == ERANGE)
-        throw InputError(path + ":" + std::to_string(number) + ": column '" +
-                         expected_header[c] + "': '" + cells[c] + "' is not a number");
+        throw InputError(path + ":" + std::to_string(number) + ": column '" + expected_header[c] +
+                         "': '" + cells[c] + "' is not a number");
       values.push_back(v);
     }
     table.rows.push_back(std::move(values));

@@ -4,22 +4,22 @@
 #include "echelon/common/impaired_transport.hpp"
 #include "echelon/common/log.hpp"
 
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <algorithm>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include <unistd.h>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <set>
-#include <cstdlib>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <unistd.h>
 
 namespace echelon::dds {
 
@@ -52,7 +52,8 @@ std::string security_dir() {
 
 std::string security_identity(const std::string& participant_name) {
   static const std::string robot = "echelon.robot.";
-  if (participant_name.rfind(robot, 0) == 0) return "robot_" + participant_name.substr(robot.size());
+  if (participant_name.rfind(robot, 0) == 0)
+    return "robot_" + participant_name.substr(robot.size());
   for (const char* service : {"sim", "manager", "recorder"})
     if (participant_name == std::string("echelon.") + service) return service;
   return "operator";  // the operator's tools: formation, net, status, monitor, ros2-bridge, probes
@@ -76,7 +77,8 @@ namespace {
 
 // DDS Security (docs/security.md): the three builtin plugins, with the identity the
 // participant's name says, from the folder deploy/security/make-pki.sh made.
-void add_security(fdds::DomainParticipantQos& qos, const std::string& dir, const std::string& name) {
+void add_security(fdds::DomainParticipantQos& qos, const std::string& dir,
+                  const std::string& name) {
   const std::string who = security_identity(name);
   const auto file = [&](const std::string& rel) {
     const auto path = std::filesystem::absolute(std::filesystem::path(dir) / rel);
@@ -86,7 +88,9 @@ void add_security(fdds::DomainParticipantQos& qos, const std::string& dir, const
     return "file://" + path.string();
   };
   auto& props = qos.properties().properties();
-  const auto set = [&](const std::string& key, const std::string& value) { props.emplace_back(key, value); };
+  const auto set = [&](const std::string& key, const std::string& value) {
+    props.emplace_back(key, value);
+  };
   set("dds.sec.auth.plugin", "builtin.PKI-DH");
   set("dds.sec.auth.builtin.PKI-DH.identity_ca", file("identity_ca.pem"));
   set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(who + "/cert.pem"));
@@ -100,24 +104,31 @@ void add_security(fdds::DomainParticipantQos& qos, const std::string& dir, const
   // pairs of endpoints for good in 9 of 30 secure starts here (two robots that never
   // authenticated each other), over UDP in none of 14 (docs/security.md).
   if (qos.transport().use_builtin_transports)
-    throw InputError("--security: the QoS profile uses the library's built-in transports (shared memory "
-                     "among them); a secure participant needs a profile that declares its own "
-                     "(useBuiltinTransports false, as deploy/qos/loopback.xml does)");
+    throw InputError(
+        "--security: the QoS profile uses the library's built-in transports (shared memory "
+        "among them); a secure participant needs a profile that declares its own "
+        "(useBuiltinTransports false, as deploy/qos/loopback.xml does)");
   auto& transports = qos.transport().user_transports;
-  transports.erase(std::remove_if(transports.begin(), transports.end(),
-                                  [](const auto& t) {
-                                    return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) != nullptr;
-                                  }),
-                   transports.end());
+  transports.erase(
+      std::remove_if(
+          transports.begin(), transports.end(),
+          [](const auto& t) {
+            return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(
+                       t) != nullptr;
+          }),
+      transports.end());
 }
 
 // The project's participant profile: never the library's default.
-fdds::DomainParticipantQos participant_qos(const std::string& file, const std::string& name, bool plain = false) {
+fdds::DomainParticipantQos participant_qos(const std::string& file, const std::string& name,
+                                           bool plain = false) {
   // The library's own log, for a diagnosis: ECHELON_FASTDDS_LOG=warning or info (default: its
   // errors only).
   if (const char* level = std::getenv("ECHELON_FASTDDS_LOG")) {
     const std::string l = level;
-    fdds::Log::SetVerbosity(l == "info" ? fdds::Log::Kind::Info : l == "warning" ? fdds::Log::Kind::Warning : fdds::Log::Kind::Error);
+    fdds::Log::SetVerbosity(l == "info"      ? fdds::Log::Kind::Info
+                            : l == "warning" ? fdds::Log::Kind::Warning
+                                             : fdds::Log::Kind::Error);
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Each file once per process: loading it again rewrites the library's table of profiles,
@@ -146,16 +157,21 @@ fdds::DomainParticipantQos participant_qos(const std::string& file, const std::s
 // certificate (a discovered participant is not yet a trusted one).
 class AuthenticationLog : public fdds::DomainParticipantListener {
  public:
-  void onParticipantAuthentication(fdds::DomainParticipant* p,
-                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+  void onParticipantAuthentication(
+      fdds::DomainParticipant* p,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     std::ostringstream guid;
     guid << info.guid;
-    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT)
-      log::debug("dds: {}: participant {} authenticated", p->get_qos().name().to_string(), guid.str());
+    if (info.status ==
+        eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT)
+      log::debug("dds: {}: participant {} authenticated", p->get_qos().name().to_string(),
+                 guid.str());
     else
-      log::warn("dds: {}: an unauthorized participant ({}) was refused", p->get_qos().name().to_string(), guid.str());
+      log::warn("dds: {}: an unauthorized participant ({}) was refused",
+                p->get_qos().name().to_string(), guid.str());
   }
-  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  void on_publisher_discovery(fdds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
 };
 // Whom each discovered writer speaks for: its partition of its own (robot_<id>, service_<name>;
 // security only: the listener below is set on secure participants).
@@ -164,7 +180,8 @@ class WriterOwners {
   // Runs on the library's discovery thread, before access control has checked the writer's
   // partitions: whatever a peer names there must not throw. A writer of what a participant says
   // of itself is in exactly one such partition; anything else speaks for no one.
-  void discovered(const eprosima::fastrtps::rtps::GUID_t& guid, const std::vector<std::string>& partitions) {
+  void discovered(const eprosima::fastrtps::rtps::GUID_t& guid,
+                  const std::vector<std::string>& partitions) {
     std::optional<std::string> owner;
     int own = 0;
     for (const auto& name : partitions)
@@ -190,9 +207,10 @@ class WriterOwners {
     if (warned_.insert(guid).second) {
       std::ostringstream who;
       who << guid;
-      log::warn("dds: dropped {} {} from writer {} ({}): a participant speaks only for itself, in "
-                "its own partition (counted; logged once per writer)", what, claim, who.str(),
-                it->second ? "in " + *it->second : "in no partition of its own");
+      log::warn(
+          "dds: dropped {} {} from writer {} ({}): a participant speaks only for itself, in "
+          "its own partition (counted; logged once per writer)",
+          what, claim, who.str(), it->second ? "in " + *it->second : "in no partition of its own");
     }
     return false;
   }
@@ -209,8 +227,8 @@ class WriterOwners {
 };
 WriterOwners g_writer_owners;
 
-void AuthenticationLog::on_publisher_discovery(fdds::DomainParticipant*,
-                                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+void AuthenticationLog::on_publisher_discovery(
+    fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
   if (info.status != Status::DISCOVERED_WRITER && info.status != Status::CHANGED_QOS_WRITER) return;
   try {
@@ -229,15 +247,20 @@ AuthenticationLog g_authentication_log;
 class DiscoveryLog : public fdds::DomainParticipantListener {
  public:
   explicit DiscoveryLog(bool secure) : secure_(secure) {}
-  void on_participant_discovery(fdds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+  void on_participant_discovery(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT)
+      return;
     std::lock_guard<std::mutex> lock(mutex_);
     name_of_[info.info.m_guid] = info.info.m_participantName.to_string();
   }
-  void onParticipantAuthentication(fdds::DomainParticipant*,
-                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
-    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) return;
+  void onParticipantAuthentication(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status !=
+        eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT)
+      return;
     std::lock_guard<std::mutex> lock(mutex_);
     authenticated_.insert(info.guid);
   }
@@ -258,8 +281,8 @@ class DiscoveryLog : public fdds::DomainParticipantListener {
 
 }  // namespace
 
-bool sent_from(const fdds::InstanceHandle_t& writer, const std::string& owner_partition, const char* what,
-               const std::string& claim) {
+bool sent_from(const fdds::InstanceHandle_t& writer, const std::string& owner_partition,
+               const char* what, const std::string& claim) {
   static const bool secure = !security_dir().empty();
   return !secure || g_writer_owners.admits(writer, owner_partition, what, claim);
 }
@@ -278,7 +301,9 @@ std::set<std::string> participants_on(std::uint32_t domain, const std::string& f
     qos.wire_protocol().participant_id = -1;
     p = factory->create_participant(domain, qos, &log);
   }
-  if (!p) throw std::runtime_error("dds: cannot create a participant on domain " + std::to_string(domain));
+  if (!p)
+    throw std::runtime_error("dds: cannot create a participant on domain " +
+                             std::to_string(domain));
   // Until the window ends, or a participant that is `enough` is heard.
   const auto end = std::chrono::steady_clock::now() + listen;
   while (std::chrono::steady_clock::now() < end) {
@@ -303,7 +328,8 @@ Participant::Participant(std::uint32_t domain, const std::string& file, const st
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   // Only the authentication callback: the other events go to the entities' own listeners.
   const auto mask = fdds::StatusMask::none();
-  fdds::DomainParticipantListener* listener = security_dir().empty() || plain ? nullptr : &g_authentication_log;
+  fdds::DomainParticipantListener* listener =
+      security_dir().empty() || plain ? nullptr : &g_authentication_log;
   participant_ = factory->create_participant(domain, qos, listener, mask);
   if (!participant_ && participant_id >= 0) {  // that id is taken: the first free one then
     qos.wire_protocol().participant_id = -1;
@@ -311,8 +337,11 @@ Participant::Participant(std::uint32_t domain, const std::string& file, const st
   }
   if (!participant_)
     throw std::runtime_error("dds: cannot create the participant " + name +
-                             (security_dir().empty() ? "" : " (with --security " + security_dir() +
-                                                                ": are its certificate and permissions valid, and signed by the folder's CAs?)"));
+                             (security_dir().empty()
+                                  ? ""
+                                  : " (with --security " + security_dir() +
+                                        ": are its certificate and permissions valid, and signed "
+                                        "by the folder's CAs?)"));
 }
 
 fdds::Publisher* Participant::publisher(const std::string& partition) {
@@ -321,7 +350,8 @@ fdds::Publisher* Participant::publisher(const std::string& partition) {
     fdds::PublisherQos q = fdds::PUBLISHER_QOS_DEFAULT;
     if (!partition.empty()) q.partition().push_back(partition.c_str());
     pub = participant_->create_publisher(q);
-    if (!pub) throw std::runtime_error("dds: cannot create a publisher (partition '" + partition + "')");
+    if (!pub)
+      throw std::runtime_error("dds: cannot create a publisher (partition '" + partition + "')");
   }
   return pub;
 }
@@ -332,7 +362,8 @@ fdds::Subscriber* Participant::subscriber(const std::string& partition) {
     fdds::SubscriberQos q = fdds::SUBSCRIBER_QOS_DEFAULT;
     if (!partition.empty()) q.partition().push_back(partition.c_str());
     sub = participant_->create_subscriber(q);
-    if (!sub) throw std::runtime_error("dds: cannot create a subscriber (partition '" + partition + "')");
+    if (!sub)
+      throw std::runtime_error("dds: cannot create a subscriber (partition '" + partition + "')");
   }
   return sub;
 }
@@ -350,22 +381,28 @@ fdds::Topic* Participant::make_topic(const std::string& name, const std::string&
 }
 
 fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& profile,
-                                      fdds::DataWriterListener* listener, const std::string& partition) {
-  fdds::DataWriter* w = publisher(partition)->create_datawriter_with_profile(topic, profile, listener);
+                                      fdds::DataWriterListener* listener,
+                                      const std::string& partition) {
+  fdds::DataWriter* w =
+      publisher(partition)->create_datawriter_with_profile(topic, profile, listener);
   if (!w)
-    throw std::runtime_error("dds: no writer of " + topic->get_name() + " (profile '" + profile + "'" +
-                             (partition.empty() ? "" : ", partition " + partition) + ")" +
-                             (security_dir().empty() ? "" : ": or the permissions do not grant it"));
+    throw std::runtime_error(
+        "dds: no writer of " + topic->get_name() + " (profile '" + profile + "'" +
+        (partition.empty() ? "" : ", partition " + partition) + ")" +
+        (security_dir().empty() ? "" : ": or the permissions do not grant it"));
   return w;
 }
 
 fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& profile,
-                                      fdds::DataReaderListener* listener, const std::string& partition) {
-  fdds::DataReader* r = subscriber(partition)->create_datareader_with_profile(topic, profile, listener);
+                                      fdds::DataReaderListener* listener,
+                                      const std::string& partition) {
+  fdds::DataReader* r =
+      subscriber(partition)->create_datareader_with_profile(topic, profile, listener);
   if (!r)
-    throw std::runtime_error("dds: no reader of " + topic->get_name() + " (profile '" + profile + "'" +
-                             (partition.empty() ? "" : ", partition " + partition) + ")" +
-                             (security_dir().empty() ? "" : ": or the permissions do not grant it"));
+    throw std::runtime_error(
+        "dds: no reader of " + topic->get_name() + " (profile '" + profile + "'" +
+        (partition.empty() ? "" : ", partition " + partition) + ")" +
+        (security_dir().empty() ? "" : ": or the permissions do not grant it"));
   return r;
 }
 

@@ -61,7 +61,8 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
     out.discovery = Discovery::kServer;
   else if (discovery != "peers")
     r.problem(root["discovery"], "discovery", "must be peers or server");
-  out.server_port = static_cast<std::uint16_t>(r.whole(root, "", "discovery_port", 65535, 11811, 1024));
+  out.server_port =
+      static_cast<std::uint16_t>(r.whole(root, "", "discovery_port", 65535, 11811, 1024));
 
   const YAML::Node hosts = r.child(root, "", "hosts", true);
   if (hosts.IsDefined() && (!hosts.IsMap() || hosts.size() == 0))
@@ -81,20 +82,22 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
       else if (h.name == "discovery_server")
         r.problem(kv.first, key, "is the name of the server's own profile: choose another");
       if (!n.IsMap()) {
-        r.problem(n, key, "must be a mapping (address, services, robots, robots_per_process, exec)");
+        r.problem(n, key,
+                  "must be a mapping (address, services, robots, robots_per_process, exec)");
         continue;
       }
       r.only(n, key, {"address", "services", "robots", "robots_per_process", "exec"});
       // (0 when absent: the run's --robots-per-process.)
-      h.robots_per_process =
-          static_cast<int>(r.whole(n, key, "robots_per_process", service::kMaxAgentsPerProcess, 0, 1));
+      h.robots_per_process = static_cast<int>(
+          r.whole(n, key, "robots_per_process", service::kMaxAgentsPerProcess, 0, 1));
       h.address = r.text(n, key, "address");
       in_addr parsed{};
       if (h.address.empty() && n["address"].IsDefined()) {
         r.problem(n["address"], key + ".address", "must be an IPv4 address");
       } else if (!h.address.empty()) {
         if (inet_pton(AF_INET, h.address.c_str(), &parsed) != 1 || parsed.s_addr == 0)
-          r.problem(n["address"], key + ".address", "'" + h.address + "' is not an IPv4 address of an interface");
+          r.problem(n["address"], key + ".address",
+                    "'" + h.address + "' is not an IPv4 address of an interface");
         else if (const auto [at, fresh] = address_host.emplace(h.address, h.name); !fresh)
           r.problem(n["address"], key + ".address", "also the address of host " + at->second);
       }
@@ -102,27 +105,32 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
       h.services = strings(r, yaml::at(n, "services"), key + ".services");
       for (const auto& s : h.services) {
         if (std::find(kServices.begin(), kServices.end(), s) == kServices.end())
-          r.problem(n["services"], key + ".services", "unknown service '" + s + "' (sim, manager, recorder, discovery_server)");
+          r.problem(n["services"], key + ".services",
+                    "unknown service '" + s + "' (sim, manager, recorder, discovery_server)");
         else if (const auto [at, fresh] = service_host.emplace(s, h.name); !fresh)
           r.problem(n["services"], key + ".services", s + " is already on host " + at->second);
       }
       const YAML::Node robots = yaml::at(n, "robots");
-      if (robots.IsDefined() && !robots.IsSequence()) r.problem(robots, key + ".robots", "must be a list of robot ids");
+      if (robots.IsDefined() && !robots.IsSequence())
+        r.problem(robots, key + ".robots", "must be a list of robot ids");
       for (std::size_t i = 0; robots.IsSequence() && i < robots.size(); ++i) {
         const std::string at_key = key + ".robots[" + std::to_string(i) + "]";
         std::uint32_t id = 0;
         try {
           const double v = robots[i].as<double>();
-          if (v < 0 || v > 4294967295.0 || v != std::floor(v)) throw YAML::Exception(YAML::Mark(), "");
+          if (v < 0 || v > 4294967295.0 || v != std::floor(v))
+            throw YAML::Exception(YAML::Mark(), "");
           id = static_cast<std::uint32_t>(v);
         } catch (const YAML::Exception&) {
           r.problem(robots[i], at_key, "must be a robot id");
           continue;
         }
         if (std::find(robot_ids.begin(), robot_ids.end(), id) == robot_ids.end())
-          r.problem(robots[i], at_key, "robot " + std::to_string(id) + " is not a robot of the scenario");
+          r.problem(robots[i], at_key,
+                    "robot " + std::to_string(id) + " is not a robot of the scenario");
         else if (const auto [at, fresh] = robot_host.emplace(id, h.name); !fresh)
-          r.problem(robots[i], at_key, "robot " + std::to_string(id) + " is already on host " + at->second);
+          r.problem(robots[i], at_key,
+                    "robot " + std::to_string(id) + " is already on host " + at->second);
         else
           h.robots.push_back(id);
       }
@@ -132,14 +140,14 @@ HostsFile load_hosts(const std::string& path, const std::vector<std::uint32_t>& 
   if (hosts.IsDefined() && hosts.IsMap() && hosts.size() > 0) {
     for (const auto& s : kServices) {
       const bool wanted = s != "discovery_server" || out.discovery == Discovery::kServer;
-      if (wanted && !service_host.count(s))
-        r.problem(hosts, "hosts", "no host runs the " + s);
+      if (wanted && !service_host.count(s)) r.problem(hosts, "hosts", "no host runs the " + s);
       if (!wanted && service_host.count(s))
         r.problem(hosts, "hosts." + service_host[s] + ".services",
                   "a discovery_server needs discovery: server");
     }
     for (const auto id : robot_ids)
-      if (!robot_host.count(id)) r.problem(hosts, "hosts", "no host runs robot " + std::to_string(id));
+      if (!robot_host.count(id))
+        r.problem(hosts, "hosts", "no host runs robot " + std::to_string(id));
   }
   r.throw_if_any();
   return out;
@@ -150,7 +158,8 @@ namespace {
 using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
 
-XMLElement* add(XMLDocument& doc, XMLElement* parent, const char* name, const std::string& text = "") {
+XMLElement* add(XMLDocument& doc, XMLElement* parent, const char* name,
+                const std::string& text = "") {
   XMLElement* e = doc.NewElement(name);
   if (!text.empty()) e->SetText(text.c_str());
   parent->InsertEndChild(e);
@@ -198,7 +207,8 @@ void strip_comments(tinyxml2::XMLNode* node) {
 }
 
 void save(XMLDocument& doc, const std::string& file) {
-  if (doc.SaveFile(file.c_str()) != tinyxml2::XML_SUCCESS) throw InputError(file + ": cannot write");
+  if (doc.SaveFile(file.c_str()) != tinyxml2::XML_SUCCESS)
+    throw InputError(file + ": cannot write");
 }
 
 }  // namespace
@@ -207,23 +217,32 @@ std::map<std::string, std::string> write_host_profiles(const HostsFile& hosts,
                                                        const std::string& base,
                                                        const std::string& dir) {
   fs::create_directories(dir);
-  const Host* server = hosts.discovery == Discovery::kServer ? &hosts.host_of("discovery_server") : nullptr;
+  const Host* server =
+      hosts.discovery == Discovery::kServer ? &hosts.host_of("discovery_server") : nullptr;
   std::map<std::string, std::string> files;
   for (const auto& h : hosts.hosts) {
     XMLDocument doc;
     if (doc.LoadFile(base.c_str()) != tinyxml2::XML_SUCCESS)
       throw InputError(base + ": not a readable XML profiles file (" + doc.ErrorStr() + ")");
-    XMLElement* profiles = doc.RootElement() ? doc.RootElement()->FirstChildElement("profiles") : nullptr;
+    XMLElement* profiles =
+        doc.RootElement() ? doc.RootElement()->FirstChildElement("profiles") : nullptr;
     XMLElement* participant = profiles ? profiles->FirstChildElement("participant") : nullptr;
-    while (participant && std::string(participant->Attribute("profile_name") ? participant->Attribute("profile_name") : "") != "echelon.participant")
+    while (participant && std::string(participant->Attribute("profile_name")
+                                          ? participant->Attribute("profile_name")
+                                          : "") != "echelon.participant")
       participant = participant->NextSiblingElement("participant");
     XMLElement* rtps = participant ? participant->FirstChildElement("rtps") : nullptr;
-    if (!rtps) throw InputError(base + ": no <participant profile_name=\"echelon.participant\"> with <rtps> to adapt to host " + h.name);
+    if (!rtps)
+      throw InputError(
+          base +
+          ": no <participant profile_name=\"echelon.participant\"> with <rtps> to adapt to host " +
+          h.name);
 
     // The base's comments describe the base (loopback, shared memory): not this host's file.
     strip_comments(&doc);
     // The base's transports go (loopback and shared memory); the host's UDP comes instead.
-    if (XMLElement* old = profiles->FirstChildElement("transport_descriptors")) profiles->DeleteChild(old);
+    if (XMLElement* old = profiles->FirstChildElement("transport_descriptors"))
+      profiles->DeleteChild(old);
     XMLElement* descriptors = doc.NewElement("transport_descriptors");
     profiles->InsertFirstChild(descriptors);
     host_transport(doc, descriptors, h.address);
@@ -237,7 +256,8 @@ std::map<std::string, std::string> write_host_profiles(const HostsFile& hosts,
     if (server) {
       // A client of the one server: it learns of the others' endpoints from the server only,
       // and talks to them directly.
-      if (XMLElement* old = discovery->FirstChildElement("discoveryProtocol")) discovery->DeleteChild(old);
+      if (XMLElement* old = discovery->FirstChildElement("discoveryProtocol"))
+        discovery->DeleteChild(old);
       XMLElement* protocol = doc.NewElement("discoveryProtocol");
       protocol->SetText("CLIENT");
       discovery->InsertFirstChild(protocol);
@@ -245,14 +265,23 @@ std::map<std::string, std::string> write_host_profiles(const HostsFile& hosts,
       discovery->InsertAfterChild(protocol, list);
       XMLElement* remote = add(doc, list, "RemoteServer");
       remote->SetAttribute("prefix", kDiscoveryServerPrefix);
-      add_locator(doc, add(doc, remote, "metatrafficUnicastLocatorList"), server->address, hosts.server_port);
+      add_locator(doc, add(doc, remote, "metatrafficUnicastLocatorList"), server->address,
+                  hosts.server_port);
     } else {
       XMLElement* peers = add(doc, builtin, "initialPeersList");
       for (const auto& other : hosts.hosts) add_locator(doc, peers, other.address, 0);
     }
     // After the XML declaration, which must come first.
-    tinyxml2::XMLNode* declaration = doc.FirstChild() && doc.FirstChild()->ToDeclaration() ? doc.FirstChild() : nullptr;
-    auto* note = doc.NewComment((" Generated by echelon from " + base + " and " + hosts.file + " for host " + h.name + ": UDP on " + h.address + " only, " + (server ? "a client of the discovery server on " + server->address + ":" + std::to_string(hosts.server_port) : std::string("initial peers on every host")) + ". ").c_str());
+    tinyxml2::XMLNode* declaration =
+        doc.FirstChild() && doc.FirstChild()->ToDeclaration() ? doc.FirstChild() : nullptr;
+    auto* note =
+        doc.NewComment((" Generated by echelon from " + base + " and " + hosts.file + " for host " +
+                        h.name + ": UDP on " + h.address + " only, " +
+                        (server ? "a client of the discovery server on " + server->address + ":" +
+                                      std::to_string(hosts.server_port)
+                                : std::string("initial peers on every host")) +
+                        ". ")
+                           .c_str());
     if (declaration)
       doc.InsertAfterChild(declaration, note);
     else
@@ -264,7 +293,9 @@ std::map<std::string, std::string> write_host_profiles(const HostsFile& hosts,
   if (server) {
     XMLDocument doc;
     doc.InsertEndChild(doc.NewDeclaration());
-    doc.InsertEndChild(doc.NewComment((" The discovery server of " + hosts.file + " (fast-discovery-server -x this file). ").c_str()));
+    doc.InsertEndChild(doc.NewComment(
+        (" The discovery server of " + hosts.file + " (fast-discovery-server -x this file). ")
+            .c_str()));
     XMLElement* dds = doc.NewElement("dds");
     dds->SetAttribute("xmlns", "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles");
     doc.InsertEndChild(dds);
@@ -284,7 +315,8 @@ std::map<std::string, std::string> write_host_profiles(const HostsFile& hosts,
     // of the old one has run out and it pings again.
     add(doc, add(doc, discovery, "leaseDuration"), "sec", std::to_string(kDiscoveryServerLeaseS));
     add(doc, add(doc, discovery, "leaseAnnouncement"), "sec", "1");
-    add_locator(doc, add(doc, builtin, "metatrafficUnicastLocatorList"), server->address, hosts.server_port);
+    add_locator(doc, add(doc, builtin, "metatrafficUnicastLocatorList"), server->address,
+                hosts.server_port);
     const std::string file = (fs::path(dir) / "discovery_server.xml").string();
     save(doc, file);
     files["discovery_server"] = file;

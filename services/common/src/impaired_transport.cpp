@@ -20,7 +20,9 @@ using eprosima::fastrtps::rtps::Locator_t;
 using eprosima::fastrtps::rtps::octet;
 
 WireImpairment::WireImpairment(std::uint32_t self, formation::NetworkSpec network)
-    : self_(self), network_(std::move(network)), rng_(network_.seed * 0x9e3779b97f4a7c15ULL + self) {}
+    : self_(self),
+      network_(std::move(network)),
+      rng_(network_.seed * 0x9e3779b97f4a7c15ULL + self) {}
 
 void WireImpairment::learn(const GuidPrefix& prefix, std::uint32_t robot) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -51,7 +53,8 @@ WireImpairment::Fate WireImpairment::decide(const std::uint8_t* prefix, std::siz
   double loss = im.loss;
   if (im.burst) {
     bool& bad = bad_[who->second];
-    bad = bad ? uniform_(rng_) >= im.burst->p_bad_to_good : uniform_(rng_) < im.burst->p_good_to_bad;
+    bad =
+        bad ? uniform_(rng_) >= im.burst->p_bad_to_good : uniform_(rng_) < im.burst->p_good_to_bad;
     loss = bad ? im.burst->loss_bad : im.burst->loss_good;
   }
   const auto delay = [&] { return std::max(0.0, im.delay_ms + im.jitter_ms * gauss_(rng_)); };
@@ -249,7 +252,8 @@ void impair_transports(fdds::DomainParticipantQos& qos, std::shared_ptr<WireImpa
     if (std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(t))
       out.push_back(std::make_shared<ImpairedDescriptor>(t, wire));
   if (out.empty())
-    throw std::runtime_error("network.model transport: the participant profile has no UDPv4 transport to impair");
+    throw std::runtime_error(
+        "network.model transport: the participant profile has no UDPv4 transport to impair");
   qos.transport().user_transports = out;
   qos.transport().use_builtin_transports = false;
 }

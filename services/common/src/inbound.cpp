@@ -19,7 +19,8 @@ std::optional<std::string> pose_problem(const char* what, double x, double y, do
                                         double speed, double yaw_rate) {
   for (double v : {x, y, phi, speed, yaw_rate})
     if (!std::isfinite(v)) return std::string(what) + ": a value is not a finite number";
-  if (std::abs(x) > kMaxCoordinateM || std::abs(y) > kMaxCoordinateM || std::abs(phi) > kMaxCoordinateM)
+  if (std::abs(x) > kMaxCoordinateM || std::abs(y) > kMaxCoordinateM ||
+      std::abs(phi) > kMaxCoordinateM)
     return std::string(what) + ": position or heading out of range";
   if (std::abs(speed) > kMaxSpeedMps || std::abs(yaw_rate) > kMaxSpeedMps)
     return std::string(what) + ": speed or yaw rate out of range";
@@ -39,7 +40,8 @@ Bounds Bounds::of(const Scenario& sc) {
     b.robots.push_back(r.id);
     b.max_torque_nm[r.id] = r.model.params().max_torque_nm;
   }
-  b.final_tick = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s));
+  b.final_tick =
+      static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s));
   return b;
 }
 
@@ -47,7 +49,8 @@ bool Bounds::has(std::uint32_t id) const { return max_torque_nm.count(id) > 0; }
 
 std::optional<std::string> check(const msg::WheelTorque& m, const Bounds& b) {
   if (!b.has(m.robot_id())) return "no " + robot_name(m.robot_id()) + " in this run";
-  if (m.tick() > b.final_tick) return "tick " + std::to_string(m.tick()) + " is after the run's end";
+  if (m.tick() > b.final_tick)
+    return "tick " + std::to_string(m.tick()) + " is after the run's end";
   if (m.status() == formation::kNoCommandStatus) return std::nullopt;
   // The relative slack: a command at the limit, rounded, is the limit.
   const double max = b.max_torque_nm.at(m.robot_id());
@@ -81,21 +84,24 @@ std::optional<std::string> check(const msg::FormationPlan& m, const Bounds& b) {
 }
 
 std::optional<std::string> check(const msg::WorldState& m, const Bounds& b) {
-  if (m.tick() > b.final_tick) return "tick " + std::to_string(m.tick()) + " is after the run's end";
+  if (m.tick() > b.final_tick)
+    return "tick " + std::to_string(m.tick()) + " is after the run's end";
   if (!std::isfinite(m.t()) || m.t() < 0.0) return "time is not a finite number >= 0";
   for (const auto& r : m.robots()) {
     if (!b.has(r.robot_id())) return "no " + robot_name(r.robot_id()) + " in this run";
     // A state that is not finite reaches the agent, which brakes on it (the simulator's word
     // about a robot's own sensing); only ranges the cores cannot take are refused.
     for (double v : {r.x(), r.y(), r.phi()})
-      if (std::isfinite(v) && std::abs(v) > kMaxCoordinateM) return robot_name(r.robot_id()) + ": position out of range";
+      if (std::isfinite(v) && std::abs(v) > kMaxCoordinateM)
+        return robot_name(r.robot_id()) + ": position out of range";
   }
   return std::nullopt;
 }
 
 std::optional<std::string> check(const msg::LinkStatus& m, const Bounds& b) {
   if (!b.has(m.from_id()) || !b.has(m.to_id()))
-    return "link " + std::to_string(m.from_id()) + " -> " + std::to_string(m.to_id()) + " is not of this run";
+    return "link " + std::to_string(m.from_id()) + " -> " + std::to_string(m.to_id()) +
+           " is not of this run";
   return std::nullopt;
 }
 
@@ -103,7 +109,8 @@ double latency_ms(std::int64_t now_ns, std::int64_t sent_ns) {
   // Both are wall clock stamps near each other; a forged one far away would overflow the
   // difference: the distance is checked in doubles first (found by UBSan).
   constexpr double kDayNs = 86'400e9;
-  if (!(std::abs(static_cast<double>(now_ns) - static_cast<double>(sent_ns)) <= kDayNs)) return std::nan("");
+  if (!(std::abs(static_cast<double>(now_ns) - static_cast<double>(sent_ns)) <= kDayNs))
+    return std::nan("");
   return static_cast<double>(now_ns - sent_ns) * 1e-6;
 }
 
@@ -123,7 +130,8 @@ std::uint64_t Refusals::total() const {
 
 void Refusals::log_totals() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  for (const auto& [topic, c] : count_) log::warn("{}: {} sample(s) on {} refused over the run", who_, c, topic);
+  for (const auto& [topic, c] : count_)
+    log::warn("{}: {} sample(s) on {} refused over the run", who_, c, topic);
 }
 
 }  // namespace echelon::inbound

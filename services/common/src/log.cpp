@@ -20,8 +20,11 @@ void init(const std::string& level, const std::string& name) {
 void resources(const std::string& who) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6; };
-  info("{}: peak resident memory {:.1f} MB, CPU {:.2f} s", who, static_cast<double>(usage.ru_maxrss) / 1024.0,
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
+  info("{}: peak resident memory {:.1f} MB, CPU {:.2f} s", who,
+       static_cast<double>(usage.ru_maxrss) / 1024.0,
        seconds(usage.ru_utime) + seconds(usage.ru_stime));
 }
 

@@ -84,7 +84,8 @@ struct In {
   std::uint64_t le(int n) {
     if (!has(static_cast<std::size_t>(n))) throw InputError("truncated field");
     std::uint64_t v = 0;
-    for (int i = 0; i < n; ++i) v |= std::uint64_t{static_cast<unsigned char>(s[at + i])} << (8 * i);
+    for (int i = 0; i < n; ++i)
+      v |= std::uint64_t{static_cast<unsigned char>(s[at + i])} << (8 * i);
     at += static_cast<std::size_t>(n);
     return v;
   }
@@ -215,7 +216,8 @@ void finish(std::FILE* f, const std::string& path, std::uint64_t offset, std::ui
 
 std::uint32_t crc32(std::string_view bytes, std::uint32_t crc) {
   crc = ~crc;
-  for (const char ch : bytes) crc = kCrcTable[(crc ^ static_cast<unsigned char>(ch)) & 0xFF] ^ (crc >> 8);
+  for (const char ch : bytes)
+    crc = kCrcTable[(crc ^ static_cast<unsigned char>(ch)) & 0xFF] ^ (crc >> 8);
   return ~crc;
 }
 
@@ -295,8 +297,9 @@ void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64
   if (channel_id == 0 || channel_id > channel_records_.size())
     throw std::invalid_argument("mcap: no channel " + std::to_string(channel_id));
   if (!file_) return;  // failed before (or closed): nothing more is written
-  if (!chunk_.empty() && (chunk_.size() >= options_.chunk_bytes ||
-                          log_time_ns - std::min(log_time_ns, chunk_start_ns_) >= options_.chunk_span_ns))
+  if (!chunk_.empty() &&
+      (chunk_.size() >= options_.chunk_bytes ||
+       log_time_ns - std::min(log_time_ns, chunk_start_ns_) >= options_.chunk_span_ns))
     emit_chunk();
   if (chunk_index_.empty()) chunk_start_ns_ = chunk_end_ns_ = log_time_ns;
   chunk_start_ns_ = std::min(chunk_start_ns_, log_time_ns);
@@ -336,8 +339,8 @@ void Writer::emit_chunk() {
   std::string compression;
   if (options_.compression == Compression::kZstd) {
     compressed_.resize(ZSTD_compressBound(chunk_.size()));
-    const std::size_t n = ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(),
-                                        chunk_.size(), 3);
+    const std::size_t n =
+        ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), 3);
     if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
     payload = std::string_view(compressed_.data(), n);
     compression = "zstd";
@@ -351,8 +354,8 @@ void Writer::emit_chunk() {
   c.u64(payload.size());
   c.s.append(payload);
   const std::string chunk = record(kChunk, c.s);
-  ChunkIndex ci{chunk_start_ns_, chunk_end_ns_, offset_, chunk.size(), 0, payload.size(),
-                chunk_.size(), {}};
+  ChunkIndex ci{chunk_start_ns_, chunk_end_ns_, offset_, chunk.size(), 0,
+                payload.size(),  chunk_.size(), {}};
   // The chunk and its indexes in one write: a kill leaves both or neither (recover checks).
   std::string group = chunk;
   for (const auto& [channel, entries] : chunk_index_) {
@@ -458,7 +461,8 @@ Recovery recover(const std::string& path) {
   };
   In file{bytes, kMagic.size()};
   // The first record is the Header (the writer writes it with the magic, in one write).
-  if (bytes.size() < kMagic.size() + 9 || static_cast<std::uint8_t>(bytes[kMagic.size()]) != kHeader)
+  if (bytes.size() < kMagic.size() + 9 ||
+      static_cast<std::uint8_t>(bytes[kMagic.size()]) != kHeader)
     throw InputError(path + ": no Header record after the magic: not a recording this can mend");
   try {
     while (!torn && file.has(9)) {
@@ -499,7 +503,8 @@ Recovery recover(const std::string& path) {
         // What a chunk claims before anything is allocated for it: echelon's are 1 MiB.
         if (p.info.uncompressed > kMaxChunkBytes)
           throw InputError("a chunk claims " + std::to_string(p.info.uncompressed) +
-                           " bytes uncompressed (at most " + std::to_string(kMaxChunkBytes) + " are read)");
+                           " bytes uncompressed (at most " + std::to_string(kMaxChunkBytes) +
+                           " are read)");
         std::string plain;
         if (p.info.compression == "zstd") {
           plain.resize(p.info.uncompressed);

@@ -40,11 +40,12 @@ Client::Client(std::uint32_t domain, const std::string& profiles_file,
       formation_writer_(participant_.writer(topics_.request, "echelon.request")),
       net_writer_(participant_.writer(topics_.net_request, "echelon.request")) {
   participant_.reader(topics_.status, "echelon.request", &formation_answers_);
-  participant_.reader(topics_.net_status, "echelon.request", &net_answers_, dds::kAllRobotsPartition);
+  participant_.reader(topics_.net_status, "echelon.request", &net_answers_,
+                      dds::kAllRobotsPartition);
 }
 
-FormationAnswer Client::formation(const std::string& command, const std::string& shape,
-                                  double at_s, std::chrono::milliseconds timeout) {
+FormationAnswer Client::formation(const std::string& command, const std::string& shape, double at_s,
+                                  std::chrono::milliseconds timeout) {
   std::lock_guard lock(mutex_);
   FormationAnswer out;
   if (!dds::Participant::wait_for_readers(formation_writer_, 1, timeout)) {

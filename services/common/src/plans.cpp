@@ -30,8 +30,8 @@ std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::P
 }
 
 bool wait_for(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
-              std::size_t expected, std::chrono::milliseconds timeout, const inbound::Bounds& bounds,
-              inbound::Refusals& refusals) {
+              std::size_t expected, std::chrono::milliseconds timeout,
+              const inbound::Bounds& bounds, inbound::Refusals& refusals) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (plans.size() < expected && std::chrono::steady_clock::now() < end && !dds::g_stop) {
     take(inbox, plans, bounds, refusals);

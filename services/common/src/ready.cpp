@@ -34,12 +34,14 @@ std::optional<std::string> partition_of(const std::string& name) {
     return dds::robot_partition(id);
   }
   if (name.rfind(prefix, 0) != 0) return std::nullopt;
-  const std::string service = name.substr(prefix.size(), name.find('.', prefix.size()) - prefix.size());
+  const std::string service =
+      name.substr(prefix.size(), name.find('.', prefix.size()) - prefix.size());
   if (service.empty()) return std::nullopt;
   return dds::service_partition(service);
 }
 
-dds::fdds::DataWriter* speaker(dds::Participant& p, const dds::Topics& topics, const std::string& name) {
+dds::fdds::DataWriter* speaker(dds::Participant& p, const dds::Topics& topics,
+                               const std::string& name) {
   const auto partition = partition_of(name);
   if (!partition) throw std::invalid_argument("ready: " + name + " names no robot or service");
   return p.writer(topics.ready, "echelon.ready", nullptr, *partition);
@@ -64,10 +66,11 @@ bool wait_for(dds::Inbox<msg::ServiceReady>& inbox, std::size_t expected,
     const auto now = std::chrono::steady_clock::now();
     if (now >= end) return false;
     inbox.drain(items, std::chrono::duration_cast<std::chrono::microseconds>(
-                           std::min<std::chrono::steady_clock::duration>(end - now,
-                                                                         std::chrono::milliseconds(50))));
+                           std::min<std::chrono::steady_clock::duration>(
+                               end - now, std::chrono::milliseconds(50))));
     for (const auto& it : items)
-      if (of.empty() || of.count(it.data.name().to_string())) names.insert(it.data.name().to_string());
+      if (of.empty() || of.count(it.data.name().to_string()))
+        names.insert(it.data.name().to_string());
     items.clear();
   }
   return names.size() >= expected;

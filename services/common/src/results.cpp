@@ -2,11 +2,11 @@
 
 #include <cinttypes>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -28,10 +28,9 @@ std::string J(double v) {
   std::snprintf(b, sizeof b, "%.9g", v);
   return b;
 }
-const std::vector<std::string> kHeader = {"tick", "t",       "robot", "x",     "y",   "phi",
-                                          "speed", "yaw_rate", "wl",    "wr",    "x_d", "y_d",
-                                          "error", "tau_l",   "tau_r", "status", "safety",
-                                          "safety_change"};
+const std::vector<std::string> kHeader = {
+    "tick", "t",   "robot", "x",     "y",     "phi",   "speed",  "yaw_rate", "wl",
+    "wr",   "x_d", "y_d",   "error", "tau_l", "tau_r", "status", "safety",   "safety_change"};
 
 struct File {
   std::FILE* f;
@@ -40,20 +39,22 @@ struct File {
   }
 };
 
-
 void write_header(std::FILE* f) {
-  for (std::size_t i = 0; i < kHeader.size(); ++i) std::fprintf(f, "%s%s", i ? "," : "", kHeader[i].c_str());
+  for (std::size_t i = 0; i < kHeader.size(); ++i)
+    std::fprintf(f, "%s%s", i ? "," : "", kHeader[i].c_str());
   std::fprintf(f, "\n");
 }
 
 // %.17g: the file holds the doubles exactly, so two runs can be compared byte for byte.
 void write_row(std::FILE* f, const formation::TrajectoryRow& r) {
   std::fprintf(f,
-               "%" PRIu64 ",%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+               "%" PRIu64
+               ",%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                "%.17g,%.17g,%.17g,%u,%u,%.17g\n",
                r.tick, r.t_s, r.robot, r.x_m, r.y_m, r.phi_rad, r.speed_mps, r.yaw_rate_radps,
                r.wl_radps, r.wr_radps, r.x_d_m, r.y_d_m, r.error_m, r.tau_l_nm, r.tau_r_nm,
-               static_cast<unsigned>(r.status), static_cast<unsigned>(r.safety), r.safety_change_nm);
+               static_cast<unsigned>(r.status), static_cast<unsigned>(r.safety),
+               r.safety_change_nm);
 }
 
 }  // namespace
@@ -76,7 +77,8 @@ TrajectoryAppender::TrajectoryAppender(const std::string& path, std::size_t robo
     std::ifstream in(path, std::ios::binary);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     in.close();
-    std::filesystem::resize_file(path, text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+    std::filesystem::resize_file(path,
+                                 text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
     if (std::filesystem::file_size(path) > 0) resumed = read_trajectory(path);
     if (!resumed.empty()) {
       const std::uint64_t last = resumed.back().tick;
@@ -161,8 +163,9 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
     notes.push_back(std::to_string(expected - ticks) + " of " + std::to_string(expected) +
                     " ticks have no rows");
   if (sc.run.network.radio && tally.channel_partial())
-    notes.push_back("the channel's arrivals of part of the run only (a recorder restarted, or results "
-                    "recovered from the rows): its delivery figures understate it");
+    notes.push_back(
+        "the channel's arrivals of part of the run only (a recorder restarted, or results "
+        "recovered from the rows): its delivery figures understate it");
   if (tally.rows() == 0 || last_t < sc.metrics.window_start_s)
     notes.push_back("no row after the metrics window (from " + J(sc.metrics.window_start_s) +
                     " s): the errors after it are null");
@@ -184,8 +187,8 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
       << "  \"window_start_s\": " << J(sc.metrics.window_start_s) << ",\n"
       << "  \"settling_threshold_m\": " << J(sc.metrics.settling_threshold_m) << ",\n"
       << "  \"recording\": {\"ticks_expected\": " << expected << ", \"ticks_recorded\": " << ticks
-      << ", \"complete\": " << (ticks == expected ? "true" : "false") << ", \"gap_count\": "
-      << tally.gap_count() << ", \"gaps\": [";
+      << ", \"complete\": " << (ticks == expected ? "true" : "false")
+      << ", \"gap_count\": " << tally.gap_count() << ", \"gaps\": [";
   for (std::size_t i = 0; i < gaps.size(); ++i)
     out << (i ? ", " : "") << "[" << gaps[i].first << ", " << gaps[i].second << "]";
   out << "]},\n"
@@ -194,28 +197,30 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
       << "]},\n  \"contact\": {\"smallest_clearance_m\": " << J(contact.distance_m)
       << ", \"t_s\": " << J(contact.t_s) << ", \"robots\": [" << contact.a << ", " << contact.b
       << "]},\n  \"clearance\": {\"from_s\": " << J(sc.metrics.clearance_from_s)
-      << ", \"smallest_m\": " << J(clearance.distance_m)
-      << ", \"t_s\": " << J(clearance.t_s) << ", \"robots\": [" << clearance.a << ", " << clearance.b
+      << ", \"smallest_m\": " << J(clearance.distance_m) << ", \"t_s\": " << J(clearance.t_s)
+      << ", \"robots\": [" << clearance.a << ", " << clearance.b
       << "], \"safety_m\": " << J(sc.metrics.safety_clearance_m) << ", \"safe\": "
-      << (!clearance_measured                                        ? "null"
+      << (!clearance_measured                                     ? "null"
           : clearance.distance_m >= sc.metrics.safety_clearance_m ? "true"
-                                                                   : "false")
+                                                                  : "false")
       << "},\n";
   // The radio channel (network.model: ns3): per directed link, what it carried.
   if (sc.run.network.radio) {
     const auto links = tally.channel_links();
     std::uint64_t sent = 0, delivered = 0;
     for (const auto& l : links) sent += l.sent, delivered += l.delivered;
-    out << "  \"channel\": {\"model\": \"ns3\", \"complete\": " << (tally.channel_partial() ? "false" : "true")
-        << ", \"sent\": " << sent << ", \"delivered\": " << delivered
-        << ", \"delivery\": " << J(sent ? static_cast<double>(delivered) / sent : kNaN) << ", \"links\": [";
+    out << "  \"channel\": {\"model\": \"ns3\", \"complete\": "
+        << (tally.channel_partial() ? "false" : "true") << ", \"sent\": " << sent
+        << ", \"delivered\": " << delivered
+        << ", \"delivery\": " << J(sent ? static_cast<double>(delivered) / sent : kNaN)
+        << ", \"links\": [";
     for (std::size_t i = 0; i < links.size(); ++i) {
       const auto& l = links[i];
-      out << (i ? ", " : "") << "\n    {\"from\": " << l.from << ", \"to\": " << l.to << ", \"sent\": " << l.sent
-          << ", \"delivered\": " << l.delivered << ", \"delivery\": "
-          << J(l.sent ? static_cast<double>(l.delivered) / l.sent : kNaN) << ", \"mean_delay_ms\": "
-          << J(l.delivered ? l.delay_sum_ms / l.delivered : kNaN) << ", \"max_delay_ms\": "
-          << J(l.delivered ? l.delay_max_ms : kNaN) << "}";
+      out << (i ? ", " : "") << "\n    {\"from\": " << l.from << ", \"to\": " << l.to
+          << ", \"sent\": " << l.sent << ", \"delivered\": " << l.delivered
+          << ", \"delivery\": " << J(l.sent ? static_cast<double>(l.delivered) / l.sent : kNaN)
+          << ", \"mean_delay_ms\": " << J(l.delivered ? l.delay_sum_ms / l.delivered : kNaN)
+          << ", \"max_delay_ms\": " << J(l.delivered ? l.delay_max_ms : kNaN) << "}";
     }
     out << "]},\n";
   }
@@ -248,8 +253,9 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
           << ", \"configured_loss\": " << J(l.configured_loss) << ", \"received\": " << l.received
           << ", \"expected\": " << l.expected << ", \"loss\": " << J(l.loss)
           << ", \"median_latency_ms\": " << J(l.median_latency_ms)
-          << ", \"p99_latency_ms\": " << J(l.p99_latency_ms) << ", \"read_loss\": " << J(l.read_loss)
-          << "}" << (i + 1 < links.size() ? "," : "") << "\n";
+          << ", \"p99_latency_ms\": " << J(l.p99_latency_ms)
+          << ", \"read_loss\": " << J(l.read_loss) << "}" << (i + 1 < links.size() ? "," : "")
+          << "\n";
     }
     out << "  ]";
   }

@@ -35,11 +35,11 @@ fs::path relative_to(const std::string& file, const std::string& path) {
 sim::RobotParams read_robot(Reader& r, const YAML::Node& n, const std::string& prefix,
                             sim::ModelVariant& variant, formation::Footprint* footprint = nullptr,
                             sim::WatchdogParams* watchdog = nullptr) {
-  r.only(n, prefix,
-         {"half_track_m", "com_offset_m", "platform_mass_kg", "wheel_mass_kg",
-          "platform_inertia_kgm2", "wheel_spin_inertia_kgm2", "wheel_yaw_inertia_kgm2",
-          "wheel_radius_m", "max_torque_nm", "wheel_viscous_nms", "model", "footprint_length_m",
-          "footprint_width_m", "watchdog"});
+  r.only(
+      n, prefix,
+      {"half_track_m", "com_offset_m", "platform_mass_kg", "wheel_mass_kg", "platform_inertia_kgm2",
+       "wheel_spin_inertia_kgm2", "wheel_yaw_inertia_kgm2", "wheel_radius_m", "max_torque_nm",
+       "wheel_viscous_nms", "model", "footprint_length_m", "footprint_width_m", "watchdog"});
   if (footprint) {
     footprint->length_m = r.positive(n, prefix, "footprint_length_m", footprint->length_m);
     footprint->width_m = r.positive(n, prefix, "footprint_width_m", footprint->width_m);
@@ -49,7 +49,8 @@ sim::RobotParams read_robot(Reader& r, const YAML::Node& n, const std::string& p
     const YAML::Node w = r.child(n, prefix, "watchdog", false);
     r.only(w, wp, {"timeout_s", "deceleration_mps2", "settle_speed_mps"});
     watchdog->timeout_s = r.positive(w, wp, "timeout_s", watchdog->timeout_s);
-    watchdog->deceleration_mps2 = r.positive(w, wp, "deceleration_mps2", watchdog->deceleration_mps2);
+    watchdog->deceleration_mps2 =
+        r.positive(w, wp, "deceleration_mps2", watchdog->deceleration_mps2);
     watchdog->settle_speed_mps = r.positive(w, wp, "settle_speed_mps", watchdog->settle_speed_mps);
   }
   sim::RobotParams p{};
@@ -87,7 +88,8 @@ formation::Shape read_shape(Reader& r, const YAML::Node& n) {
       r.only(slot, prefix, {"reference", "distance_m", "angle_deg"});
       formation::Slot out;
       const std::string ref = r.text(slot, prefix, "reference");
-      if (ref == "previous") out.reference = formation::Slot::Reference::kPrevious;
+      if (ref == "previous")
+        out.reference = formation::Slot::Reference::kPrevious;
       else if (ref != "leader" && !ref.empty())
         r.problem(at(slot, "reference"), prefix + ".reference", "must be 'leader' or 'previous'");
       out.distance_m = r.positive(slot, prefix, "distance_m");
@@ -120,8 +122,8 @@ control::GeometrySpec read_geometry(Reader& r, const YAML::Node& g, const std::s
     spec.kind = K::kLemniscate;
     spec.amplitude_m = r.positive(g, prefix, "amplitude_m");
   } else if (kind == "sine") {
-    r.only(g, prefix, {"kind", "x_m", "y_m", "heading_deg", "amplitude_m", "wavelength_m",
-                       "length_m"});
+    r.only(g, prefix,
+           {"kind", "x_m", "y_m", "heading_deg", "amplitude_m", "wavelength_m", "length_m"});
     spec.kind = K::kSine;
     spec.amplitude_m = r.positive(g, prefix, "amplitude_m");
     spec.wavelength_m = r.positive(g, prefix, "wavelength_m");
@@ -223,8 +225,8 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   } catch (const YAML::Exception& e) {
     // Every value is checked where it is read; this is the net under a case that is not (the
     // fuzz target tests/fuzz/fuzz_scenario.cpp takes this message for a finding).
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg +
-                     " (" + std::string(kUncheckedYaml) + ")");
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg + " (" +
+                     std::string(kUncheckedYaml) + ")");
   }
 }
 
@@ -239,17 +241,20 @@ void read_radio(Reader& r, const YAML::Node& net, Scenario& sc) {
   formation::RadioSpec radio;
   const YAML::Node rn = r.child(net, "network", "radio", false);
   const std::string pre = "network.radio";
-  r.only(rn, pre, {"standard", "rate_mbps", "tx_power_dbm", "propagation", "exponent",
-                   "reference_loss_db", "nakagami_m", "send_spread_ms", "pose_rate_hz"});
+  r.only(rn, pre,
+         {"standard", "rate_mbps", "tx_power_dbm", "propagation", "exponent", "reference_loss_db",
+          "nakagami_m", "send_spread_ms", "pose_rate_hz"});
   if (rn.IsDefined()) {
     radio.standard = r.text(rn, pre, "standard", radio.standard);
     if (radio.standard != "80211a" && radio.standard != "80211g")
       r.problem(at(rn, "standard"), pre + ".standard", "must be 80211a or 80211g");
     radio.rate_mbps = r.positive(rn, pre, "rate_mbps", radio.rate_mbps);
     bool ofdm = false;
-    for (double rate : {6.0, 9.0, 12.0, 18.0, 24.0, 36.0, 48.0, 54.0}) ofdm = ofdm || rate == radio.rate_mbps;
+    for (double rate : {6.0, 9.0, 12.0, 18.0, 24.0, 36.0, 48.0, 54.0})
+      ofdm = ofdm || rate == radio.rate_mbps;
     if (!ofdm)
-      r.problem(at(rn, "rate_mbps"), pre + ".rate_mbps", "must be an OFDM rate: 6, 9, 12, 18, 24, 36, 48 or 54");
+      r.problem(at(rn, "rate_mbps"), pre + ".rate_mbps",
+                "must be an OFDM rate: 6, 9, 12, 18, 24, 36, 48 or 54");
     radio.tx_power_dbm = r.any(rn, pre, "tx_power_dbm", radio.tx_power_dbm);
     if (radio.tx_power_dbm < -30.0 || radio.tx_power_dbm > 30.0)
       r.problem(at(rn, "tx_power_dbm"), pre + ".tx_power_dbm", "must be from -30 to 30 dBm");
@@ -263,14 +268,16 @@ void read_radio(Reader& r, const YAML::Node& net, Scenario& sc) {
       r.problem(at(rn, "nakagami_m"), pre + ".nakagami_m", "must be 0 (no fading) or at least 0.5");
     radio.send_spread_ms = r.non_negative(rn, pre, "send_spread_ms", radio.send_spread_ms);
     if (radio.send_spread_ms * 1e-3 > sc.run.control_period_s * (1 + 1e-9))
-      r.problem(at(rn, "send_spread_ms"), pre + ".send_spread_ms", "must be at most the control period");
+      r.problem(at(rn, "send_spread_ms"), pre + ".send_spread_ms",
+                "must be at most the control period");
     // A whole number of control periods between two poses on the air.
     const double control_hz = 1.0 / sc.run.control_period_s;
     const double rate = r.positive(rn, pre, "pose_rate_hz", control_hz);
     const double every = control_hz / rate;
     if (rate > control_hz * (1 + 1e-9) || std::abs(every - std::round(every)) > 1e-6)
       r.problem(at(rn, "pose_rate_hz"), pre + ".pose_rate_hz",
-                "must be the control rate (" + std::to_string(control_hz) + " Hz) divided by a whole number");
+                "must be the control rate (" + std::to_string(control_hz) +
+                    " Hz) divided by a whole number");
     else
       radio.pose_every_ticks = static_cast<std::uint32_t>(std::llround(every));
   }
@@ -284,9 +291,10 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   Reader r(path);
   Scenario sc;
   sc.file = path;
-  r.only(root, "", {"name", "description", "duration_s", "seed", "timing", "robot_model",
-                    "controllers", "formation", "leader", "followers", "initial_poses", "link", "network",
-                    "disturbances", "metrics", "faults", "safety"});
+  r.only(root, "",
+         {"name", "description", "duration_s", "seed", "timing", "robot_model", "controllers",
+          "formation", "leader", "followers", "initial_poses", "link", "network", "disturbances",
+          "metrics", "faults", "safety"});
   sc.name = r.text(root, "", "name");
   sc.description = r.text(root, "", "description", std::string());
   sc.run.duration_s = r.positive(root, "", "duration_s");
@@ -300,19 +308,23 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
 
   // Timing.
   const YAML::Node timing = r.child(root, "", "timing", true);
-  r.only(timing, "timing", {"mode", "control_period_s", "physics_substeps", "torque_profile",
-                            "realtime_factor", "torque_lifespan_s"});
+  r.only(timing, "timing",
+         {"mode", "control_period_s", "physics_substeps", "torque_profile", "realtime_factor",
+          "torque_lifespan_s"});
   const std::string mode = r.text(timing, "timing", "mode");
-  if (mode == "realtime") sc.mode = TimingMode::kRealtime;
+  if (mode == "realtime")
+    sc.mode = TimingMode::kRealtime;
   else if (mode != "lockstep" && !mode.empty())
     r.problem(at(timing, "mode"), "timing.mode", "must be lockstep or realtime");
   sc.run.control_period_s = r.positive(timing, "timing", "control_period_s");
   // At most 10000 integration steps a control period (a 0.02 s period: 2 us steps).
-  sc.run.physics_substeps = static_cast<int>(r.whole(timing, "timing", "physics_substeps", 10000.0));
+  sc.run.physics_substeps =
+      static_cast<int>(r.whole(timing, "timing", "physics_substeps", 10000.0));
   if (sc.run.physics_substeps == 0 && at(timing, "physics_substeps").IsDefined())
     r.problem(at(timing, "physics_substeps"), "timing.physics_substeps", "must be > 0");
   const std::string profile = r.text(timing, "timing", "torque_profile", std::string("held"));
-  if (profile == "linear") sc.run.torque_profile = sim::TorqueProfile::kLinear;
+  if (profile == "linear")
+    sc.run.torque_profile = sim::TorqueProfile::kLinear;
   else if (profile != "held")
     r.problem(at(timing, "torque_profile"), "timing.torque_profile", "must be held or linear");
   // Real time: sim seconds per wall second (1 by default). Lockstep: an optional ceiling on
@@ -376,10 +388,11 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   {
     const YAML::Node tn = cr.child(ctrl, cp, "transition", false);
     const std::string tp = pre("transition");
-    cr.only(tn, tp,
-            {"max_speed_mps", "max_accel_mps2", "brake_mps2", "max_yaw_rate_radps", "merge_time_s",
-             "clearance_m", "min_clearance_m", "at_slot_m", "at_slot_heading_rad", "grid_s",
-             "horizon_s", "check_step_s", "replan_error_m", "replan_interval_s", "input_timeout_s"});
+    cr.only(
+        tn, tp,
+        {"max_speed_mps", "max_accel_mps2", "brake_mps2", "max_yaw_rate_radps", "merge_time_s",
+         "clearance_m", "min_clearance_m", "at_slot_m", "at_slot_heading_rad", "grid_s",
+         "horizon_s", "check_step_s", "replan_error_m", "replan_interval_s", "input_timeout_s"});
     for (auto [key, value] :
          {std::pair{"max_speed_mps", &transition.max_speed_mps},
           std::pair{"max_accel_mps2", &transition.max_accel_mps2},
@@ -388,15 +401,15 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
           std::pair{"merge_time_s", &transition.merge_time_s},
           std::pair{"at_slot_m", &transition.at_slot_m},
           std::pair{"at_slot_heading_rad", &transition.at_slot_heading_rad},
-          std::pair{"grid_s", &transition.grid_s},
-          std::pair{"horizon_s", &transition.horizon_s},
+          std::pair{"grid_s", &transition.grid_s}, std::pair{"horizon_s", &transition.horizon_s},
           std::pair{"check_step_s", &transition.check_step_s},
           std::pair{"replan_error_m", &transition.replan_error_m},
           std::pair{"replan_interval_s", &transition.replan_interval_s},
           std::pair{"input_timeout_s", &transition.input_timeout_s}})
       *value = cr.positive(tn, tp, key, *value);
     transition.clearance_m = cr.non_negative(tn, tp, "clearance_m", transition.clearance_m);
-    transition.min_clearance_m = cr.non_negative(tn, tp, "min_clearance_m", transition.min_clearance_m);
+    transition.min_clearance_m =
+        cr.non_negative(tn, tp, "min_clearance_m", transition.min_clearance_m);
     if (tn.IsMap() && tn["min_clearance_m"] && transition.min_clearance_m > transition.clearance_m)
       cr.problem(at(tn, "min_clearance_m"), Reader::join(tp, "min_clearance_m"),
                  "must not be larger than clearance_m");
@@ -406,12 +419,14 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   std::shared_ptr<const control::FollowerRules> follower_rules;
   std::shared_ptr<const control::KinematicRules> kinematic_rules;
   try {
-    follower_rules = std::make_shared<control::FollowerRules>(control::FollowerRules::load(rules_dir));
+    follower_rules =
+        std::make_shared<control::FollowerRules>(control::FollowerRules::load(rules_dir));
     kinematic_rules =
         std::make_shared<control::KinematicRules>(control::KinematicRules::load(rules_dir));
   } catch (const fuzzy::LoadError& e) {
     // No controllers node at all (a file that is not a scenario): no line to name.
-    cr.problem(ctrl.IsMap() ? at(ctrl, "rules_dir") : YAML::Node(YAML::NodeType::Undefined), pre("rules_dir"), e.what());
+    cr.problem(ctrl.IsMap() ? at(ctrl, "rules_dir") : YAML::Node(YAML::NodeType::Undefined),
+               pre("rules_dir"), e.what());
   }
 
   std::optional<sim::RobotModel> valid_model;
@@ -422,35 +437,40 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
     r.throw_if_any();
   }
   const sim::RobotModel& model = *valid_model;
-  const control::VelocityLoopParams loop{model.reduced().mass_u, model.reduced().inertia_w,
-                                         model.reduced().mcd, model.r(), model.b(),
+  const control::VelocityLoopParams loop{model.reduced().mass_u,
+                                         model.reduced().inertia_w,
+                                         model.reduced().mcd,
+                                         model.r(),
+                                         model.b(),
                                          model.max_torque_nm(),
                                          cr.positive(vl, pre("velocity_loop"), "speed_gain_per_s"),
                                          cr.positive(vl, pre("velocity_loop"), "yaw_gain_per_s")};
-  control::FollowerParams follower{
-      model.max_torque_nm(), cr.positive(fo, pre("follower"), "max_reference_age_s"),
-      cr.non_negative(fo, pre("follower"), "brake_speed_gain"),
-      cr.non_negative(fo, pre("follower"), "brake_yaw_gain"),
-      {cr.positive(fo, pre("follower"), "derivative_time_constant_s"),
-       cr.positive(fo, pre("follower"), "heading_blend_speed_mps"),
-       cr.flag(fo, pre("follower"), "approach_backward")}};
+  control::FollowerParams follower{model.max_torque_nm(),
+                                   cr.positive(fo, pre("follower"), "max_reference_age_s"),
+                                   cr.non_negative(fo, pre("follower"), "brake_speed_gain"),
+                                   cr.non_negative(fo, pre("follower"), "brake_yaw_gain"),
+                                   {cr.positive(fo, pre("follower"), "derivative_time_constant_s"),
+                                    cr.positive(fo, pre("follower"), "heading_blend_speed_mps"),
+                                    cr.flag(fo, pre("follower"), "approach_backward")}};
   control::KinematicParams kinematic{
       {cr.positive(ki, pre("kinematic"), "derivative_time_constant_s"),
        cr.positive(ki, pre("kinematic"), "heading_blend_speed_mps"),
        cr.flag(ki, pre("kinematic"), "approach_backward")},
       cr.flag(ki, pre("kinematic"), "feedforward"),
-      cr.positive(ki, pre("kinematic"), "max_wheel_speed_radps"), model.r(), model.b()};
+      cr.positive(ki, pre("kinematic"), "max_wheel_speed_radps"),
+      model.r(),
+      model.b()};
   control::DesaiParams desai{cr.positive(de, pre("desai"), "lookahead_m"),
                              cr.positive(de, pre("desai"), "heading_blend_speed_mps"),
                              cr.positive(de, pre("desai"), "distance_gain_per_s"),
                              cr.positive(de, pre("desai"), "bearing_gain_per_s"),
-                             cr.positive(de, pre("desai"), "max_wheel_speed_radps"), model.r(),
+                             cr.positive(de, pre("desai"), "max_wheel_speed_radps"),
+                             model.r(),
                              model.b()};
-  control::TrackerParams tracker{cr.positive(tr, pre("tracker"), "k_x_per_s"),
-                                 cr.positive(tr, pre("tracker"), "k_y_per_m2"),
-                                 cr.positive(tr, pre("tracker"), "k_theta_per_m"),
-                                 cr.non_negative(tr, pre("tracker"), "min_heading_speed_mps"),
-                                 loop};
+  control::TrackerParams tracker{
+      cr.positive(tr, pre("tracker"), "k_x_per_s"), cr.positive(tr, pre("tracker"), "k_y_per_m2"),
+      cr.positive(tr, pre("tracker"), "k_theta_per_m"),
+      cr.non_negative(tr, pre("tracker"), "min_heading_speed_mps"), loop};
   if (ctrl_file != path) {
     try {
       cr.throw_if_any();
@@ -462,7 +482,8 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   // Formation shapes and schedule.
   const YAML::Node form = r.child(root, "", "formation", true);
   r.only(form, "formation", {"shapes_dir", "initial", "schedule", "transition"});
-  const std::string transition_kind = r.text(form, "formation", "transition", std::string("direct"));
+  const std::string transition_kind =
+      r.text(form, "formation", "transition", std::string("direct"));
   if (transition_kind != "direct" && transition_kind != "planned")
     r.problem(at(form, "transition"), "formation.transition",
               "'" + transition_kind + "' is not 'direct' (the paper's) or 'planned'");
@@ -521,7 +542,8 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       FollowerEntry e{static_cast<std::uint32_t>(r.whole(f, prefix, "id", kMaxRobotId)),
                       formation::ControllerKind::kFuzzy, std::nullopt};
       if (!ids.insert(e.id).second)
-        r.problem(at(f, "id"), prefix + ".id", "robot " + std::to_string(e.id) + " is defined twice");
+        r.problem(at(f, "id"), prefix + ".id",
+                  "robot " + std::to_string(e.id) + " is defined twice");
       try {
         e.kind = formation::parse_controller_kind(r.text(f, prefix, "controller"));
       } catch (const std::invalid_argument& ex) {
@@ -539,8 +561,7 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
                       const std::string& key) -> std::optional<formation::Plan> {
     const auto it = sc.shapes.find(shape);
     if (it == sc.shapes.end()) {
-      if (!sc.shapes.empty())
-        r.problem(where, key, "unknown formation '" + shape + "'");
+      if (!sc.shapes.empty()) r.problem(where, key, "unknown formation '" + shape + "'");
       return std::nullopt;
     }
     auto resolved = formation::resolve(it->second, sc.run.leader_id, sc.follower_ids,
@@ -575,12 +596,14 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
     sc.network_model = r.text(net, "network", "model", "sim");
     if (sc.network_model != "sim" && sc.network_model != "transport" && sc.network_model != "ns3")
       r.problem(at(net, "model"), "network.model", "must be sim, transport or ns3");
-    if (sc.network_model == "ns3") read_radio(r, net, sc);
+    if (sc.network_model == "ns3")
+      read_radio(r, net, sc);
     else if (at(net, "radio").IsDefined())
       r.problem(at(net, "radio"), "network.radio", "is the ns3 model's (network.model: ns3)");
     if (sc.network_model == "ns3" && at(net, "links").IsDefined())
-      r.problem(at(net, "links"), "network.links",
-                "the ns3 model's channel decides every delivery (network.radio), not per-link rules");
+      r.problem(
+          at(net, "links"), "network.links",
+          "the ns3 model's channel decides every delivery (network.radio), not per-link rules");
     if (sc.network_model == "transport" && sc.mode == TimingMode::kLockstep)
       r.problem(at(net, "model"), "network.model",
                 "transport impairs the datagrams in wall-clock time, which a lockstep run does not "
@@ -591,8 +614,9 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
     for (std::size_t i = 0; links.IsDefined() && links.IsSequence() && i < links.size(); ++i) {
       const std::string pre = "network.links[" + std::to_string(i) + "]";
       const YAML::Node l = links[i];
-      r.only(l, pre, {"from", "to", "topic", "delay_ms", "jitter_ms", "loss", "burst",
-                      "duplicate", "bandwidth_kbps", "noise"});
+      r.only(l, pre,
+             {"from", "to", "topic", "delay_ms", "jitter_ms", "loss", "burst", "duplicate",
+              "bandwidth_kbps", "noise"});
       formation::LinkRule rule;
       for (auto [key, end] : {std::pair{"from", &rule.from}, std::pair{"to", &rule.to}}) {
         const std::string who = r.text(l, pre, key, "*");
@@ -606,7 +630,8 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
         char* rest = nullptr;
         const unsigned long id = std::strtoul(who.c_str(), &rest, 10);
         if (who.empty() || *rest || !ids.count(static_cast<std::uint32_t>(id)))
-          r.problem(l[key], pre + "." + key, "'" + who + "' is not a robot of this scenario (nor '*')");
+          r.problem(l[key], pre + "." + key,
+                    "'" + who + "' is not a robot of this scenario (nor '*')");
         else
           *end = static_cast<std::uint32_t>(id);
       }
@@ -703,7 +728,8 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   {
     const control::PathSample s0 = sc.run.path->sample(0.0);
     leader_start.x0_m = s0.x_m, leader_start.y0_m = s0.y_m, leader_start.phi_rad = s0.heading_rad;
-    if (at(leader, "start").IsDefined()) leader_start = read_start(at(leader, "start"), "leader.start");
+    if (at(leader, "start").IsDefined())
+      leader_start = read_start(at(leader, "start"), "leader.start");
   }
   std::map<std::uint32_t, sim::RobotState> starts = {{sc.run.leader_id, leader_start}};
   const YAML::Node poses = r.child(root, "", "initial_poses", false);
@@ -728,8 +754,8 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
     const formation::Assignment* a = first.find(e.id);
     if (!a || !starts.count(a->reference_id)) continue;
     const sim::RobotState& ref = starts.at(a->reference_id);
-    const auto vf = control::virtual_follower({ref.x0_m, ref.y0_m, ref.phi_rad, 0, 0}, a->offset,
-                                              0.05);
+    const auto vf =
+        control::virtual_follower({ref.x0_m, ref.y0_m, ref.phi_rad, 0, 0}, a->offset, 0.05);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     bool placed = false;
     for (int attempt = 0; attempt < 10000 && !placed; ++attempt) {
@@ -762,12 +788,15 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       sim::Disturbance x;
       x.start_s = r.non_negative(d, prefix, "start_s");
       x.end_s = r.positive(d, prefix, "end_s");
-      if (x.end_s <= x.start_s) r.problem(at(d, "end_s"), prefix + ".end_s", "must be after start_s");
+      if (x.end_s <= x.start_s)
+        r.problem(at(d, "end_s"), prefix + ".end_s", "must be after start_s");
       const YAML::Node f = at(d, "force_n");
       if (f.IsDefined()) {
-        if (!f.IsSequence() || f.size() != 2) r.problem(f, prefix + ".force_n", "must be [fx, fy]");
-        else x.wrench.fx_n = r.element(f[0], prefix + ".force_n").value_or(0.0),
-             x.wrench.fy_n = r.element(f[1], prefix + ".force_n").value_or(0.0);
+        if (!f.IsSequence() || f.size() != 2)
+          r.problem(f, prefix + ".force_n", "must be [fx, fy]");
+        else
+          x.wrench.fx_n = r.element(f[0], prefix + ".force_n").value_or(0.0),
+          x.wrench.fy_n = r.element(f[1], prefix + ".force_n").value_or(0.0);
       }
       x.wrench.mz_nm = r.any(d, prefix, "torque_nm", 0.0);
       disturbances[robot].push_back(x);
@@ -801,9 +830,10 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   // metrics check, the drivers' watchdog (how a silent robot brakes) and the loss limit (when a
   // peer not heard of is taken as silent).
   const YAML::Node safety_node = r.child(root, "", "safety", false);
-  r.only(safety_node, "safety",
-         {"enabled", "clearance_m", "brake_decel_mps2", "brake_yaw_decel_radps2", "peer_decel_mps2",
-          "peer_silent_after_s", "model_margin_m", "yield_after_s", "yield_for_s", "yield_speed_mps"});
+  r.only(
+      safety_node, "safety",
+      {"enabled", "clearance_m", "brake_decel_mps2", "brake_yaw_decel_radps2", "peer_decel_mps2",
+       "peer_silent_after_s", "model_margin_m", "yield_after_s", "yield_for_s", "yield_speed_mps"});
   formation::SafetyParams safety;
   safety.enabled = r.flag(safety_node, "safety", "enabled", false);
   safety.clearance_m =
@@ -814,12 +844,13 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       r.positive(safety_node, "safety", "brake_yaw_decel_radps2", safety.brake_yaw_decel_radps2);
   safety.peer_decel_mps2 =
       r.positive(safety_node, "safety", "peer_decel_mps2", watchdog.deceleration_mps2);
-  safety.peer_silent_after_s = r.positive(safety_node, "safety", "peer_silent_after_s",
-                                          sc.run.supervisor.loss_after_s);
+  safety.peer_silent_after_s =
+      r.positive(safety_node, "safety", "peer_silent_after_s", sc.run.supervisor.loss_after_s);
   safety.watchdog_timeout_s = watchdog.timeout_s;
   safety.model_margin_m =
       r.non_negative(safety_node, "safety", "model_margin_m", safety.model_margin_m);
-  safety.yield_after_s = r.non_negative(safety_node, "safety", "yield_after_s", safety.yield_after_s);
+  safety.yield_after_s =
+      r.non_negative(safety_node, "safety", "yield_after_s", safety.yield_after_s);
   safety.yield_for_s = r.non_negative(safety_node, "safety", "yield_for_s", safety.yield_for_s);
   safety.yield_speed_mps =
       r.non_negative(safety_node, "safety", "yield_speed_mps", safety.yield_speed_mps);

@@ -53,11 +53,21 @@ void switch_outcome(std::uint32_t robot, const formation::Plan& plan, double t,
 void fleet_event(const formation::Supervisor::Event& e) {
   using Kind = formation::Supervisor::Event::Kind;
   switch (e.kind) {
-    case Kind::kLost: warn("robot {} lost at t = {:.2f} s: {}", e.robot, e.t_s, e.what); break;
-    case Kind::kBack: info("robot {} back at t = {:.2f} s: {}", e.robot, e.t_s, e.what); break;
-    case Kind::kPromoted: warn("robot {} promoted at t = {:.2f} s: {}", e.robot, e.t_s, e.what); break;
-    case Kind::kReplanned: info("re-planned at t = {:.2f} s: {}", e.t_s, e.what); break;
-    case Kind::kCannotReplan: error("cannot re-plan at t = {:.2f} s: {}", e.t_s, e.what); break;
+    case Kind::kLost:
+      warn("robot {} lost at t = {:.2f} s: {}", e.robot, e.t_s, e.what);
+      break;
+    case Kind::kBack:
+      info("robot {} back at t = {:.2f} s: {}", e.robot, e.t_s, e.what);
+      break;
+    case Kind::kPromoted:
+      warn("robot {} promoted at t = {:.2f} s: {}", e.robot, e.t_s, e.what);
+      break;
+    case Kind::kReplanned:
+      info("re-planned at t = {:.2f} s: {}", e.t_s, e.what);
+      break;
+    case Kind::kCannotReplan:
+      error("cannot re-plan at t = {:.2f} s: {}", e.t_s, e.what);
+      break;
   }
 }
 

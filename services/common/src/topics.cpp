@@ -1,6 +1,6 @@
 #include "echelon.h"
-#include "echelonPubSubTypes.h"
 #include "echelon/common/dds.hpp"
+#include "echelonPubSubTypes.h"
 
 namespace echelon::dds {
 

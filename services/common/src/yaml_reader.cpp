@@ -44,7 +44,8 @@ YAML::Node load_yaml(const std::string& path) {
   }
   if (root.IsNull()) throw InputError(path + ": the file is empty");
   if (!root.IsMap())
-    throw InputError(path + ": not a YAML mapping of keys (key: value lines); is it the right file?");
+    throw InputError(path +
+                     ": not a YAML mapping of keys (key: value lines); is it the right file?");
   Reader r(path);
   find_duplicate_keys(root, "", r);
   r.throw_if_any();

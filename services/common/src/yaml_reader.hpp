@@ -82,8 +82,8 @@ class Reader {
     return *v;
   }
 
-  double non_negative(const YAML::Node& parent, const std::string& prefix,
-                      const std::string& key, std::optional<double> fallback = std::nullopt) {
+  double non_negative(const YAML::Node& parent, const std::string& prefix, const std::string& key,
+                      std::optional<double> fallback = std::nullopt) {
     const auto v = number(parent, prefix, key, !fallback);
     if (!v) return fallback.value_or(0.0);
     if (*v < 0.0) problem(parent[key], join(prefix, key), "must be >= 0");
@@ -94,13 +94,14 @@ class Reader {
   // the type's range is undefined behaviour (found by tests/fuzz/fuzz_scenario.cpp: an id of
   // 1e66). One problem per key: a value that is no number is reported as that alone.
   std::uint64_t whole(const YAML::Node& parent, const std::string& prefix, const std::string& key,
-                      double max, std::optional<std::uint64_t> fallback = std::nullopt, double min = 0.0) {
+                      double max, std::optional<std::uint64_t> fallback = std::nullopt,
+                      double min = 0.0) {
     const auto v = number(parent, prefix, key, !fallback);
     if (!v) return fallback.value_or(0);
     if (*v < min || *v > max || *v != std::floor(*v)) {
       problem(at(parent, key.c_str()), join(prefix, key),
-              "must be a whole number from " + std::to_string(static_cast<std::uint64_t>(min)) + " to " +
-                  std::to_string(static_cast<std::uint64_t>(max)));
+              "must be a whole number from " + std::to_string(static_cast<std::uint64_t>(min)) +
+                  " to " + std::to_string(static_cast<std::uint64_t>(max)));
       return 0;
     }
     return static_cast<std::uint64_t>(*v);

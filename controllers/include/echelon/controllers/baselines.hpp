@@ -17,15 +17,15 @@
 namespace echelon::control {
 
 struct KinematicRules {
-  fuzzy::SugenoSystem co_md, co_k;   // shared with the dynamic follower
-  fuzzy::SugenoSystem speed;         // l_e, dl_e -> speed_cmd (m/s)
-  fuzzy::SugenoSystem turn;          // e_theta, de_theta -> yaw_rate_cmd (rad/s)
+  fuzzy::SugenoSystem co_md, co_k;  // shared with the dynamic follower
+  fuzzy::SugenoSystem speed;        // l_e, dl_e -> speed_cmd (m/s)
+  fuzzy::SugenoSystem turn;         // e_theta, de_theta -> yaw_rate_cmd (rad/s)
   static KinematicRules load(const std::string& folder);
 };
 
 struct KinematicParams {
-  PlannerParams planner;            // approach_backward false in [12]'s spirit
-  bool feedforward;                 // add the virtual follower's speed and yaw rate
+  PlannerParams planner;  // approach_backward false in [12]'s spirit
+  bool feedforward;       // add the virtual follower's speed and yaw rate
   double max_wheel_speed_radps;
   double wheel_radius_m;
   double half_track_m;
@@ -52,7 +52,7 @@ class KinematicFuzzyFollower {
 };
 
 struct DesaiParams {
-  double lookahead_m;       // d: the controlled point ahead of the follower's axle
+  double lookahead_m;              // d: the controlled point ahead of the follower's axle
   double heading_blend_speed_mps;  // as in PlannerParams
   double distance_gain_per_s;
   double bearing_gain_per_s;

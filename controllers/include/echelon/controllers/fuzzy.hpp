@@ -127,7 +127,7 @@ class SugenoSystem {
   // terms is at least the threshold, so evaluation visits the few cells whose terms are active
   // instead of every rule. Rules are still summed in file order, so results are unchanged.
   struct GridCell {
-    std::uint16_t rule;  // rule index + 1; 0: no rule in this cell
+    std::uint16_t rule;    // rule index + 1; 0: no rule in this cell
     std::uint16_t output;  // of the rule's first consequent
     double weight, value;
     bool single;  // one consequent: accumulate from the cell without touching the rule

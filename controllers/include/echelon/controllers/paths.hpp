@@ -11,8 +11,8 @@ namespace echelon::control {
 // Where the reference robot should be at time t, and how it moves.
 struct PathSample {
   double x_m = 0.0, y_m = 0.0;
-  double heading_rad = 0.0;    // tangent of the path (the robot faces it even when reversing)
-  double speed_mps = 0.0;      // signed: negative drives the path backward
+  double heading_rad = 0.0;  // tangent of the path (the robot faces it even when reversing)
+  double speed_mps = 0.0;    // signed: negative drives the path backward
   double yaw_rate_radps = 0.0;
   double accel_mps2 = 0.0;
   double yaw_accel_radps2 = 0.0;

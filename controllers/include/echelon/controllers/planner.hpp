@@ -60,7 +60,7 @@ class HeadingPlanner {
   DirtyDerivative dl_e_;
   DirtyDerivative de_theta_;  // fed wrapped increments of the smooth heading error
   bool primed_ = false;
-  bool backward_ = false;      // approaching the target backward (with hysteresis)
+  bool backward_ = false;  // approaching the target backward (with hysteresis)
   double last_smooth_error_ = 0.0;
   FormationOffset last_offset_{};
   FormationOffset cached_offset_{0.0, 0.0};  // and its cosine and sine

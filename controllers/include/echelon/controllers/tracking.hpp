@@ -31,8 +31,8 @@ struct VelocityLoopParams {
 struct VelocityTarget {
   double speed_mps = 0.0;
   double yaw_rate_radps = 0.0;
-  double accel_mps2 = 0.0;         // feedforward
-  double yaw_accel_radps2 = 0.0;   // feedforward
+  double accel_mps2 = 0.0;        // feedforward
+  double yaw_accel_radps2 = 0.0;  // feedforward
 };
 
 WheelTorqueCommand velocity_loop(const VelocityLoopParams& p, const RobotMeasurement& own,

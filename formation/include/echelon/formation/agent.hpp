@@ -88,7 +88,12 @@ struct Decision {
   // request from robot strayed_id (strayed_m < 0).
   // kNoInput: not every robot's state at the switch came within input_timeout_s.
   enum class Switch : std::uint8_t {
-    kNone, kPlanned, kUnplanned, kMissedSwitchTick, kReplanned, kNoInput
+    kNone,
+    kPlanned,
+    kUnplanned,
+    kMissedSwitchTick,
+    kReplanned,
+    kNoInput
   };
   Switch switched = Switch::kNone;
   double on_slot_s = 0.0;
@@ -148,7 +153,7 @@ class RobotAgent {
   std::optional<ReferenceFilter> filter_;
   std::optional<SafetyFilter> safety_;  // made at the first tick (it needs the period)
   std::vector<SafetyPeer> safety_peers_;
-  double held_s_ = 0.0;        // held by the filter, nearly at rest, this long
+  double held_s_ = 0.0;           // held by the filter, nearly at rest, this long
   double yielding_until_ = -1.0;  // backing away until then (sim time)
   // The transition into the plan of last_epoch_, while it lasts.
   std::optional<Transition> transition_;

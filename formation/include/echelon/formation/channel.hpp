@@ -19,12 +19,12 @@ namespace echelon::formation {
 
 // The radio of every robot and the channel between them (docs/scenarios.md, network.radio).
 struct RadioSpec {
-  std::string standard = "80211a";    // 80211a (5 GHz OFDM) or 80211g (2.4 GHz ERP-OFDM)
-  double rate_mbps = 6.0;             // the rate of every frame (group-addressed: no ACK, no retry)
+  std::string standard = "80211a";  // 80211a (5 GHz OFDM) or 80211g (2.4 GHz ERP-OFDM)
+  double rate_mbps = 6.0;           // the rate of every frame (group-addressed: no ACK, no retry)
   double tx_power_dbm = 16.0;
   std::string propagation = "log-distance";  // or "friis"
-  double exponent = 3.0;              // log-distance path-loss exponent
-  double reference_loss_db = 46.6777; // log-distance: loss at 1 m (Friis at 5.15 GHz)
+  double exponent = 3.0;                     // log-distance path-loss exponent
+  double reference_loss_db = 46.6777;        // log-distance: loss at 1 m (Friis at 5.15 GHz)
   // Multipath fading on top (Nakagami-m, drawn per frame and receiver; 1 is Rayleigh), 0 for
   // none: the path loss alone is a sharp edge of reception.
   double nakagami_m = 0.0;
@@ -58,8 +58,8 @@ struct ChannelLink {
 
 // What crosses the boundary to a channel built apart (a loaded module): changed whenever
 // RadioSpec, Arrival, ChannelLink or Channel change, so that a stale module is refused.
-inline constexpr std::uint64_t kChannelAbi =
-    (std::uint64_t{3} << 48) | (sizeof(RadioSpec) << 32) | (sizeof(Arrival) << 16) | sizeof(ChannelLink);
+inline constexpr std::uint64_t kChannelAbi = (std::uint64_t{3} << 48) | (sizeof(RadioSpec) << 32) |
+                                             (sizeof(Arrival) << 16) | sizeof(ChannelLink);
 
 // Whether robot `robot`'s pose of tick k goes on the air (RadioSpec::pose_every_ticks).
 inline bool on_air(std::uint32_t pose_every_ticks, std::uint32_t robot, std::uint64_t k) {
@@ -72,14 +72,15 @@ class Channel {
   // Tick k's samples leave the robots with sent[i] (robot order) from (x[i], y[i]); the channel
   // runs to tick k + 1 and returns what arrived meanwhile, each usable at tick k + 1.
   virtual std::vector<Arrival> step(std::uint64_t k, const std::vector<double>& x,
-                                    const std::vector<double>& y, const std::vector<bool>& sent) = 0;
+                                    const std::vector<double>& y,
+                                    const std::vector<bool>& sent) = 0;
   virtual std::vector<ChannelLink> links() const = 0;
 };
 
 // Makes the channel of a run: the radio, the robots' ids (robot order), the run's network seed
 // and its control period.
-using ChannelFactory = std::function<std::unique_ptr<Channel>(
-    const RadioSpec& radio, const std::vector<std::uint32_t>& ids, std::uint64_t seed,
-    double period_s)>;
+using ChannelFactory = std::function<std::unique_ptr<Channel>(const RadioSpec& radio,
+                                                              const std::vector<std::uint32_t>& ids,
+                                                              std::uint64_t seed, double period_s)>;
 
 }  // namespace echelon::formation

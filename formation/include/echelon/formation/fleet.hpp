@@ -89,10 +89,10 @@ class Fleet {
   int substeps_;
   std::uint64_t final_tick_;
   Supervisor supervisor_;
-  std::map<std::uint32_t, double> silent_;                          // supervise()'s inputs
+  std::map<std::uint32_t, double> silent_;  // supervise()'s inputs
   std::map<std::uint32_t, std::pair<double, double>> position_;
   std::unique_ptr<Channel> channel_;
-  std::uint64_t tick_ = 0;  // the tick step() steps from
+  std::uint64_t tick_ = 0;        // the tick step() steps from
   std::uint32_t pose_every_ = 1;  // RadioSpec::pose_every_ticks
   std::vector<bool> sent_;
   std::vector<double> x_, y_;

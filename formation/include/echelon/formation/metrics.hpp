@@ -36,16 +36,16 @@ struct TrajectoryRow {
 struct RobotMetrics {
   std::uint32_t robot = 0;
   bool leader = false;
-  double rms_error_m = 0;         // whole run
-  double rms_error_after_m = 0;   // from window_start_s
+  double rms_error_m = 0;        // whole run
+  double rms_error_after_m = 0;  // from window_start_s
   double max_error_after_m = 0;
   double final_error_m = 0;
-  double settling_time_s = 0;     // last time the error exceeded the threshold
-  double control_effort = 0;      // integral of tau_l^2 + tau_r^2, N^2 m^2 s
-  double energy_j = 0;            // integral of |tau_l wl| + |tau_r wr|
-  double max_torque_nm = 0;       // largest |tau_l| or |tau_r| commanded
-  std::uint64_t braking_ticks = 0;  // its agent braked (invalid or stale input)
-  std::uint64_t silent_ticks = 0;   // no command from its agent arrived (status 255)
+  double settling_time_s = 0;               // last time the error exceeded the threshold
+  double control_effort = 0;                // integral of tau_l^2 + tau_r^2, N^2 m^2 s
+  double energy_j = 0;                      // integral of |tau_l wl| + |tau_r wr|
+  double max_torque_nm = 0;                 // largest |tau_l| or |tau_r| commanded
+  std::uint64_t braking_ticks = 0;          // its agent braked (invalid or stale input)
+  std::uint64_t silent_ticks = 0;           // no command from its agent arrived (status 255)
   std::uint64_t safety_filtered_ticks = 0;  // the safety filter changed its command
   std::uint64_t safety_braking_ticks = 0;   // of those, braking: no torque pair was safe
   double max_safety_change_nm = 0;
@@ -58,7 +58,8 @@ struct MetricsOptions {
   Footprint footprint;
   double safety_clearance_m = 0.3;  // the smallest gap between two outlines that counts as safe
   double clearance_from_s = 20.0;   // the safety check's start (after the approach from the starts)
-  std::uint32_t pose_every_ticks = 1;  // network.radio: its poses on the air (on_air in channel.hpp)
+  std::uint32_t pose_every_ticks =
+      1;  // network.radio: its poses on the air (on_air in channel.hpp)
 };
 
 // Smallest distance between two robots over the run (and when and who); infinite when no two

@@ -26,8 +26,8 @@ namespace echelon::formation {
 // What a robot publishes to the others once per tick (the robot-to-robot pose topic).
 struct PoseSample {
   std::uint32_t robot = 0;
-  std::uint64_t tick = 0;            // the tick whose state it carries
-  control::RobotMeasurement state;   // its own, from on-board sensing
+  std::uint64_t tick = 0;           // the tick whose state it carries
+  control::RobotMeasurement state;  // its own, from on-board sensing
   // What a follower of this robot needs (chains): what this robot keeps station on, as it
   // sees it (a follower's received reference; none for the leader or an idle robot).
   bool has_station = false;
@@ -47,7 +47,9 @@ struct LinkNoise {
   double heading_rad = 0.0;
   double speed_mps = 0.0;
   double yaw_rate_radps = 0.0;
-  bool any() const { return position_m > 0 || heading_rad > 0 || speed_mps > 0 || yaw_rate_radps > 0; }
+  bool any() const {
+    return position_m > 0 || heading_rad > 0 || speed_mps > 0 || yaw_rate_radps > 0;
+  }
 };
 
 // Gilbert-Elliott burst loss: a two-state chain advanced once per sample.
@@ -94,7 +96,7 @@ struct NetworkSpec {
 // What the link model says of one sample on one link.
 struct Delivery {
   bool lost = false;
-  std::uint64_t usable_tick = 0;  // the first tick at which the receiver has it
+  std::uint64_t usable_tick = 0;      // the first tick at which the receiver has it
   double noise[5] = {0, 0, 0, 0, 0};  // standard normal draws: x, y, heading, speed, yaw rate
 };
 
@@ -160,8 +162,8 @@ class PeerView {
     LinkModel link;
     std::uint64_t decided_up_to = 0;  // samples of ticks below this are decided
     std::deque<std::pair<std::uint64_t, Delivery>> pending;  // not lost, not yet usable or newer
-    std::map<std::uint64_t, PoseSample> received;             // come over the network, unused
-    std::optional<PoseSample> latest;                          // as read (noise applied)
+    std::map<std::uint64_t, PoseSample> received;            // come over the network, unused
+    std::optional<PoseSample> latest;                        // as read (noise applied)
     bool gone = false;
     Counters counters;
     std::uint64_t delivered = 0;  // by the channel
@@ -171,7 +173,7 @@ class PeerView {
   std::optional<std::pair<std::uint64_t, Delivery>> target(Peer& p, std::uint64_t k);
 
   std::map<std::uint32_t, Peer> peers_;
-  bool channel_ = false;  // deliveries come from deliver(), not from the link models
+  bool channel_ = false;     // deliveries come from deliver(), not from the link models
   std::uint32_t every_ = 1;  // the channel carries the samples of every this many ticks
 };
 

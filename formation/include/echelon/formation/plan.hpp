@@ -59,17 +59,19 @@ Resolved resolve(const Shape& shape, std::uint32_t leader_id,
 
 // What makes a plan unusable for a fleet of these robots, or nullopt: a value that is not a
 // finite number or beyond what a formation can mean (an offset over kMaxOffsetM, a switch time
-// before 0, a path delay over kMaxDelayS), a robot the run does not have, a follower listed twice or
-// following itself, a reference chain that does not end at the leader. A plan received from
-// the domain is used only when this finds nothing (services/common/inbound.hpp).
+// before 0, a path delay over kMaxDelayS), a robot the run does not have, a follower listed twice
+// or following itself, a reference chain that does not end at the leader. A plan received from the
+// domain is used only when this finds nothing (services/common/inbound.hpp).
 inline constexpr double kMaxOffsetM = 1000.0;
 inline constexpr double kMaxDelayS = 86400.0;
-std::optional<std::string> check_plan(const Plan& plan, const std::vector<std::uint32_t>& robot_ids);
+std::optional<std::string> check_plan(const Plan& plan,
+                                      const std::vector<std::uint32_t>& robot_ids);
 
 // The leader's reference at time t under `plan` (none: the path as it is): the path sample at
 // t - path_delay_s, moved path_offset_m along its left normal (the speed and acceleration of
 // the parallel curve: scaled by 1 - curvature * offset).
-control::PathSample leader_reference(const control::ReferencePath& path, const Plan* plan, double t);
+control::PathSample leader_reference(const control::ReferencePath& path, const Plan* plan,
+                                     double t);
 
 // Looks a robot's state up by id (nullptr when unknown or not received for this tick).
 using StateLookup = std::function<const control::RobotMeasurement*(std::uint32_t)>;

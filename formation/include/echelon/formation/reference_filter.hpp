@@ -12,7 +12,7 @@ namespace echelon::formation {
 struct ReferenceFilterParams {
   double position_gain = 0.2;  // share of the position innovation taken per tick, (0, 1]
   double heading_gain = 0.2;
-  double rate_gain = 0.1;      // speed and yaw rate
+  double rate_gain = 0.1;  // speed and yaw rate
 };
 
 class ReferenceFilter {

@@ -37,9 +37,9 @@ struct SilentAgent {
 };
 
 struct RunSpec {
-  std::vector<RobotSetup> robots;  // the simulator's order: the leader first, then by rank
-  std::vector<AgentSpec> agents;   // same order and ids
-  std::vector<Plan> plans;         // the schedule
+  std::vector<RobotSetup> robots;       // the simulator's order: the leader first, then by rank
+  std::vector<AgentSpec> agents;        // same order and ids
+  std::vector<Plan> plans;              // the schedule
   std::map<std::string, Shape> shapes;  // what the supervisor re-plans with
   SupervisorParams supervisor;
   std::vector<SilentAgent> silent;
@@ -60,8 +60,8 @@ control::RobotMeasurement measure(const sim::RobotModel& model, const sim::Robot
 // Where a robot should be at tick k: the leader on its path, a follower on its virtual
 // follower computed from the true state of its reference robot. false when it has no target.
 bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint32_t leader_id,
-                      const control::ReferencePath* path, const StateLookup& states,
-                      double& x_d, double& y_d);
+                      const control::ReferencePath* path, const StateLookup& states, double& x_d,
+                      double& y_d);
 
 // Runs the whole scenario in lockstep in this process. `progress` (may be empty) is called
 // with the sim time now and then.

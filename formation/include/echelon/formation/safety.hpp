@@ -29,9 +29,9 @@ namespace echelon::formation {
 
 struct SafetyParams {
   bool enabled = false;
-  double clearance_m = 0.3;               // kept between any two outlines
-  double brake_decel_mps2 = 1.5;          // its own braking: deceleration of the axle midpoint
-  double brake_yaw_decel_radps2 = 1.0;    // and of the yaw rate
+  double clearance_m = 0.3;             // kept between any two outlines
+  double brake_decel_mps2 = 1.5;        // its own braking: deceleration of the axle midpoint
+  double brake_yaw_decel_radps2 = 1.0;  // and of the yaw rate
   // How the others are taken to brake: the weakest braking in the fleet, the motor drivers'
   // watchdog (docs/dynamics.md).
   double peer_decel_mps2 = 1.0;

@@ -42,9 +42,9 @@ struct TransitionParams {
   // When no transition keeps clearance_m, the same search again with smaller clearances, down
   // to min_clearance_m in three steps, before the paper's pursuit (which nothing checks).
   double min_clearance_m = 0.1;
-  double grid_s = 0.25;               // re-forming times tried
-  double horizon_s = 40.0;            // latest re-forming time tried, after the switch
-  double check_step_s = 0.1;          // clearance sampling
+  double grid_s = 0.25;       // re-forming times tried
+  double horizon_s = 40.0;    // latest re-forming time tried, after the switch
+  double check_step_s = 0.1;  // clearance sampling
   // A follower pushed this far off its path makes every agent replan (from the same world
   // sample), at most once per replan_interval_s; the old plan stays when no new one fits.
   double replan_error_m = 0.15;

@@ -13,9 +13,9 @@
 namespace echelon::sim {
 
 struct RobotState {
-  double x0_m = 0.0;      // axle midpoint p0
+  double x0_m = 0.0;  // axle midpoint p0
   double y0_m = 0.0;
-  double phi_rad = 0.0;   // heading, counter-clockwise, unwrapped
+  double phi_rad = 0.0;      // heading, counter-clockwise, unwrapped
   double theta_l_rad = 0.0;  // wheel angles, positive rolls forward
   double theta_r_rad = 0.0;
   double wl_radps = 0.0;  // wheel rates

@@ -35,8 +35,7 @@ Vector5 generalized_forces(const RobotModel& model, const Eigen::Vector2d& v, Wh
 
 // v' = (S^T M S)^-1 (S^T xi - S^T M S' v - S^T V), the second half of Eq. (10).
 Eigen::Vector2d wheel_acceleration(const RobotModel& model, const Vector5& q,
-                                   const Eigen::Vector2d& v, WheelTorque tau,
-                                   const Wrench& wrench);
+                                   const Eigen::Vector2d& v, WheelTorque tau, const Wrench& wrench);
 
 // q of a reduced state (xc, yc from p0 and the heading).
 Vector5 generalized_coordinates(const RobotModel& model, const RobotState& state);

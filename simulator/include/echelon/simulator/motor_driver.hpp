@@ -14,9 +14,9 @@
 namespace echelon::sim {
 
 struct WatchdogParams {
-  double timeout_s = 0.1;            // no valid command for this long: brake
-  double deceleration_mps2 = 1.0;    // of the platform while the brake torque saturates
-  double settle_speed_mps = 0.05;    // wheel rim speed below which the brake is linear
+  double timeout_s = 0.1;          // no valid command for this long: brake
+  double deceleration_mps2 = 1.0;  // of the platform while the brake torque saturates
+  double settle_speed_mps = 0.05;  // wheel rim speed below which the brake is linear
 };
 
 class MotorDriver {
@@ -26,7 +26,8 @@ class MotorDriver {
   // The torque on the wheels over the next period of `dt_s`: the command while commands come
   // (and for timeout_s after the last one: zero torque, the driver's current held off); past
   // the timeout the brake. A command resets the watchdog.
-  WheelTorque apply(const std::optional<WheelTorque>& command, const RobotState& state, double dt_s);
+  WheelTorque apply(const std::optional<WheelTorque>& command, const RobotState& state,
+                    double dt_s);
 
   bool braking() const { return braking_; }
   // Since the last valid command (0 while commands come).
@@ -47,8 +48,8 @@ class MotorDriver {
 
  private:
   WatchdogParams params_;
-  double brake_nm_, gain_;     // N m, N m s / rad
-  double silent_s_ = 0.0;      // since the last command
+  double brake_nm_, gain_;  // N m, N m s / rad
+  double silent_s_ = 0.0;   // since the last command
   bool braking_ = false;
 };
 

@@ -26,8 +26,8 @@ struct TorqueSchedule {
 
 struct OpenLoopInput {
   InputMode mode = InputMode::kTorque;
-  TorqueSchedule torque;         // kTorque
-  WheelRates wheel_rates;        // kWheelSpeed, held for the whole run
+  TorqueSchedule torque;   // kTorque
+  WheelRates wheel_rates;  // kWheelSpeed, held for the whole run
 };
 
 struct TrajectorySample {
@@ -42,8 +42,7 @@ struct OpenLoopResult {
 // Runs from rest at the origin (phi = 0) for duration_s with integration step dt_s, sampling
 // every sample_s from t = 0. The torque is linearly interpolated inside each step. Throws
 // std::invalid_argument for a non-positive duration, step or sample period.
-OpenLoopResult run_open_loop(const RobotModel& model, const OpenLoopInput& input,
-                             double duration_s, double dt_s, double sample_s,
-                             RobotState initial = {});
+OpenLoopResult run_open_loop(const RobotModel& model, const OpenLoopInput& input, double duration_s,
+                             double dt_s, double sample_s, RobotState initial = {});
 
 }  // namespace echelon::sim

@@ -23,16 +23,16 @@ const char* to_string(ModelVariant variant);
 // Physical parameters, SI units in the field names. No defaults: a value always comes from a
 // file or from table1(), so nothing physical is silently invented.
 struct RobotParams {
-  double half_track_m;        // b: wheel to longitudinal axis
-  double com_offset_m;        // d: axle midpoint p0 to platform centre of mass pc
-  double platform_mass_kg;    // m_c
-  double wheel_mass_kg;       // m_w (each)
-  double platform_inertia_kgm2;  // I_c about the vertical through pc
+  double half_track_m;             // b: wheel to longitudinal axis
+  double com_offset_m;             // d: axle midpoint p0 to platform centre of mass pc
+  double platform_mass_kg;         // m_c
+  double wheel_mass_kg;            // m_w (each)
+  double platform_inertia_kgm2;    // I_c about the vertical through pc
   double wheel_spin_inertia_kgm2;  // I_w about the axle
   double wheel_yaw_inertia_kgm2;   // I_m about the vertical (each wheel)
-  double wheel_radius_m;      // r (missing from Table 1; 0.1 m, see docs/errata.md, erratum 1)
-  double max_torque_nm;       // per-wheel actuator limit, commands beyond it saturate
-  double wheel_viscous_nms;   // viscous friction on each wheel axle (0 = none)
+  double wheel_radius_m;           // r (missing from Table 1; 0.1 m, see docs/errata.md, erratum 1)
+  double max_torque_nm;            // per-wheel actuator limit, commands beyond it saturate
+  double wheel_viscous_nms;        // viscous friction on each wheel axle (0 = none)
 
   // The paper's Table 1 with r = 0.1 m, a 5 N m actuator limit (docs/dynamics.md explains
   // the choice) and no wheel friction.
@@ -47,15 +47,15 @@ struct RobotParams {
 //   inertia_w * dw/dt + mcd * u * w = b (tau_r - tau_l) / r + M_yaw
 // S^T M S is constant for this robot (NOTES 4), so these are plain numbers.
 struct ReducedConstants {
-  double mass_u;       // m_c + 2 m_w + 2 I_w / r^2
-  double inertia_w;    // yaw inertia about p0 incl. wheel spin (variant dependent)
-  double mcd;          // m_c d, the only velocity coupling
+  double mass_u;     // m_c + 2 m_w + 2 I_w / r^2
+  double inertia_w;  // yaw inertia about p0 incl. wheel spin (variant dependent)
+  double mcd;        // m_c d, the only velocity coupling
 };
 
 // Products and inverses the integrator uses on every stage (no divisions in the hot path).
 struct StepCoefficients {
-  double half_r;         // r / 2:       u = half_r (wl + wr)
-  double r_over_2b;      // r / (2b):    w = r_over_2b (wr - wl)
+  double half_r;     // r / 2:       u = half_r (wl + wr)
+  double r_over_2b;  // r / (2b):    w = r_over_2b (wr - wl)
   double inv_r;
   double b_over_r;
   double inv_mass_u;

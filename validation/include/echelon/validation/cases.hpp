@@ -21,7 +21,7 @@ struct ValidationCase {
 std::vector<ValidationCase> paper_cases();
 
 struct Deviation {
-  double max_position_m = 0.0;   // axle midpoint p0
+  double max_position_m = 0.0;  // axle midpoint p0
   double max_heading_rad = 0.0;
   double final_position_m = 0.0;
 };

@@ -24,12 +24,12 @@ const char* to_string(ContactApproach approach);
 
 struct MujocoOptions {
   double timestep_s;
-  double wheel_friction;          // Coulomb coefficient wheel-ground
-  double caster_offset_m;         // caster position ahead of the axle
+  double wheel_friction;   // Coulomb coefficient wheel-ground
+  double caster_offset_m;  // caster position ahead of the axle
   double caster_radius_m;
-  double velocity_servo_gain;     // N m s / rad, kinematic-level cases only
-  double contact_timeconst_s;     // MuJoCo solref time constant: contact stiffness
-  int noslip_iterations;          // kDirect only
+  double velocity_servo_gain;  // N m s / rad, kinematic-level cases only
+  double contact_timeconst_s;  // MuJoCo solref time constant: contact stiffness
+  int noslip_iterations;       // kDirect only
   ContactApproach approach;
 
   static MujocoOptions defaults(ContactApproach approach);

@@ -19,8 +19,8 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <condition_variable>
+#include <csignal>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -92,7 +92,8 @@ class Participant {
   // `plain`: without DDS Security even when the fleet has it (the ROS 2 bridge's ROS side with
   // --ros-plain, on a domain of its own).
   Participant(std::uint32_t domain, const std::string& profiles_file, const std::string& name,
-              std::shared_ptr<WireImpairment> wire = nullptr, int participant_id = -1, bool plain = false);
+              std::shared_ptr<WireImpairment> wire = nullptr, int participant_id = -1,
+              bool plain = false);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -105,12 +106,15 @@ class Participant {
   }
   // `partition`: the publisher's (or subscriber's) partition; empty: the default one.
   fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
-                           fdds::DataWriterListener* listener = nullptr, const std::string& partition = "");
+                           fdds::DataWriterListener* listener = nullptr,
+                           const std::string& partition = "");
   fdds::DataReader* reader(fdds::Topic* topic, const std::string& profile,
-                           fdds::DataReaderListener* listener = nullptr, const std::string& partition = "");
+                           fdds::DataReaderListener* listener = nullptr,
+                           const std::string& partition = "");
 
   // Blocks until `writer` has matched at least `count` readers (false on timeout or stop).
-  static bool wait_for_readers(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout);
+  static bool wait_for_readers(fdds::DataWriter* writer, int count,
+                               std::chrono::milliseconds timeout);
 
  private:
   fdds::Topic* make_topic(const std::string& name, const std::string& type);
@@ -128,19 +132,30 @@ class Participant {
 // partition. Without security this is not checked (partitions are a convention there, not a
 // guarantee). A sample that fails is dropped and its writer logged once.
 // (`what` and `claim` only name the sample in the log: "a sample for robot", "2".)
-bool sent_from(const fdds::InstanceHandle_t& writer, const std::string& owner_partition, const char* what,
-               const std::string& claim);
+bool sent_from(const fdds::InstanceHandle_t& writer, const std::string& owner_partition,
+               const char* what, const std::string& claim);
 inline bool sent_by_robot(const fdds::InstanceHandle_t& writer, std::uint32_t claimed_robot) {
-  return sent_from(writer, robot_partition(claimed_robot), "a sample for robot", std::to_string(claimed_robot));
+  return sent_from(writer, robot_partition(claimed_robot), "a sample for robot",
+                   std::to_string(claimed_robot));
 }
 // The samples that say whose they are.
-inline bool admitted(const msg::RobotPose& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
-inline bool admitted(const msg::WheelTorque& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
-inline bool admitted(const msg::LinkStatus& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.to_id()); }  // the receiving robot reports
-inline bool admitted(const msg::NetStatus& s, const fdds::InstanceHandle_t& w) { return sent_by_robot(w, s.robot_id()); }
+inline bool admitted(const msg::RobotPose& s, const fdds::InstanceHandle_t& w) {
+  return sent_by_robot(w, s.robot_id());
+}
+inline bool admitted(const msg::WheelTorque& s, const fdds::InstanceHandle_t& w) {
+  return sent_by_robot(w, s.robot_id());
+}
+inline bool admitted(const msg::LinkStatus& s, const fdds::InstanceHandle_t& w) {
+  return sent_by_robot(w, s.to_id());
+}  // the receiving robot reports
+inline bool admitted(const msg::NetStatus& s, const fdds::InstanceHandle_t& w) {
+  return sent_by_robot(w, s.robot_id());
+}
 bool admitted(const msg::ServiceReady& s, const fdds::InstanceHandle_t& w);  // ready.cpp
 template <class T>
-bool admitted(const T&, const fdds::InstanceHandle_t&) { return true; }
+bool admitted(const T&, const fdds::InstanceHandle_t&) {
+  return true;
+}
 // How many samples sent_from has dropped in this process.
 std::uint64_t forged_samples();
 
@@ -158,7 +173,8 @@ class Inbox : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     std::vector<Item> got;
     while (reader->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK)
-      if (info.valid_data && admitted(sample, info.publication_handle)) got.push_back({sample, info.publication_handle});
+      if (info.valid_data && admitted(sample, info.publication_handle))
+        got.push_back({sample, info.publication_handle});
     if (got.empty()) return;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -215,9 +231,9 @@ struct Topics {
   fdds::Topic* plan;
   fdds::Topic* request;
   fdds::Topic* status;
-  fdds::Topic* ready;  // ServiceReady
-  fdds::Topic* pose;   // RobotPose, robot to robot
-  fdds::Topic* links;  // LinkStatus
+  fdds::Topic* ready;        // ServiceReady
+  fdds::Topic* pose;         // RobotPose, robot to robot
+  fdds::Topic* links;        // LinkStatus
   fdds::Topic* net_request;  // NetRequest (echelon net set)
   fdds::Topic* net_status;   // NetStatus
 };

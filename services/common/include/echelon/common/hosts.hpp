@@ -15,9 +15,9 @@ enum class Discovery { kPeers, kServer };
 
 struct Host {
   std::string name;
-  std::string address;            // IPv4 of the interface the other hosts reach it on
-  std::vector<std::string> exec;  // a command prefix that runs a program there, in place of
-                                  // the launcher's child (ip netns exec NS); empty: here
+  std::string address;                // IPv4 of the interface the other hosts reach it on
+  std::vector<std::string> exec;      // a command prefix that runs a program there, in place of
+                                      // the launcher's child (ip netns exec NS); empty: here
   std::vector<std::string> services;  // of sim, manager, recorder, discovery_server
   std::vector<std::uint32_t> robots;
   int robots_per_process = 0;  // its robots' agents to a process (echelon robots); 0: the run's

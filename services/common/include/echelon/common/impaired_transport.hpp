@@ -64,7 +64,8 @@ class WireImpairment {
   formation::NetworkSpec network_;
   std::map<GuidPrefix, std::uint32_t> robot_of_;
   std::map<std::uint32_t, bool> bad_;  // Gilbert-Elliott state per link
-  std::map<std::uint32_t, std::chrono::steady_clock::time_point> free_at_;  // bandwidth: link busy until
+  std::map<std::uint32_t, std::chrono::steady_clock::time_point>
+      free_at_;  // bandwidth: link busy until
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::normal_distribution<double> gauss_{0.0, 1.0};

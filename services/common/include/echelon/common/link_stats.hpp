@@ -26,7 +26,8 @@ class LinkStats {
   std::uint64_t received() const { return received_; }
   std::uint64_t expected() const { return received_ ? last_ - first_ + 1 : 0; }
   double loss() const {
-    return expected() ? 1.0 - static_cast<double>(std::min(received_, expected())) / expected() : 0.0;
+    return expected() ? 1.0 - static_cast<double>(std::min(received_, expected())) / expected()
+                      : 0.0;
   }
   // The q-quantile of the latencies of the last kWindow samples (0 when none).
   double latency_ms(double q) const {

@@ -43,8 +43,8 @@ struct Impairment {
 class Client {
  public:
   // `client`: the name its requests carry (answers come back addressed to it).
-  Client(std::uint32_t domain, const std::string& profiles_file, const std::string& participant_name,
-         std::string client, int participant_id);
+  Client(std::uint32_t domain, const std::string& profiles_file,
+         const std::string& participant_name, std::string client, int participant_id);
 
   dds::Participant& participant() { return participant_; }
   const dds::Topics& topics() const { return topics_; }
@@ -55,7 +55,8 @@ class Client {
   // Every receiving robot's answer, by robot id: collected for a second after the first one
   // (at once when the request names one robot), within `timeout`. Empty: none answered
   // (`robots_seen` says whether any robot's reader was there at all).
-  std::map<std::uint32_t, msg::NetStatus> impair(const Impairment& m, std::chrono::milliseconds timeout,
+  std::map<std::uint32_t, msg::NetStatus> impair(const Impairment& m,
+                                                 std::chrono::milliseconds timeout,
                                                  bool* robots_seen = nullptr);
 
  private:

@@ -26,7 +26,7 @@ std::size_t take(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::P
 // Waits until at least `expected` plans are in (the scenario's schedule); false on timeout or
 // stop.
 bool wait_for(dds::Inbox<msg::FormationPlan>& inbox, std::vector<formation::Plan>& plans,
-              std::size_t expected, std::chrono::milliseconds timeout, const inbound::Bounds& bounds,
-              inbound::Refusals& refusals);
+              std::size_t expected, std::chrono::milliseconds timeout,
+              const inbound::Bounds& bounds, inbound::Refusals& refusals);
 
 }  // namespace echelon::plans

@@ -34,7 +34,8 @@ std::optional<std::string> partition_of(const std::string& name);
 
 // The writer of a word (in its partition; it lives as long as the participant). Made ahead of
 // a word said at the end, so that its readers know it by then.
-dds::fdds::DataWriter* speaker(dds::Participant& p, const dds::Topics& topics, const std::string& name);
+dds::fdds::DataWriter* speaker(dds::Participant& p, const dds::Topics& topics,
+                               const std::string& name);
 void say(dds::fdds::DataWriter* speaker, const std::string& name);
 // Both at once.
 void announce(dds::Participant& p, const dds::Topics& topics, const std::string& name);

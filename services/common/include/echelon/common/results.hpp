@@ -61,10 +61,12 @@ struct LinkReport {
 // finished run with every tick recorded.
 void write_metrics(const std::string& path, const Scenario& scenario,
                    const formation::RunTally& tally, const std::string& mode,
-                   const std::vector<LinkReport>& links = {}, const std::string& ended = "finished");
+                   const std::vector<LinkReport>& links = {},
+                   const std::string& ended = "finished");
 void write_metrics(const std::string& path, const Scenario& scenario,
                    const std::vector<formation::TrajectoryRow>& rows, const std::string& mode,
-                   const std::vector<LinkReport>& links = {}, const std::string& ended = "finished");
+                   const std::vector<LinkReport>& links = {},
+                   const std::string& ended = "finished");
 // The tally metrics.json is written from (the scenario's leader and metrics options).
 formation::RunTally tally_for(const Scenario& scenario);
 

@@ -21,8 +21,8 @@ struct Scenario {
   std::string description;
   std::uint64_t seed = 0;
   TimingMode mode = TimingMode::kLockstep;
-  double realtime_factor = 1.0;   // sim seconds per wall second (lockstep: a ceiling, 0 = none)
-  double torque_lifespan_s = 0.1; // realtime mode: older torques are not applied
+  double realtime_factor = 1.0;    // sim seconds per wall second (lockstep: a ceiling, 0 = none)
+  double torque_lifespan_s = 0.1;  // realtime mode: older torques are not applied
   // network.model: "sim" (the sim-time link model, run.network) or "transport" (the same
   // impairments applied to the RTPS datagrams in real time).
   std::string network_model = "sim";
@@ -36,7 +36,8 @@ struct Scenario {
 // Throws InputError listing every problem ("file:line: key: what"). `seed` replaces the
 // file's seed (repeating an experiment over seeds). A YAML error the loader does not check for
 // by name still comes as an InputError, its message ending with kUncheckedYaml.
-inline constexpr const char* kUncheckedYaml = "a case the loader does not check yet: please report it";
+inline constexpr const char* kUncheckedYaml =
+    "a case the loader does not check yet: please report it";
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed = std::nullopt);
 
 // Formation shape files (config/formations/*.yaml); throws InputError.

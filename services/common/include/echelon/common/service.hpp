@@ -8,24 +8,25 @@
 namespace echelon::service {
 
 struct Options {
-  std::string scenario;      // a resolved scenario (echelon run writes one)
+  std::string scenario;  // a resolved scenario (echelon run writes one)
   std::uint32_t domain = 0;
-  std::string qos;           // profiles file; empty: $ECHELON_QOS or the project default
-  std::uint32_t robot_id = 0;          // robot
-  int torque_readers = 2;              // robot: simulator and recorder
-  std::string out;                     // record: results folder
-  bool resume = false;                 // record: continue the trajectory already in `out`;
-                                       // manager: take the plans in force from the simulator;
-                                       // robot: join a running domain;
-                                       // sim: go on from the newest checkpoint
-  bool mcap = false;                   // record: also write everything on the bus to out/run.mcap
-  std::string checkpoint_dir;          // sim: checkpoint every tick there (checkpoint.hpp)
-  double sim_grace_s = 10.0;           // robot, record, manager: how long a simulator that went
-                                       // away mid-run is waited for (a restarted one resumes)
-  int extra_state_readers = 2;         // sim: state readers besides the robots (recorder, manager)
-  double startup_timeout_s = 30.0;     // discovery
-  double dead_robot_timeout_s = 5.0;   // lockstep: a robot (sim) or a peer's pose (robot) silent this long is dead
-  int agent_index = 0;                 // robot: its place among the agents of its process (run_robots)
+  std::string qos;                  // profiles file; empty: $ECHELON_QOS or the project default
+  std::uint32_t robot_id = 0;       // robot
+  int torque_readers = 2;           // robot: simulator and recorder
+  std::string out;                  // record: results folder
+  bool resume = false;              // record: continue the trajectory already in `out`;
+                                    // manager: take the plans in force from the simulator;
+                                    // robot: join a running domain;
+                                    // sim: go on from the newest checkpoint
+  bool mcap = false;                // record: also write everything on the bus to out/run.mcap
+  std::string checkpoint_dir;       // sim: checkpoint every tick there (checkpoint.hpp)
+  double sim_grace_s = 10.0;        // robot, record, manager: how long a simulator that went
+                                    // away mid-run is waited for (a restarted one resumes)
+  int extra_state_readers = 2;      // sim: state readers besides the robots (recorder, manager)
+  double startup_timeout_s = 30.0;  // discovery
+  double dead_robot_timeout_s =
+      5.0;              // lockstep: a robot (sim) or a peer's pose (robot) silent this long is dead
+  int agent_index = 0;  // robot: its place among the agents of its process (run_robots)
 };
 
 int run_sim(const Options& o);
