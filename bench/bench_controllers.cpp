@@ -33,7 +33,8 @@ std::vector<Situation> situations() {
 }
 
 control::FollowerController make_follower() {
-  return {{5.0, 0.5, 20.0, 20.0, {0.1, 0.05, true}}, control::FollowerRules::load(kRules)};
+  return {{5.0, 0.5, 20.0, 20.0, {0.1, 0.05, true, 2.0, 0.05}},
+          control::FollowerRules::load(kRules)};
 }
 
 void BM_FollowerUpdate(benchmark::State& state) {

@@ -57,7 +57,7 @@ void BM_SafetyChangesTheCommand(benchmark::State& state) {
 }
 
 void BM_FollowerUpdate(benchmark::State& state) {
-  control::FollowerController c({5.0, 0.5, 20.0, 20.0, {0.1, 0.05, true}},
+  control::FollowerController c({5.0, 0.5, 20.0, 20.0, {0.1, 0.05, true, 2.0, 0.05}},
                                 control::FollowerRules::load(ECHELON_CONFIG_DIR "/rules"));
   const control::RobotMeasurement own{0.3, -0.2, 0.1, 0.5, 0.02}, leader{4.0, 0.3, 0.05, 0.6, 0.03};
   for (auto _ : state) benchmark::DoNotOptimize(c.update(own, leader, 0.0, {3.5, M_PI}, 0.02));

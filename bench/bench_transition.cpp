@@ -74,7 +74,7 @@ BENCHMARK(BM_PlanLineToColumnOnACircle)->Unit(benchmark::kMillisecond);
 // Baseline: one tick of the paper's follower (geometry, planner, five fuzzy systems).
 void BM_FollowerTick(benchmark::State& state) {
   control::FollowerController c(
-      {5.0, 0.5, 20.0, 20.0, {0.1, kBlend, true}},
+      {5.0, 0.5, 20.0, 20.0, {0.1, kBlend, true, 2.0, 0.05}},
       control::FollowerRules::load(std::string(ECHELON_CONFIG_DIR) + "/rules"));
   const control::RobotMeasurement own{6.0, 0.5, 0.1, 0.45, 0.0};
   for (auto _ : state) benchmark::DoNotOptimize(c.update(own, kStraight, 0.0, {3.5, M_PI}, 0.02));

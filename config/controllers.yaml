@@ -7,10 +7,14 @@ follower:
   derivative_time_constant_s: 0.1
   heading_blend_speed_mps: 0.05
   approach_backward: true
+  backward_catch_up_s: 2.0      # backward when the along-track error, taken up in this long,
+  backward_hysteresis_mps: 0.05 #   needs more than this backward speed (forward: forward)
 kinematic:                      # reconstruction of the paper's ref. [12]
   derivative_time_constant_s: 0.1
   heading_blend_speed_mps: 0.05
   approach_backward: false      # the literal Eq. (14)
+  backward_catch_up_s: 2.0      # (used with approach_backward only)
+  backward_hysteresis_mps: 0.05
   feedforward: true
   max_wheel_speed_radps: 30.0
 desai:
@@ -35,6 +39,7 @@ transition:                     # planned formation switches (formation.transiti
   max_accel_mps2: 0.8           # along the S-curve and the merge
   brake_mps2: 2.5               # the brake that starts every path (the actuators give ~3)
   max_yaw_rate_radps: 0.8
+  max_yaw_accel_radps2: 1.0     # a turn on the spot
   merge_time_s: 2.0             # from rest onto the arriving slot
   clearance_m: 0.45             # planned gap between outlines (the safety distance is 0.3 m)
   min_clearance_m: 0.1          # none fits: the search again, down to this, before pursuit

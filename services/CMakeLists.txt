@@ -1,6 +1,7 @@
 configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/echelon/version.hpp)
 
-# The only code that sees spdlog, yaml-cpp, CLI11 and (later) Fast DDS.
+# Logging, YAML input and result files: the library that sees spdlog and yaml-cpp (CLI11 is the
+# executable's, Fast DDS echelon_dds's).
 add_library(echelon_common
   common/src/log.cpp
   common/src/csv.cpp
@@ -54,7 +55,7 @@ target_link_libraries(echelon_dds PUBLIC echelon_common echelon_idl fastrtps fas
 target_compile_definitions(echelon_dds PRIVATE
   ECHELON_DEFAULT_QOS="${PROJECT_SOURCE_DIR}/deploy/qos/loopback.xml")
 
-# The manager's request handling, apart from its DDS loop (the fuzz target links it too).
+# The manager's request handling, apart from its DDS loop (the fuzz targets link it too).
 add_library(echelon_manager manager/request_desk.cpp)
 target_include_directories(echelon_manager PUBLIC manager)
 target_link_libraries(echelon_manager PUBLIC echelon_common)
@@ -96,6 +97,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(echelon PRIVATE echelon_dds echelon_manager echelon_monitor_view echelon_ros2 echelon_common echelon_validation echelon_controllers
                                       CLI11::CLI11 Threads::Threads PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
-# echelon sweep draws its heatmaps with the project's tools/plot_sweep.py.
+# cli/deploy.cpp includes deploy/compose.hpp.
 target_include_directories(echelon PRIVATE deploy)
+# echelon sweep draws its heatmaps with the project's tools/plot_sweep.py.
 target_compile_definitions(echelon PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -34,7 +34,7 @@ target_link_libraries(test_channels PRIVATE echelon_channels)
 # Scenarios as the services load them, run in process; the transport model's decisions.
 echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/test_results.cpp
               common/test_failover.cpp common/test_inbound.cpp common/test_checkpoint.cpp
-              common/test_safety_runs.cpp common/test_mcap.cpp
+              common/test_safety_runs.cpp common/test_stale_data.cpp common/test_mcap.cpp
               common/test_fleet_view.cpp common/test_ros2_messages.cpp common/test_ready.cpp
               common/test_radio.cpp)
 target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager echelon_monitor_view echelon_ros2
@@ -71,7 +71,8 @@ pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 echelon_gtest(test_fuzzy_differential controllers/test_fuzzy_differential.cpp)
 target_link_libraries(test_fuzzy_differential PRIVATE echelon_controllers PkgConfig::FUZZYLITE)
 target_compile_definitions(test_fuzzy_differential PRIVATE
-  ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  ECHELON_TEST_FLL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/controllers/fll")
 
 # Multi-process runs over DDS: each test has its own domain id (and the suite runs inside a
 # private network namespace, scripts/netns-run).

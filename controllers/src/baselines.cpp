@@ -8,6 +8,7 @@
 
 namespace echelon::control {
 
+using detail::non_negative;
 using detail::positive;
 using detail::throw_if;
 
@@ -44,6 +45,8 @@ std::vector<std::string> KinematicParams::validate() const {
   std::vector<std::string> problems;
   positive(problems, "planner.derivative_time_constant_s", planner.derivative_time_constant_s);
   positive(problems, "planner.heading_blend_speed_mps", planner.heading_blend_speed_mps);
+  positive(problems, "planner.backward_catch_up_s", planner.backward_catch_up_s);
+  non_negative(problems, "planner.backward_hysteresis_mps", planner.backward_hysteresis_mps);
   positive(problems, "max_wheel_speed_radps", max_wheel_speed_radps);
   positive(problems, "wheel_radius_m", wheel_radius_m);
   positive(problems, "half_track_m", half_track_m);

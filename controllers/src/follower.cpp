@@ -43,6 +43,9 @@ std::vector<std::string> FollowerParams::validate() const {
   detail::positive(problems, "planner.derivative_time_constant_s",
                    planner.derivative_time_constant_s);
   detail::positive(problems, "planner.heading_blend_speed_mps", planner.heading_blend_speed_mps);
+  detail::positive(problems, "planner.backward_catch_up_s", planner.backward_catch_up_s);
+  detail::non_negative(problems, "planner.backward_hysteresis_mps",
+                       planner.backward_hysteresis_mps);
   return problems;
 }
 

@@ -104,12 +104,10 @@ Plan HeadingPlanner::plan_toward(const RobotMeasurement& own, const VirtualFollo
   if (params_.approach_backward) {
     // Approach the target backward when the robot has to travel backward to reach it: the
     // along-track velocity it needs is the virtual follower's speed plus the along-track
-    // error taken up in kCatchUpTime. Hysteresis keeps the plan from flipping at every tick.
-    constexpr double kCatchUpTime = 2.0;  // s
-    constexpr double kHysteresis = 0.05;  // m/s
-    const double needed = vf.speed_mps + along_track / kCatchUpTime;
-    if (needed < -kHysteresis) backward_ = true;
-    if (needed > kHysteresis) backward_ = false;
+    // error taken up in backward_catch_up_s. Hysteresis keeps the plan from flipping.
+    const double needed = vf.speed_mps + along_track / params_.backward_catch_up_s;
+    if (needed < -params_.backward_hysteresis_mps) backward_ = true;
+    if (needed > params_.backward_hysteresis_mps) backward_ = false;
     if (backward_) bearing = wrap_angle(bearing + M_PI);
   }
   const double phi_md1 = vf.heading_rad + (1.0 - g.co_md) * bearing;

@@ -34,17 +34,17 @@ RobotAgent::RobotAgent(AgentSpec spec) : spec_(std::move(spec)) {
   switch (spec_.controller) {
     case ControllerKind::kFuzzy:
       if (!spec_.follower_rules) throw std::invalid_argument("fuzzy follower without rules");
-      fuzzy_ = std::make_unique<control::FollowerController>(spec_.follower, *spec_.follower_rules);
+      law_ = control::make_fuzzy_law(spec_.follower, *spec_.follower_rules);
       break;
     case ControllerKind::kKinematicFuzzy:
       if (!spec_.kinematic_rules) throw std::invalid_argument("kinematic follower without rules");
-      kinematic_ = std::make_unique<control::KinematicFuzzyFollower>(spec_.kinematic,
-                                                                     *spec_.kinematic_rules);
+      law_ = control::make_kinematic_law(spec_.kinematic, *spec_.kinematic_rules, spec_.loop);
       break;
     case ControllerKind::kDesai:
-      desai_ = std::make_unique<control::DesaiFollower>(spec_.desai);
+      law_ = control::make_desai_law(spec_.desai, spec_.loop);
       break;
   }
+  if (!law_) throw std::invalid_argument("unknown controller kind");
 }
 
 control::RobotMeasurement RobotAgent::station_reference(const PoseSample& reference,
@@ -121,10 +121,11 @@ void RobotAgent::update_transition(std::uint64_t tick, double t, double dt,
     offer(switch_tick_);
     switch_state_ = input_state_;
     switch_since_s_ = t;
-    planning_ = fuzzy_ && follower && switch_seen;
+    planning_ = law_->follows_paths() && follower && switch_seen;
     first_pending_ = planning_;
     replan_pending_ = false;
-    if (fuzzy_ && follower && !switch_seen) d.switched = Decision::Switch::kMissedSwitchTick;
+    if (law_->follows_paths() && follower && !switch_seen)
+      d.switched = Decision::Switch::kMissedSwitchTick;
   }
   const auto offered = [&](std::uint32_t id) -> const PoseSample* {
     const PoseSample* s = peers.latest(id);
@@ -303,12 +304,14 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   const PoseSample* reference = peers.latest(a->reference_id);
   if (!reference) return brake(control::CommandStatus::kOk);
   control::RobotMeasurement received = station_reference(*reference, *plan);
-  if (spec_.compensation) {
-    const double age_s = static_cast<double>(tick - std::min(tick, reference->tick)) * dt;
-    if (age_s > spec_.compensation->max_age_s)
-      return brake(control::CommandStatus::kBrakingStaleInput);
-    received = predict(received, age_s);
-  }
+  // The reference's age: one tick on a perfect link, more with delay and loss. Older than the
+  // follower's max_reference_age_s (or than what compensation extrapolates over), it brakes the
+  // robot, whatever controller follows it.
+  const double age_s = static_cast<double>(tick - std::min(tick, reference->tick)) * dt;
+  if (age_s > spec_.follower.max_reference_age_s ||
+      (spec_.compensation && age_s > spec_.compensation->max_age_s))
+    return brake(control::CommandStatus::kBrakingStaleInput);
+  if (spec_.compensation) received = predict(received, age_s);
   if (filter_) {
     if (a->reference_id != last_reference_) filter_->reset();
     received = filter_->update(received, dt);
@@ -317,8 +320,7 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   d.pose.station = received;
   if (a->reference_id != last_reference_ || !(a->offset == last_offset_)) {
     // A new assignment: the filtered rates belong to the old one.
-    if (fuzzy_) fuzzy_->reset();
-    if (kinematic_) kinematic_->reset();
+    law_->reset();
     last_reference_ = a->reference_id;
     last_offset_ = a->offset;
   }
@@ -326,43 +328,22 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   // begins (from its state at the input tick), so that the robot is near the path's start when
   // it gets it.
   if (first_pending_ || replan_pending_) return brake(control::CommandStatus::kOk);
-  switch (spec_.controller) {
-    case ControllerKind::kFuzzy: {
-      const TransitionPath* path = transition_ ? transition_->find(spec_.id) : nullptr;
-      const bool planned =
-          path && path->kind() == TransitionPath::Kind::kPlanned && t < path->end_s();
-      control::FollowerCommand cmd;
-      if (planned) {
-        // On the planned path, the model's torques for its accelerations come on top of the
-        // tables' (which would otherwise need an error to produce them, and lag).
-        const TransitionPath::Motion m = path->motion_at(t);
-        cmd = fuzzy_->update_toward(
-            own, m.target, a->offset, dt,
-            control::inverse_dynamics(spec_.loop, m.target.speed_mps, m.yaw_rate_radps,
-                                      m.accel_mps2, m.yaw_accel_radps2));
-      } else {
-        cmd = fuzzy_->update(own, received, 0.0, a->offset, dt);
-      }
-      d.torque = cmd.torque;
-      d.status = cmd.status;
-      d.error_m = cmd.diagnostics.plan.K;
-      return finish();
-    }
-    case ControllerKind::kKinematicFuzzy:
-    case ControllerKind::kDesai: {
-      // The kinematic controllers command wheel speeds; the velocity loop makes torques.
-      const control::WheelSpeedPlan plan_out =
-          kinematic_ ? kinematic_->update(own, received, a->offset, dt)
-                     : desai_->update(own, received, a->offset);
-      d.torque = control::velocity_loop(
-          spec_.loop, own,
-          control::from_wheel_speeds(plan_out.wheels, spec_.loop.wheel_radius_m,
-                                     spec_.loop.half_track_m));
-      d.status = plan_out.status;
-      d.error_m = plan_out.plan.K;
-      return finish();
-    }
+  const TransitionPath* path =
+      transition_ && law_->follows_paths() ? transition_->find(spec_.id) : nullptr;
+  control::LawCommand cmd;
+  if (path && path->kind() == TransitionPath::Kind::kPlanned && t < path->end_s()) {
+    // On the planned path, the model's torques for its accelerations come on top of the
+    // tables' (which would otherwise need an error to produce them, and lag).
+    const TransitionPath::Motion m = path->motion_at(t);
+    cmd = law_->toward(own, m.target, a->offset, dt,
+                       control::inverse_dynamics(spec_.loop, m.target.speed_mps, m.yaw_rate_radps,
+                                                 m.accel_mps2, m.yaw_accel_radps2));
+  } else {
+    cmd = law_->follow(own, received, age_s, a->offset, dt);
   }
+  d.torque = cmd.torque;
+  d.status = cmd.status;
+  d.error_m = cmd.error_m;
   return finish();
 }
 

@@ -25,8 +25,7 @@ Fleet::Fleet(const RunSpec& spec)
       plans_(spec.plans),
       period_s_(spec.control_period_s),
       substeps_(spec.physics_substeps),
-      final_tick_(
-          static_cast<std::uint64_t>(std::llround(spec.duration_s / spec.control_period_s))),
+      final_tick_(spec.final_tick()),
       supervisor_(
           spec.supervisor, spec.shapes,
           [&] {

@@ -102,7 +102,7 @@ int run_record(const Options& o) {
   const auto& robots = sc.run.robots;
   const std::size_t n = robots.size();
   const double period = sc.run.control_period_s;
-  const auto final_tick = static_cast<std::uint64_t>(std::llround(sc.run.duration_s / period));
+  const std::uint64_t final_tick = sc.run.final_tick();
   std::vector<formation::Plan> plans;
   std::map<std::uint64_t, std::map<std::uint32_t, msg::RobotState>> state_at;
   std::map<std::uint64_t, std::uint32_t> epoch_at;  // the plan in force, as the simulator says

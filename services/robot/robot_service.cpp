@@ -63,7 +63,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
         period_(sc.run.control_period_s),
         bounds_(inbound::Bounds::of(sc)),
         refusals_("robot " + std::to_string(o.robot_id)),
-        final_tick_(static_cast<std::int64_t>(std::llround(sc.run.duration_s / period_))) {
+        final_tick_(static_cast<std::int64_t>(sc.run.final_tick())) {
     for (const auto& s : sc.run.silent)
       if (s.robot == o.robot_id) silent_.push_back(s);
   }

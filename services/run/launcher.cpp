@@ -247,7 +247,7 @@ int run(const Options& given) {
     const Host& at = hosts->host_of("discovery_server");
     server.emplace();
     server->name = "discovery server";
-    // (setpriv: it dies with the launcher, as the echelon services do by die_with_launcher)
+    // (setpriv: it dies with the launcher, as the echelon services do by launcher_gone)
     server->args = {"setpriv", "--pdeathsig",
                     "TERM",    "fast-discovery-server",
                     "-x",      host_qos.at("discovery_server")};

@@ -27,7 +27,7 @@ struct Options {
 constexpr int kTimeoutExit = 124;
 
 // The environment variable through which a launcher (echelon run, echelon sweep) names itself
-// to its children: a child started with it dies with that launcher (die_with_launcher).
+// to its children: a child started with it dies with that launcher (launcher_gone).
 constexpr const char* kLauncherPidVariable = "ECHELON_LAUNCHER_PID";
 // Children call this first: once their launcher is gone (even SIGKILLed) they get SIGTERM and
 // stop as on Ctrl-C; a launcher that died before the call means stop now (true).

@@ -63,7 +63,7 @@ set_tests_properties(cli.run_refuses_a_negative_seed PROPERTIES
 add_test(NAME cli.run_refuses_a_domain_beyond_the_port_formula
          COMMAND ${ECHELON} run ${DATA}/short-circle.yaml --out ${OUT}/never --domain 300)
 set_tests_properties(cli.run_refuses_a_domain_beyond_the_port_formula PROPERTIES
-  PASS_REGULAR_EXPRESSION "--domain: Value 300 not in range 1 to 232")
+  PASS_REGULAR_EXPRESSION "--domain: Value 300 not in range 1 to 231")
 add_test(NAME cli.run_refuses_a_zero_timeout
          COMMAND ${ECHELON} run ${DATA}/short-circle.yaml --out ${OUT}/never --timeout 0)
 set_tests_properties(cli.run_refuses_a_zero_timeout PROPERTIES

@@ -30,7 +30,7 @@ inline control::VelocityLoopParams velocity_loop_params() {
 }
 
 inline control::FollowerParams follower_params() {
-  return {5.0, 0.5, 20.0, 20.0, {0.1, 0.05, true}};
+  return {5.0, 0.5, 20.0, 20.0, {0.1, 0.05, true, 2.0, 0.05}};
 }
 
 inline control::TrackerParams tracker_params() {

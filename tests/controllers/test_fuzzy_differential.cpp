@@ -1,6 +1,8 @@
 // Every shipped FLL file, evaluated by fuzzylite 6.0 and by our engine on 100,000 random inputs
 // inside and outside the ranges (and on points within fuzzylite's 1e-6 tolerance of every
-// vertex), must agree to 1e-12.
+// vertex), must agree to 1e-12. So must the test rule bases of tests/controllers/fll/, which
+// walk the engine's paths the shipped ones do not: three inputs, the product conjunction,
+// negations, rule weights, two outputs and outputs that no rule fires for (NaN in both).
 #include <fl/Headers.h>
 #include <gtest/gtest.h>
 
@@ -24,6 +26,14 @@ std::vector<fs::path> shipped_rule_files() {
   return files;
 }
 
+std::vector<fs::path> test_rule_files() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(ECHELON_TEST_FLL_DIR)))
+    if (e.path().extension() == ".fll") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 std::string read(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;
@@ -31,16 +41,16 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-class Differential : public ::testing::TestWithParam<fs::path> {};
-
-TEST_P(Differential, EngineAgreesWithFuzzyliteToOneInATrillion) {
-  const std::string text = read(GetParam());
-  const auto ours = echelon::fuzzy::SugenoSystem::parse(text, GetParam().string());
+// Returns how many outputs were undefined (NaN in both engines).
+int expect_agreement(const fs::path& file) {
+  const std::string text = read(file);
+  const auto ours = echelon::fuzzy::SugenoSystem::parse(text, file.string());
   std::unique_ptr<fl::Engine> theirs(fl::FllImporter().fromString(text));
   std::string status;
-  ASSERT_TRUE(theirs->isReady(&status)) << status;
-  ASSERT_EQ(theirs->numberOfInputVariables(), ours.input_count());
-  ASSERT_EQ(theirs->numberOfOutputVariables(), ours.output_count());
+  EXPECT_TRUE(theirs->isReady(&status)) << status;
+  EXPECT_EQ(theirs->numberOfInputVariables(), ours.input_count());
+  EXPECT_EQ(theirs->numberOfOutputVariables(), ours.output_count());
+  if (::testing::Test::HasFailure()) return -1;
 
   // Interesting points: every vertex of every term, and just inside/outside fuzzylite's epsilon.
   std::vector<std::vector<double>> special(ours.input_count());
@@ -84,16 +94,41 @@ TEST_P(Differential, EngineAgreesWithFuzzyliteToOneInATrillion) {
       }
       const double diff = std::abs(out[o] - expected) / std::max(1.0, std::abs(expected));
       worst = std::max(worst, diff);
-      ASSERT_LE(diff, 1e-12) << GetParam().filename() << " at input " << in[0]
-                             << (in.size() > 1 ? ", " + std::to_string(in[1]) : "");
+      EXPECT_LE(diff, 1e-12) << file.filename() << " at input " << in[0]
+                             << (in.size() > 1 ? ", " + std::to_string(in[1]) : "")
+                             << (in.size() > 2 ? ", " + std::to_string(in[2]) : "");
+      if (diff > 1e-12) return undefined;
     }
   }
+  ::testing::Test::RecordProperty("worst_relative_difference", std::to_string(worst));
+  return undefined;
+}
+
+class Differential : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(Differential, EngineAgreesWithFuzzyliteToOneInATrillion) {
   // Open-ended edge terms: no input, however far out, leaves an output undefined.
-  EXPECT_EQ(undefined, 0);
-  RecordProperty("worst_relative_difference", std::to_string(worst));
+  EXPECT_EQ(expect_agreement(GetParam()), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedRuleBases, Differential, ::testing::ValuesIn(shipped_rule_files()),
+                         [](const auto& info) { return info.param.stem().string(); });
+
+class DifferentialPaths : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(DifferentialPaths, EngineAgreesWithFuzzyliteToOneInATrillion) {
+  const bool grid = GetParam().stem() != "general_product";
+  EXPECT_EQ(echelon::fuzzy::SugenoSystem::load(GetParam().string()).grid_indexed(), grid);
+  const int undefined = expect_agreement(GetParam());
+  EXPECT_GE(undefined, 0);
+  // Only the general rule base has cells without a rule for its second output.
+  if (grid)
+    EXPECT_EQ(undefined, 0);
+  else
+    EXPECT_GT(undefined, 0) << "the test must reach outputs no rule fires for";
+}
+
+INSTANTIATE_TEST_SUITE_P(TestRuleBases, DifferentialPaths, ::testing::ValuesIn(test_rule_files()),
                          [](const auto& info) { return info.param.stem().string(); });
 
 }  // namespace

@@ -109,7 +109,7 @@ TEST(Baselines, KinematicFuzzyReconstructionConvergesOnACircle) {
   const auto& m = test::robot();
   const FormationOffset offset{3.5, M_PI};
   auto kin = std::make_shared<KinematicFuzzyFollower>(
-      KinematicParams{{0.1, 0.05, false}, true, 30.0, m.r(), m.b()},
+      KinematicParams{{0.1, 0.05, false, 2.0, 0.05}, true, 30.0, m.r(), m.b()},
       KinematicRules::load(test::rules_dir()));
   const auto loop = test::velocity_loop_params();
   test::LoopSetup setup{test::circle_path(8.0, 0.5), offset, {}, 60.0, 0, 0, 0, 1};

@@ -299,7 +299,7 @@ TEST(Transition, PlansRepeatExactly) {
 RobotAgent planning_agent(std::uint32_t id) {
   AgentSpec spec;
   spec.id = id;
-  spec.follower = {5.0, 0.5, 20.0, 20.0, {0.1, kBlend, true}};
+  spec.follower = {5.0, 0.5, 20.0, 20.0, {0.1, kBlend, true, 2.0, 0.05}};
   spec.follower_rules = std::make_shared<control::FollowerRules>(
       control::FollowerRules::load(std::string(ECHELON_CONFIG_DIR) + "/rules"));
   spec.transition = kParams;

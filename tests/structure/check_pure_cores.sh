@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The pure cores (simulator/, controllers/) include only the standard library and Eigen:
+# The pure cores (simulator/, controllers/, formation/) include only the standard library and Eigen:
 # no Fast DDS, fastcdr, yaml-cpp, spdlog, CLI11, MuJoCo, fuzzylite or ns-3.
 set -euo pipefail
 root=${1:?usage: check_pure_cores.sh PROJECT_ROOT}

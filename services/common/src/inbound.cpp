@@ -40,8 +40,7 @@ Bounds Bounds::of(const Scenario& sc) {
     b.robots.push_back(r.id);
     b.max_torque_nm[r.id] = r.model.params().max_torque_nm;
   }
-  b.final_tick =
-      static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s));
+  b.final_tick = sc.run.final_tick();
   return b;
 }
 

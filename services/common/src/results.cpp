@@ -152,8 +152,7 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
   // them (a recorder restarted, world samples lost on the way).
   const std::uint64_t ticks = tally.ticks();
   const auto& gaps = tally.gaps();
-  const auto expected =
-      static_cast<std::uint64_t>(std::llround(sc.run.duration_s / sc.run.control_period_s)) + 1;
+  const std::uint64_t expected = sc.run.final_tick() + 1;
   const double last_t = tally.last_t_s();
   std::vector<std::string> notes;
   if (ended != "finished")

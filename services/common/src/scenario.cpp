@@ -388,16 +388,17 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   {
     const YAML::Node tn = cr.child(ctrl, cp, "transition", false);
     const std::string tp = pre("transition");
-    cr.only(
-        tn, tp,
-        {"max_speed_mps", "max_accel_mps2", "brake_mps2", "max_yaw_rate_radps", "merge_time_s",
-         "clearance_m", "min_clearance_m", "at_slot_m", "at_slot_heading_rad", "grid_s",
-         "horizon_s", "check_step_s", "replan_error_m", "replan_interval_s", "input_timeout_s"});
+    cr.only(tn, tp,
+            {"max_speed_mps", "max_accel_mps2", "brake_mps2", "max_yaw_rate_radps",
+             "max_yaw_accel_radps2", "merge_time_s", "clearance_m", "min_clearance_m", "at_slot_m",
+             "at_slot_heading_rad", "grid_s", "horizon_s", "check_step_s", "replan_error_m",
+             "replan_interval_s", "input_timeout_s"});
     for (auto [key, value] :
          {std::pair{"max_speed_mps", &transition.max_speed_mps},
           std::pair{"max_accel_mps2", &transition.max_accel_mps2},
           std::pair{"brake_mps2", &transition.brake_mps2},
           std::pair{"max_yaw_rate_radps", &transition.max_yaw_rate_radps},
+          std::pair{"max_yaw_accel_radps2", &transition.max_yaw_accel_radps2},
           std::pair{"merge_time_s", &transition.merge_time_s},
           std::pair{"at_slot_m", &transition.at_slot_m},
           std::pair{"at_slot_heading_rad", &transition.at_slot_heading_rad},
@@ -445,17 +446,22 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
                                          model.max_torque_nm(),
                                          cr.positive(vl, pre("velocity_loop"), "speed_gain_per_s"),
                                          cr.positive(vl, pre("velocity_loop"), "yaw_gain_per_s")};
-  control::FollowerParams follower{model.max_torque_nm(),
-                                   cr.positive(fo, pre("follower"), "max_reference_age_s"),
-                                   cr.non_negative(fo, pre("follower"), "brake_speed_gain"),
-                                   cr.non_negative(fo, pre("follower"), "brake_yaw_gain"),
-                                   {cr.positive(fo, pre("follower"), "derivative_time_constant_s"),
-                                    cr.positive(fo, pre("follower"), "heading_blend_speed_mps"),
-                                    cr.flag(fo, pre("follower"), "approach_backward")}};
+  control::FollowerParams follower{
+      model.max_torque_nm(),
+      cr.positive(fo, pre("follower"), "max_reference_age_s"),
+      cr.non_negative(fo, pre("follower"), "brake_speed_gain"),
+      cr.non_negative(fo, pre("follower"), "brake_yaw_gain"),
+      {cr.positive(fo, pre("follower"), "derivative_time_constant_s"),
+       cr.positive(fo, pre("follower"), "heading_blend_speed_mps"),
+       cr.flag(fo, pre("follower"), "approach_backward"),
+       cr.positive(fo, pre("follower"), "backward_catch_up_s"),
+       cr.non_negative(fo, pre("follower"), "backward_hysteresis_mps")}};
   control::KinematicParams kinematic{
       {cr.positive(ki, pre("kinematic"), "derivative_time_constant_s"),
        cr.positive(ki, pre("kinematic"), "heading_blend_speed_mps"),
-       cr.flag(ki, pre("kinematic"), "approach_backward")},
+       cr.flag(ki, pre("kinematic"), "approach_backward"),
+       cr.positive(ki, pre("kinematic"), "backward_catch_up_s"),
+       cr.non_negative(ki, pre("kinematic"), "backward_hysteresis_mps")},
       cr.flag(ki, pre("kinematic"), "feedforward"),
       cr.positive(ki, pre("kinematic"), "max_wheel_speed_radps"),
       model.r(),

@@ -77,6 +77,8 @@ class SugenoSystem {
   double input_min(std::size_t i) const { return inputs_[i].min; }
   double input_max(std::size_t i) const { return inputs_[i].max; }
   std::size_t rule_count() const { return rules_.size(); }
+  // Whether evaluation visits only the cells of the active terms (a grid rule base, below).
+  bool grid_indexed() const { return !grid_.empty(); }
 
   // inputs.size() == input_count(), outputs.size() == output_count(). An output no rule fires
   // for takes its `default` (fuzzylite's `default: nan` unless the file says otherwise).

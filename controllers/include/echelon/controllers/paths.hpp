@@ -1,6 +1,6 @@
 // Reference paths for the leader: a geometry parameterized by arc length and a speed profile
-// in time. Built once from plain specs (the services read them from config/paths/*.yaml);
-// sampling allocates nothing.
+// in time. Built once from plain specs (a scenario's leader.path, read by
+// services/common/src/scenario.cpp); sampling allocates nothing.
 #pragma once
 
 #include <string>
@@ -23,15 +23,15 @@ struct GeometrySpec {
   enum class Kind { kLine, kCircle, kLemniscate, kSine, kPolyline };
   Kind kind = Kind::kLine;
   double x_m = 0.0, y_m = 0.0;  // start point
-  double heading_rad = 0.0;     // start heading (line, circle, sine, lemniscate axis)
+  double heading_rad = 0.0;     // start heading (a polyline starts along its first segment)
   double radius_m = 0.0;        // circle radius (> 0: turns left, < 0: turns right); fillets
   double length_m = 0.0;        // line length; sine: length along its axis
-  double amplitude_m = 0.0;     // sine amplitude; lemniscate half-width
+  double amplitude_m = 0.0;     // sine amplitude; lemniscate half-length
   double wavelength_m = 0.0;    // sine
   std::vector<std::pair<double, double>> points;  // polyline vertices (after the start point)
 };
 
-// Piecewise-linear speed v(t) through (t, v) knots; constant after the last.
+// Piecewise-linear speed v(t) through (t, v) knots; constant before the first and after the last.
 struct SpeedProfile {
   std::vector<std::pair<double, double>> knots;
 };
@@ -43,8 +43,8 @@ class ReferencePath {
 
   PathSample sample(double t_s) const;
   double length_m() const { return s_.back(); }
-  // Arc length travelled at time t (clamped to the geometry; the path is extended straight
-  // beyond its end).
+  // Arc length travelled at time t, not clamped (sample() repeats a closed curve and extends an
+  // open one straight beyond either end).
   double arc_length(double t_s) const;
   double speed(double t_s) const;
 

@@ -18,6 +18,11 @@ struct PlannerParams {
   // backward to reach its target, so it backs up instead of turning round. Off reproduces the
   // literal Eq. (14).
   bool approach_backward;
+  // Backward means: the along-track speed needed to take up the along-track error within
+  // backward_catch_up_s is below -backward_hysteresis_mps (forward again above +that; in
+  // between the last choice holds, so the plan does not flip at every tick).
+  double backward_catch_up_s;
+  double backward_hysteresis_mps;
 };
 
 // Where the virtual follower is and how it moves: offset (distance, angle) in the reference

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "echelon/controllers/baselines.hpp"
+#include "echelon/controllers/control_law.hpp"
 #include "echelon/controllers/follower.hpp"
 #include "echelon/controllers/tracking.hpp"
 #include "echelon/formation/network.hpp"
@@ -147,9 +148,7 @@ class RobotAgent {
 
   AgentSpec spec_;
   std::unique_ptr<control::PathTracker> tracker_;
-  std::unique_ptr<control::FollowerController> fuzzy_;
-  std::unique_ptr<control::KinematicFuzzyFollower> kinematic_;
-  std::unique_ptr<control::DesaiFollower> desai_;
+  std::unique_ptr<control::FollowerLaw> law_;  // the spec's controller, as a follower
   std::optional<ReferenceFilter> filter_;
   std::optional<SafetyFilter> safety_;  // made at the first tick (it needs the period)
   std::vector<SafetyPeer> safety_peers_;

@@ -2,6 +2,7 @@
 // one process (echelon run --in-process), and what both write: trajectory rows and metrics.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -52,6 +53,11 @@ struct RunSpec {
   NetworkSpec network;  // robot-to-robot links (perfect when empty)
   // Makes the radio channel when network.radio is set (the scenario loader gives ns-3's).
   ChannelFactory make_channel;
+
+  // The run's last tick: ticks 0 .. final_tick(), the last at t = duration_s.
+  std::uint64_t final_tick() const {
+    return static_cast<std::uint64_t>(std::llround(duration_s / control_period_s));
+  }
 };
 
 // What the simulator tells the agents about a robot (and the DDS state message carries).

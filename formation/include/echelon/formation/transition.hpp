@@ -113,7 +113,7 @@ class TransitionPath {
   std::shared_ptr<const control::ReferencePath> leader_path_;
   double t0_ = 0.0;
   std::vector<control::FormationOffset> chain_;  // offsets from the leader down to this slot
-  double blend_speed_mps_ = 0.05;
+  double blend_speed_mps_ = 0.0;  // the planner's heading_blend_speed_mps (start_path)
   // Brake: from speed v0 at pose start_ to rest over brake_s_; then a turn on the spot to
   // curve_heading_ over pivot_s_ (none when the curve starts along the robot's heading).
   control::RobotMeasurement start_{};

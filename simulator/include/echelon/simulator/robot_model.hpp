@@ -2,7 +2,7 @@
 //
 // Model and data are separate (as MuJoCo's mjModel/mjData): RobotModel is built once from
 // RobotParams, validated, and holds the derived constants the integrator needs; RobotState
-// (robot_state.hpp) is the mutable part.
+// (dynamics.hpp) is the mutable part.
 #pragma once
 
 #include <string>
@@ -45,7 +45,7 @@ struct RobotParams {
 // Constants of the reduced equations in (u, w): u = forward speed of p0, w = yaw rate.
 //   mass_u * du/dt - mcd * w^2 = (tau_l + tau_r) / r + F_long
 //   inertia_w * dw/dt + mcd * u * w = b (tau_r - tau_l) / r + M_yaw
-// S^T M S is constant for this robot (NOTES 4), so these are plain numbers.
+// S^T M S is constant for this robot (docs/errata.md, erratum 4), so these are plain numbers.
 struct ReducedConstants {
   double mass_u;     // m_c + 2 m_w + 2 I_w / r^2
   double inertia_w;  // yaw inertia about p0 incl. wheel spin (variant dependent)

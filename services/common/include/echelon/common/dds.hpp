@@ -1,5 +1,5 @@
 // The one place that sets up Fast DDS: participants come from the project's XML profiles
-// (never the library's built-in default), topics and endpoints from named profiles, and
+// (never the library's built-in default), as do their writers and readers (named profiles), and
 // samples reach the services through inboxes (the listener stores; the service's loop computes).
 #pragma once
 
@@ -239,9 +239,10 @@ struct Topics {
 };
 Topics make_topics(Participant& p);
 
-// The largest domain id the RTPS port formula allows (port base 7400 + 250 per domain, plus
-// the unicast offsets of the participants, must stay below 65536).
-constexpr std::uint32_t kMaxDomain = 232;
+// The largest domain id whose ports fit for every participant id the project uses (up to 99,
+// late_participant_id): the user unicast port 7400 + 250 d + 11 + 2 id must stay below 65536,
+// which at 232 holds only up to id 62.
+constexpr std::uint32_t kMaxDomain = 231;
 
 // The participant id of a participant that joins a running domain (operator tools, restarted
 // services): 50 + pid % 40, above the run's own (which take the first free ids from 0), so it

@@ -1,5 +1,5 @@
 // The one logging convention: spdlog's default logger, configured once by the CLI.
-// Include this from .cpp files only; the cores (simulator/, controllers/) never log.
+// Include this from .cpp files only; the cores (simulator/, controllers/, formation/) never log.
 #pragma once
 
 #include <spdlog/spdlog.h>
