@@ -53,6 +53,28 @@ struct TorqueSegment {
   WheelTorque end;
 };
 
+// How the integrator computes the cosine and sine of the heading: at the first RK4 stage, and
+// at the other three by turning it through the stage's small heading increment delta (a series
+// where that is exact to rounding, else sin and cos of delta).
+enum class SinCos {
+  // std::cos and std::sin, the series for |delta| < 0.05: the integrator of before issue 16,
+  // bit for bit.
+  kLibm,
+  // sincos_polynomial and a shorter series for |delta| < 0.01: no library call and fewer
+  // operations, so World::step vectorizes. Differs from kLibm by rounding only (positions by
+  // about 1e-14 m over a minute, tests/simulator/test_world.cpp).
+  kPolynomial,
+};
+// What World and step_torque use unless told otherwise (kLibm: the trajectories of before
+// issue 16).
+inline constexpr SinCos kDefaultSinCos = SinCos::kPolynomial;
+
+// sin(x) and cos(x): reduction to [-pi/4, pi/4] by a three-part pi/2 (Cody-Waite), then the
+// Taylor series of sin to x^15 and of cos to x^16 (truncation below 5e-17). Absolute error
+// below 2.5e-16 for |x| < kPolynomialSinCosLimit; beyond it (and for NaN) std::sin, std::cos.
+inline constexpr double kPolynomialSinCosLimit = 1e6;
+void sincos_polynomial(double x, double& sin_x, double& cos_x);
+
 // Derived kinematic quantities.
 inline double forward_speed(const RobotModel& m, const RobotState& s) {
   return 0.5 * m.r() * (s.wl_radps + s.wr_radps);
@@ -80,7 +102,8 @@ Wrench total_wrench(std::span<const Disturbance> disturbances, double t);
 
 // One classical RK4 step of length dt starting at time t (dynamic level: torques in).
 void step_torque(const RobotModel& model, RobotState& state, const TorqueSegment& torque,
-                 std::span<const Disturbance> disturbances, double t, double dt);
+                 std::span<const Disturbance> disturbances, double t, double dt,
+                 SinCos sincos = kDefaultSinCos);
 
 // Many robots, one RK4 step each: bit for bit what step_torque does to each, but faster, since
 // independent robots are interleaved in blocks.
@@ -90,7 +113,43 @@ struct StepRequest {
   TorqueSegment torque;
   std::span<const Disturbance> disturbances;
 };
-void step_torque(std::span<const StepRequest> robots, double t, double dt);
+void step_torque(std::span<const StepRequest> robots, double t, double dt,
+                 SinCos sincos = kDefaultSinCos);
+
+// The states of robots 0..n-1 as one array per quantity (structure of arrays).
+struct StateArrays {
+  double* x0_m;
+  double* y0_m;
+  double* phi_rad;
+  double* theta_l_rad;
+  double* theta_r_rad;
+  double* wl_radps;
+  double* wr_radps;
+
+  RobotState get(std::size_t i) const {
+    return {x0_m[i], y0_m[i], phi_rad[i], theta_l_rad[i], theta_r_rad[i], wl_radps[i], wr_radps[i]};
+  }
+  void set(std::size_t i, const RobotState& s) const {
+    x0_m[i] = s.x0_m;
+    y0_m[i] = s.y0_m;
+    phi_rad[i] = s.phi_rad;
+    theta_l_rad[i] = s.theta_l_rad;
+    theta_r_rad[i] = s.theta_r_rad;
+    wl_radps[i] = s.wl_radps;
+    wr_radps[i] = s.wr_radps;
+  }
+};
+
+// The fast path of World::step: one RK4 step of each of states.size() robots with no
+// disturbance. `states` and `arrays` hold the same states in both layouts and both are
+// advanced: the arithmetic runs on the arrays, one robot a vector lane, and its results are
+// copied into `states`. For each robot bit for bit what step_torque does to it with the torque
+// segment {begin[i], end[i]}; `end` empty holds begin over the step. `coefficients` has one
+// entry per robot, or a single entry that all share.
+void step_torque_undisturbed(std::span<const StepCoefficients> coefficients,
+                             std::span<RobotState> states, const StateArrays& arrays,
+                             std::span<const WheelTorque> begin, std::span<const WheelTorque> end,
+                             double dt, SinCos sincos = kDefaultSinCos);
 
 // One step at the kinematic level: the wheel rates are prescribed and held over the step; the
 // pose follows the exact arc (no integration error).

@@ -28,12 +28,15 @@ CommandResult admit_torque(const RobotModel& model, WheelTorque requested, Wheel
 
 class World {
  public:
+  // `sincos`: how the heading's sine and cosine are computed (dynamics.hpp); kLibm reproduces
+  // the trajectories of before issue 16 bit for bit.
   World(std::vector<RobotModel> models, std::vector<RobotState> initial, InputMode mode,
-        TorqueProfile profile = TorqueProfile::kHeld);
+        TorqueProfile profile = TorqueProfile::kHeld, SinCos sincos = kDefaultSinCos);
 
   std::size_t size() const { return states_.size(); }
   double time_s() const { return time_s_; }
   InputMode mode() const { return mode_; }
+  SinCos sincos() const { return sincos_; }
 
   const RobotModel& model(std::size_t i) const { return models_[i]; }
   const RobotState& state(std::size_t i) const { return states_[i]; }
@@ -50,7 +53,9 @@ class World {
 
   void add_disturbance(std::size_t i, const Disturbance& disturbance);
 
-  // Advance every robot by dt.
+  // Advance every robot by dt. In torque mode every robot takes the fast path of
+  // step_torque_undisturbed; those under a disturbance during the step are then stepped again
+  // from their saved state by step_torque, with their wrench.
   void step(double dt);
 
   // Everything one step carries to the next: what a checkpoint must hold to go on exactly as
@@ -67,15 +72,30 @@ class World {
   void restore(const Snapshot& s);
 
  private:
+  StateArrays arrays();
+  void copy_states_to_arrays();
+
   std::vector<RobotModel> models_;
   std::vector<RobotState> states_;
+  // The same states, one array per quantity (7 of size()): what the torque step works on
+  // (wheel-speed mode steps states_ alone).
+  std::vector<double> arrays_;
   std::vector<WheelTorque> commands_;
   std::vector<WheelTorque> previous_;  // start of the linear segment
   std::vector<WheelRates> rates_;      // wheel-speed mode commands
   std::vector<CommandCounters> counters_;
   std::vector<std::vector<Disturbance>> disturbances_;
+  // The step's constants, one set per robot, or one for all when every model has the same.
+  std::vector<StepCoefficients> coefficients_;
+  std::vector<std::size_t> disturbed_;  // robots with disturbances, ascending
+  struct Redo {
+    std::size_t robot;
+    RobotState before;
+  };
+  std::vector<Redo> redo_;  // kept to reuse its storage
   InputMode mode_;
   TorqueProfile profile_;
+  SinCos sincos_;
   double time_s_ = 0.0;
 };
 
