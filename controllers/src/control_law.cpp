@@ -1,12 +1,11 @@
 #include "echelon/controllers/control_law.hpp"
 
-#include <stdexcept>
-
 namespace echelon::control {
 
 LawCommand FollowerLaw::toward(const RobotMeasurement&, const VirtualFollower&,
                                const FormationOffset&, double, const TorquePair&) {
-  throw std::logic_error("this control law does not follow planned paths");
+  // Not asked of a law that does not follow paths (follows_paths()); no torque if it is.
+  return {{}, CommandStatus::kBrakingInvalidInput, 0.0};
 }
 
 namespace {

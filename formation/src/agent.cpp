@@ -304,13 +304,18 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   const PoseSample* reference = peers.latest(a->reference_id);
   if (!reference) return brake(control::CommandStatus::kOk);
   control::RobotMeasurement received = station_reference(*reference, *plan);
+  // A planned transition's path, while it lasts, is driven without the reference.
+  const TransitionPath* path =
+      transition_ && law_->follows_paths() ? transition_->find(spec_.id) : nullptr;
+  const bool on_path = path && path->kind() == TransitionPath::Kind::kPlanned && t < path->end_s();
   // The reference's age: one tick on a perfect link, more with delay and loss. Older than the
-  // follower's max_reference_age_s (or than what compensation extrapolates over), it brakes the
-  // robot, whatever controller follows it.
+  // limit (what compensation extrapolates over, else the follower's max_reference_age_s), it
+  // brakes the robot, whatever controller follows it. (The controller keeps its filtered rates
+  // over the gap: resetting them there was measured worse, docs/results.md.)
   const double age_s = static_cast<double>(tick - std::min(tick, reference->tick)) * dt;
-  if (age_s > spec_.follower.max_reference_age_s ||
-      (spec_.compensation && age_s > spec_.compensation->max_age_s))
-    return brake(control::CommandStatus::kBrakingStaleInput);
+  const double max_age_s =
+      spec_.compensation ? spec_.compensation->max_age_s : spec_.follower.max_reference_age_s;
+  if (age_s > max_age_s && !on_path) return brake(control::CommandStatus::kBrakingStaleInput);
   if (spec_.compensation) received = predict(received, age_s);
   if (filter_) {
     if (a->reference_id != last_reference_) filter_->reset();
@@ -328,10 +333,8 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
   // begins (from its state at the input tick), so that the robot is near the path's start when
   // it gets it.
   if (first_pending_ || replan_pending_) return brake(control::CommandStatus::kOk);
-  const TransitionPath* path =
-      transition_ && law_->follows_paths() ? transition_->find(spec_.id) : nullptr;
   control::LawCommand cmd;
-  if (path && path->kind() == TransitionPath::Kind::kPlanned && t < path->end_s()) {
+  if (on_path) {
     // On the planned path, the model's torques for its accelerations come on top of the
     // tables' (which would otherwise need an error to produce them, and lag).
     const TransitionPath::Motion m = path->motion_at(t);
@@ -339,7 +342,8 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
                        control::inverse_dynamics(spec_.loop, m.target.speed_mps, m.yaw_rate_radps,
                                                  m.accel_mps2, m.yaw_accel_radps2));
   } else {
-    cmd = law_->follow(own, received, age_s, a->offset, dt);
+    // Predicted to now, compensated data is current.
+    cmd = law_->follow(own, received, spec_.compensation ? 0.0 : age_s, a->offset, dt);
   }
   d.torque = cmd.torque;
   d.status = cmd.status;
