@@ -67,6 +67,33 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
       if (s.robot == id && s.at(t)) return true;
     return false;
   };
+  // Robot i's row of tick k: its true state, what it commanded, and where it should be (as the
+  // recorder of a DDS run has it: the same bytes).
+  const auto row_of = [&](std::size_t i, std::uint64_t k, double t, const Plan* plan,
+                          const control::WheelTorqueCommand& torque, std::uint8_t status,
+                          std::uint8_t safety, double safety_change_nm) {
+    const sim::RobotState& s = fleet.world().state(i);
+    TrajectoryRow row;
+    row.tick = k;
+    row.t_s = t;
+    row.robot = ids[i];
+    row.x_m = s.x0_m;
+    row.y_m = s.y0_m;
+    row.phi_rad = s.phi_rad;
+    row.speed_mps = measured[i].speed_mps;
+    row.yaw_rate_radps = measured[i].yaw_rate_radps;
+    row.wl_radps = s.wl_radps;
+    row.wr_radps = s.wr_radps;
+    row.tau_l_nm = torque.left_nm;
+    row.tau_r_nm = torque.right_nm;
+    row.status = status;
+    row.safety = safety;
+    row.safety_change_nm = safety_change_nm;
+    if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), truth, row.x_d_m,
+                         row.y_d_m))
+      row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
+    return row;
+  };
   const double period = spec.control_period_s;
   std::vector<TrajectoryRow> rows;
   rows.reserve((fleet.final_tick() + 1) * n);
@@ -86,28 +113,7 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
     for (std::size_t i = 0; i < n; ++i) {
       views[i].advance(k);
       if (silent(ids[i], t)) {  // a dead agent: no decision, no pose, no command
-        const sim::RobotState& s = fleet.world().state(i);
-        TrajectoryRow row{k,
-                          t,
-                          ids[i],
-                          s.x0_m,
-                          s.y0_m,
-                          s.phi_rad,
-                          measured[i].speed_mps,
-                          measured[i].yaw_rate_radps,
-                          s.wl_radps,
-                          s.wr_radps,
-                          0,
-                          0,
-                          0,
-                          0,
-                          0,
-                          kNoCommandStatus};
-        // Where it should be, as the recorder of a DDS run has it (the same bytes).
-        if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), truth, row.x_d_m,
-                             row.y_d_m))
-          row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
-        rows.push_back(row);
+        rows.push_back(row_of(i, k, t, plan, {}, kNoCommandStatus, 0, 0));
         fleet.set_torque(i, std::optional<sim::WheelTorque>{});
         continue;
       }
@@ -117,29 +123,8 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
       for (std::size_t j = 0; j < n; ++j)
         if (j != i) views[j].receive(d.pose);
       if (switched && plan && d.switched != Decision::Switch::kNone) switched(ids[i], *plan, t, d);
-      const sim::RobotState& s = fleet.world().state(i);
-      TrajectoryRow row{k,
-                        t,
-                        ids[i],
-                        s.x0_m,
-                        s.y0_m,
-                        s.phi_rad,
-                        measured[i].speed_mps,
-                        measured[i].yaw_rate_radps,
-                        s.wl_radps,
-                        s.wr_radps,
-                        0,
-                        0,
-                        0,
-                        d.torque.left_nm,
-                        d.torque.right_nm,
-                        static_cast<std::uint8_t>(d.status),
-                        static_cast<std::uint8_t>(d.safety),
-                        d.safety_change_nm};
-      if (desired_position(row.robot, t, plan, spec.leader_id, spec.path.get(), truth, row.x_d_m,
-                           row.y_d_m))
-        row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
-      rows.push_back(row);
+      rows.push_back(row_of(i, k, t, plan, d.torque, static_cast<std::uint8_t>(d.status),
+                            static_cast<std::uint8_t>(d.safety), d.safety_change_nm));
       fleet.set_torque(i, d.torque);
     }
     if (k == fleet.final_tick()) break;
