@@ -10,6 +10,9 @@ circle-column-planned:
   - {metric: settling_time_s, per: follower, below: 20.0, what: "every follower within 0.10 m of its slot by 20 s"}
   - {metric: rms_error_after_window_m, per: follower, below: 0.05, what: "RMS error from 20 s below 0.05 m"}
   - {metric: contact.smallest_clearance_m, per: run, above: 0.0, what: "outlines never touch, the approach included"}
+grid-40:
+  - {metric: settling_time_s, per: follower, below: 20.0, what: "40 followers in the grid, each within 0.10 m of its slot by 20 s"}
+  - {metric: rms_error_after_window_m, per: follower, below: 0.05, what: "RMS error from 30 s below 0.05 m"}
 line-to-column:
   - {metric: settling_time_s, per: follower, below: 35.0, what: "every follower within 0.10 m of its new slot within 15 s of the switch at 20 s"}
   - {metric: final_error_m, per: follower, below: 0.1, what: "still on its slot at the end"}

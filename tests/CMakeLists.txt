@@ -146,6 +146,13 @@ echelon_refused_scenario(integration.malformed_safety_is_refused bad-safety.yaml
   "bad-safety.yaml:21: safety.yield_for_s: must be a finite number"
   "bad-safety.yaml:21: safety.brake_decel_mps2: with brake_yaw_decel_radps2 needs more torque than the motors have")
 
+echelon_refused_scenario(integration.malformed_pattern_is_refused bad-pattern.yaml
+  "bad-grid.yaml:3: pattern.angle_deg: unknown key"
+  "bad-grid.yaml:3: pattern.spacing_m: must be > 0"
+  "bad-grid.yaml:3: pattern.columns: must be a whole number from 1 to 1000")
+echelon_refused_scenario(integration.pattern_closer_than_the_robots_is_refused close-pattern.yaml
+  "close-pattern.yaml:9: formation.shapes_dir: formation 'close': pattern.spacing_m 1.5 is not more than the robots' 2 m length")
+
 # A host file that must be refused, every listed message printed; nothing is started.
 function(echelon_refused_hosts name file)
   add_test(NAME ${name}
@@ -235,7 +242,7 @@ add_test(NAME experiments.planned_approach_regression_seeds
                  ${CMAKE_CURRENT_BINARY_DIR}/planned-approach-seeds)
 
 foreach(scenario circle-column circle-column-planned noisy-leader noisy-leader-filtered line-to-column
-        line-to-column-push)
+        line-to-column-push grid-40)
   add_test(NAME experiments.${scenario}_goals_over_20_seeds
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiment_goals.sh
                    $<TARGET_FILE:echelon> ${PROJECT_SOURCE_DIR}

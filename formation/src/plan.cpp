@@ -7,18 +7,64 @@
 
 namespace echelon::formation {
 
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
 const Assignment* Plan::find(std::uint32_t follower_id) const {
   for (const Assignment& a : assignments)
     if (a.follower_id == follower_id) return &a;
   return nullptr;
 }
 
+std::vector<Slot> Shape::slots_for(std::size_t followers) const {
+  if (!pattern) return {slots.begin(), slots.begin() + std::min(followers, slots.size())};
+  const Pattern& p = *pattern;
+  std::vector<Slot> out;
+  out.reserve(followers);
+  // A slot at (ahead, left) of the leader, in its frame.
+  const auto at = [&](double ahead, double left) {
+    out.push_back({Slot::Reference::kLeader, std::hypot(ahead, left), std::atan2(left, ahead)});
+  };
+  for (std::size_t i = 0; i < followers; ++i) {
+    const double k = static_cast<double>(i / 2 + 1);  // the rank on its side
+    const double side = i % 2 == 0 ? 1.0 : -1.0;      // left first
+    switch (p.kind) {
+      case Pattern::Kind::kGrid: {
+        const std::size_t row = i / p.columns, in_row = i % p.columns;
+        const std::size_t width = std::min<std::size_t>(p.columns, followers - row * p.columns);
+        at(-p.spacing_m * static_cast<double>(row + 1),
+           p.spacing_m * (0.5 * static_cast<double>(width - 1) - static_cast<double>(in_row)));
+        break;
+      }
+      case Pattern::Kind::kVee:
+        out.push_back({Slot::Reference::kLeader, k * p.spacing_m, side * p.angle_rad});
+        break;
+      case Pattern::Kind::kColumn:
+        out.push_back({Slot::Reference::kLeader, p.spacing_m * static_cast<double>(i + 1), kPi});
+        break;
+      case Pattern::Kind::kChain:
+        out.push_back({Slot::Reference::kPrevious, p.spacing_m, kPi});
+        break;
+      case Pattern::Kind::kLine:
+        out.push_back({Slot::Reference::kLeader, k * p.spacing_m, side * 0.5 * kPi});
+        break;
+    }
+  }
+  return out;
+}
+
+std::string Shape::size_text() const {
+  return pattern ? std::string("any size") : std::to_string(slots.size()) + " slots";
+}
+
 Resolved resolve(const Shape& shape, std::uint32_t leader_id,
                  const std::vector<std::uint32_t>& follower_ids, std::uint32_t epoch,
                  double switch_time_s) {
   Resolved out;
-  if (follower_ids.size() > shape.slots.size()) {
-    out.error = "formation '" + shape.name + "' has " + std::to_string(shape.slots.size()) +
+  const std::vector<Slot> slots = shape.slots_for(follower_ids.size());
+  if (follower_ids.size() > slots.size()) {
+    out.error = "formation '" + shape.name + "' has " + std::to_string(slots.size()) +
                 " slots for " + std::to_string(follower_ids.size()) + " followers";
     return out;
   }
@@ -30,7 +76,7 @@ Resolved resolve(const Shape& shape, std::uint32_t leader_id,
     }
   Plan plan{shape.name, epoch, switch_time_s, leader_id, {}};
   for (std::size_t i = 0; i < follower_ids.size(); ++i) {
-    const Slot& slot = shape.slots[i];
+    const Slot& slot = slots[i];
     const std::uint32_t reference =
         slot.reference == Slot::Reference::kPrevious && i > 0 ? follower_ids[i - 1] : leader_id;
     plan.assignments.push_back({follower_ids[i], reference, {slot.distance_m, slot.angle_rad}});

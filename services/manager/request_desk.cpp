@@ -25,8 +25,7 @@ Answer RequestDesk::decide(const Request& r, double now_s) {
   if (r.command == "list") {
     std::string names;
     for (const auto& [name, shape] : sc_.shapes)
-      names += (names.empty() ? "" : "; ") + name + " (" + std::to_string(shape.slots.size()) +
-               " slots)";
+      names += (names.empty() ? "" : "; ") + name + " (" + shape.size_text() + ")";
     return {true, names, 0, std::nullopt, false};
   }
   if (r.command != "set") return refuse("unknown command '" + r.command + "' (set or list)");

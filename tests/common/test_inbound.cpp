@@ -144,7 +144,8 @@ TEST_F(Inbound, TheRequestDeskRefusesWithTheReasonAndAnswersARepeatOnce) {
   EXPECT_TRUE(again.accepted && again.repeated && !again.plan);
   EXPECT_EQ(again.reason, a.reason);
   EXPECT_EQ(desk.handle({"op", 2, "set", "circle", -1}, 5.0).reason,
-            "unknown formation 'circle' (known: column, column-chain, diamond, line, wedge)");
+            "unknown formation 'circle' (known: chain, column, column-chain, diamond, grid, line, "
+            "vee, wedge)");
   EXPECT_NE(desk.handle({"op", 3, "set", "column", 1e300}, 5.0)
                 .reason.find("s is after the run's end (50.000000 s)"),
             std::string::npos);

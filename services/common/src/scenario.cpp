@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 #include <set>
@@ -73,11 +74,54 @@ sim::RobotParams read_robot(Reader& r, const YAML::Node& n, const std::string& p
   return p;
 }
 
+// `pattern: {kind, spacing_m, columns (grid), angle_deg (vee)}`: slots for any fleet.
+formation::Pattern read_pattern(Reader& r, const YAML::Node& n) {
+  using Kind = formation::Pattern::Kind;
+  static const std::map<std::string, Kind> kinds = {{"grid", Kind::kGrid},
+                                                    {"vee", Kind::kVee},
+                                                    {"column", Kind::kColumn},
+                                                    {"chain", Kind::kChain},
+                                                    {"line", Kind::kLine}};
+  formation::Pattern p;
+  const std::string kind = r.text(n, "pattern", "kind");
+  const auto it = kinds.find(kind);
+  if (it == kinds.end() && !kind.empty())
+    r.problem(at(n, "kind"), "pattern.kind",
+              "'" + kind + "' is not grid, vee, column, chain or line");
+  if (it != kinds.end()) p.kind = it->second;
+  r.only(n, "pattern",
+         p.kind == Kind::kGrid  ? std::set<std::string>{"kind", "spacing_m", "columns"}
+         : p.kind == Kind::kVee ? std::set<std::string>{"kind", "spacing_m", "angle_deg"}
+                                : std::set<std::string>{"kind", "spacing_m"});
+  p.spacing_m = r.positive(n, "pattern", "spacing_m");
+  if (p.kind == Kind::kGrid)
+    p.columns = static_cast<std::uint32_t>(r.whole(n, "pattern", "columns", 1000, std::nullopt, 1));
+  if (p.kind == Kind::kVee) {
+    const double deg = r.any(n, "pattern", "angle_deg");
+    // An arm ahead of the leader or straight behind it would run through the other.
+    if (deg <= 90.0 || deg >= 180.0)
+      r.problem(at(n, "angle_deg"), "pattern.angle_deg",
+                "must be between 90 and 180 (exclusive): the arms open backward");
+    p.angle_rad = deg * kDeg;
+  }
+  return p;
+}
+
 formation::Shape read_shape(Reader& r, const YAML::Node& n) {
   formation::Shape s;
-  r.only(n, "", {"name", "description", "slots"});
+  r.only(n, "", {"name", "description", "slots", "pattern"});
   s.name = r.text(n, "", "name");
   s.description = r.text(n, "", "description", std::string());
+  const YAML::Node pattern = at(n, "pattern");
+  if (pattern.IsDefined()) {
+    if (at(n, "slots").IsDefined())
+      r.problem(pattern, "pattern", "a shape has slots or a pattern, not both");
+    if (!pattern.IsMap())
+      r.problem(pattern, "pattern", "must be a map");
+    else
+      s.pattern = read_pattern(r, pattern);
+    return s;
+  }
   const YAML::Node slots = r.child(n, "", "slots", true);
   if (slots.IsDefined() && !slots.IsSequence()) r.problem(slots, "slots", "must be a list");
   if (slots.IsDefined() && slots.IsSequence()) {
@@ -172,6 +216,13 @@ control::SpeedProfile read_speed(Reader& r, const YAML::Node& n, const std::stri
     }
   }
   return p;
+}
+
+// A number as a person writes it (1.5, not 1.500000).
+std::string shortest(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 void emit_double_precision(YAML::Emitter& out) {
@@ -502,6 +553,14 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       r.problem(at(form, "shapes_dir"), "formation.shapes_dir", e.what());
     }
   }
+  // A pattern's neighbours one spacing apart: closer than the robots are long, two of them
+  // would stand in each other.
+  for (const auto& [name, shape] : sc.shapes)
+    if (shape.pattern && shape.pattern->spacing_m <= sc.metrics.footprint.length_m)
+      r.problem(at(form, "shapes_dir"), "formation.shapes_dir",
+                "formation '" + name + "': pattern.spacing_m " +
+                    shortest(shape.pattern->spacing_m) + " is not more than the robots' " +
+                    shortest(sc.metrics.footprint.length_m) + " m length");
 
   // Leader and path.
   const YAML::Node leader = r.child(root, "", "leader", true);

@@ -20,10 +20,33 @@ struct Slot {
   double angle_rad = 0.0;  // in the reference robot's frame; pi = straight behind
 };
 
+// A shape of any size: its slots are made for as many followers as a plan has, so one file
+// serves a fleet of 4 or of 1000 (config/formations/grid.yaml, vee.yaml, chain.yaml).
+struct Pattern {
+  enum class Kind {
+    kGrid,    // rows of `columns` behind the leader, centred on its track (a short last row too)
+    kVee,     // two arms from the leader at +-angle (pi: straight behind), left first
+    kColumn,  // single file, each slot placed relative to the leader
+    kChain,   // single file, each slot relative to the robot ahead
+    kLine,    // abreast of the leader, alternating left and right
+  };
+  Kind kind = Kind::kColumn;
+  double spacing_m = 3.5;     // between neighbours: along a row and between rows, along an arm
+  std::uint32_t columns = 1;  // grid
+  double angle_rad = 0.0;     // vee
+};
+
 struct Shape {
   std::string name;
   std::string description;
-  std::vector<Slot> slots;  // filled in follower order
+  std::vector<Slot> slots;         // filled in follower order
+  std::optional<Pattern> pattern;  // instead of slots
+
+  // The slots of a plan with `followers` followers: the first of `slots`, or the pattern's.
+  // Fewer than asked when the shape has fewer.
+  std::vector<Slot> slots_for(std::size_t followers) const;
+  // "3 slots" or "any size": for listings.
+  std::string size_text() const;
 };
 
 struct Assignment {
