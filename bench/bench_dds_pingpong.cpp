@@ -21,6 +21,7 @@
 
 #include "echelon.h"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelonPubSubTypes.h"
 
 namespace edds = echelon::dds;
@@ -55,11 +56,11 @@ class WorldEcho : public edds::fdds::DataReaderListener {
 
 int echo(const char* profiles, std::uint32_t domain, std::uint32_t id, std::uint64_t ticks) {
   edds::Participant p(domain, profiles, "pingpong.echo");
-  auto* st = p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic);
-  auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic);
-  auto* w = p.writer(tt, "echelon.torque");
+  auto* st = p.topic<msg::WorldStatePubSubType>(edds::kWorld.topic);
+  auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorque.topic);
+  auto* w = p.writer(tt, edds::profile(edds::kTorque, edds::Mode::kLockstep));
   WorldEcho e(id, w);
-  p.reader(st, "echelon.world.lockstep", &e);
+  p.reader(st, edds::profile(edds::kWorld, edds::Mode::kLockstep), &e);
   const auto end = Clock::now() + std::chrono::seconds(120);
   while (e.last() + 1 < ticks && Clock::now() < end)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -86,10 +87,12 @@ int observe(const char* profiles, std::uint32_t domain, bool recorder, std::uint
   Drain<msg::WorldState> worlds;
   Drain<msg::WheelTorque> torques;
   edds::Participant p(domain, profiles, "pingpong.observer");
-  p.reader(p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic),
-           recorder ? "echelon.world.lockstep" : "echelon.world.realtime", &worlds);
+  p.reader(p.topic<msg::WorldStatePubSubType>(edds::kWorld.topic),
+           edds::profile(edds::kWorld, recorder ? edds::Mode::kLockstep : edds::Mode::kRealtime),
+           &worlds);
   if (recorder)
-    p.reader(p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic), "echelon.torque", &torques);
+    p.reader(p.topic<msg::WheelTorquePubSubType>(edds::kTorque.topic),
+             edds::profile(edds::kTorque, edds::Mode::kLockstep), &torques);
   const auto end = Clock::now() + std::chrono::seconds(120);
   while (worlds.count_ + 1 < ticks && Clock::now() < end)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -125,10 +128,10 @@ int main(int argc, char** argv) {
   {
     edds::Inbox<msg::WheelTorque> answers;
     edds::Participant p(domain, profiles, "pingpong.sim");
-    auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic);
-    auto* w =
-        p.writer(p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic), "echelon.world.lockstep");
-    p.reader(tt, "echelon.torque", &answers);
+    auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorque.topic);
+    auto* w = p.writer(p.topic<msg::WorldStatePubSubType>(edds::kWorld.topic),
+                       edds::profile(edds::kWorld, edds::Mode::kLockstep));
+    p.reader(tt, edds::profile(edds::kTorque, edds::Mode::kLockstep), &answers);
     msg::WorldState world;
     world.robots().resize(n);
     for (std::uint32_t i = 0; i < n; ++i) world.robots()[i].robot_id(i);

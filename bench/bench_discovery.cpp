@@ -28,6 +28,7 @@
 
 #include "echelon.h"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/hosts.hpp"
 #include "echelonPubSubTypes.h"
 
@@ -64,18 +65,20 @@ std::pair<std::uint64_t, std::uint64_t> loopback_sent() {
   int status = 1;
   try {
     edds::Participant p(domain, profiles, "echelon.robot." + std::to_string(index));
-    auto* pose = p.topic<msg::RobotPosePubSubType>(edds::kPoseTopic);
-    auto* torque = p.topic<msg::WheelTorquePubSubType>(edds::kTorqueTopic);
-    auto* world = p.topic<msg::WorldStatePubSubType>(edds::kWorldTopic);
-    auto* plan = p.topic<msg::FormationPlanPubSubType>(edds::kPlanTopic);
-    auto* link = p.topic<msg::LinkStatusPubSubType>(edds::kLinkTopic);
+    auto* pose = p.topic<msg::RobotPosePubSubType>(edds::kPose.topic);
+    auto* torque = p.topic<msg::WheelTorquePubSubType>(edds::kTorque.topic);
+    auto* world = p.topic<msg::WorldStatePubSubType>(edds::kWorld.topic);
+    auto* plan = p.topic<msg::FormationPlanPubSubType>(edds::kPlan.topic);
+    auto* link = p.topic<msg::LinkStatusPubSubType>(edds::kLinks.topic);
+    constexpr auto realtime = edds::Mode::kRealtime;
     const std::string own = edds::robot_partition(static_cast<std::uint32_t>(index));
-    auto* pose_writer = p.writer(pose, "echelon.pose.realtime", nullptr, own);
-    auto* pose_reader = p.reader(pose, "echelon.pose.realtime", nullptr, edds::kAllRobotsPartition);
-    p.writer(torque, "echelon.torque", nullptr, own);
-    p.writer(link, "echelon.link", nullptr, own);
-    p.reader(world, "echelon.world.realtime");
-    p.reader(plan, "echelon.plan");
+    auto* pose_writer = p.writer(pose, edds::profile(edds::kPose, realtime), nullptr, own);
+    auto* pose_reader =
+        p.reader(pose, edds::profile(edds::kPose, realtime), nullptr, edds::kAllRobotsPartition);
+    p.writer(torque, edds::profile(edds::kTorque, realtime), nullptr, own);
+    p.writer(link, edds::profile(edds::kLinks), nullptr, own);
+    p.reader(world, edds::profile(edds::kWorld, realtime));
+    p.reader(plan, edds::profile(edds::kPlan));
     edds::fdds::PublicationMatchedStatus pub;
     edds::fdds::SubscriptionMatchedStatus sub;
     while (!edds::g_stop) {

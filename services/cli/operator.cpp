@@ -17,6 +17,7 @@
 #include "echelon.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/operator_client.hpp"
 #include "echelonPubSubTypes.h"
@@ -105,10 +106,12 @@ int status(const OperatorOptions& o) {
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.status", nullptr,
                      dds::late_participant_id());
   const auto topics = dds::make_topics(p);
-  p.reader(topics.world, "echelon.world.realtime", &states);
-  p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
-  p.reader(topics.plan, "echelon.plan", &plans);
-  p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
+  // As a real-time run's services read (so the reliable torque reader, not the monitor's).
+  p.reader(topics.world, dds::profile(dds::kWorld, dds::Mode::kRealtime), &states);
+  p.reader(topics.torque, dds::profile(dds::kTorque, dds::Mode::kRealtime), &torques,
+           dds::kAllRobotsPartition);
+  p.reader(topics.plan, dds::profile(dds::kPlan), &plans);
+  p.reader(topics.links, dds::profile(dds::kLinks), &link_inbox, dds::kAllRobotsPartition);
   std::map<std::pair<std::uint32_t, std::uint32_t>, msg::LinkStatus> links;
   std::vector<dds::Inbox<msg::LinkStatus>::Item> li;
   struct Row {

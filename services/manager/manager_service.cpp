@@ -9,6 +9,7 @@
 #include "echelon.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
 #include "echelon/common/ready.hpp"
@@ -29,11 +30,14 @@ int run_manager(const Options& o) {
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.manager", nullptr,
                      o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
-  auto* plans = p.writer(topics.plan, "echelon.plan");
-  auto* status = p.writer(topics.status, "echelon.request");
-  p.reader(topics.request, "echelon.request", &requests);
-  auto* world_reader = p.reader(topics.world, "echelon.world.realtime", &states);
-  if (o.resume) p.reader(topics.plan, "echelon.plan", &plan_inbox);
+  auto* plans = p.writer(topics.plan, dds::profile(dds::kPlan));
+  auto* status = p.writer(topics.status, dds::profile(dds::kStatus));
+  p.reader(topics.request, dds::profile(dds::kRequest), &requests);
+  // In real time in either mode: the newest tick is the sim time, and a best-effort reader
+  // matches the lockstep writer too (docs/qos.md).
+  auto* world_reader =
+      p.reader(topics.world, dds::profile(dds::kWorld, dds::Mode::kRealtime), &states);
+  if (o.resume) p.reader(topics.plan, dds::profile(dds::kPlan), &plan_inbox);
 
   const inbound::Bounds bounds = inbound::Bounds::of(sc);
   inbound::Refusals refusals("manager");

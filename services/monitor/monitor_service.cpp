@@ -18,6 +18,7 @@
 
 #include "echelon.h"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/log.hpp"
@@ -210,10 +211,11 @@ int run(const Options& o) {
                                  dds::late_participant_id());
   auto& p = client.participant();
   const auto& topics = client.topics();
-  p.reader(topics.world, "echelon.world.realtime", &states);
-  p.reader(topics.torque, "echelon.torque.observer", &torques, dds::kAllRobotsPartition);
-  p.reader(topics.plan, "echelon.plan", &plan_inbox);
-  p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
+  p.reader(topics.world, dds::profile(dds::kWorld, dds::Mode::kObserver), &states);
+  p.reader(topics.torque, dds::profile(dds::kTorque, dds::Mode::kObserver), &torques,
+           dds::kAllRobotsPartition);
+  p.reader(topics.plan, dds::profile(dds::kPlan), &plan_inbox);
+  p.reader(topics.links, dds::profile(dds::kLinks), &link_inbox, dds::kAllRobotsPartition);
   // With the scenario, every sample is checked as the services check theirs (the robots it
   // names, finite values, torque limits); without, nothing is known to check against and the
   // page is given non-finite values as null, which it does not draw.

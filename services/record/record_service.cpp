@@ -8,6 +8,7 @@
 #include "echelon.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/log.hpp"
@@ -41,21 +42,21 @@ int run_record(const Options& o) {
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.recorder", nullptr,
                      o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
-  auto* world_reader = p.reader(
-      topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &states);
-  p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
-  p.reader(topics.plan, "echelon.plan", &plan_inbox);
-  p.reader(topics.links, "echelon.link", &link_inbox, dds::kAllRobotsPartition);
+  const dds::Mode mode = lockstep ? dds::Mode::kLockstep : dds::Mode::kRealtime;
+  auto* world_reader = p.reader(topics.world, dds::profile(dds::kWorld, mode), &states);
+  p.reader(topics.torque, dds::profile(dds::kTorque, mode), &torques, dds::kAllRobotsPartition);
+  p.reader(topics.plan, dds::profile(dds::kPlan), &plan_inbox);
+  p.reader(topics.links, dds::profile(dds::kLinks), &link_inbox, dds::kAllRobotsPartition);
   // The simulator's word that it ran to the end (ready.hpp).
-  p.reader(topics.ready, "echelon.ready", &word_inbox, dds::kEveryPartition);
+  p.reader(topics.ready, dds::profile(dds::kReady), &word_inbox, dds::kEveryPartition);
   std::unique_ptr<McapRecording> mcap;
   if (o.mcap) {
-    p.reader(topics.pose, lockstep ? "echelon.pose.lockstep" : "echelon.pose.realtime", &pose_inbox,
+    p.reader(topics.pose, dds::profile(dds::kPose, mode), &pose_inbox, dds::kAllRobotsPartition);
+    p.reader(topics.request, dds::profile(dds::kRequest), &request_inbox);
+    p.reader(topics.status, dds::profile(dds::kStatus), &status_inbox);
+    p.reader(topics.net_request, dds::profile(dds::kNetRequest), &net_request_inbox);
+    p.reader(topics.net_status, dds::profile(dds::kNetStatus), &net_status_inbox,
              dds::kAllRobotsPartition);
-    p.reader(topics.request, "echelon.request", &request_inbox);
-    p.reader(topics.status, "echelon.request", &status_inbox);
-    p.reader(topics.net_request, "echelon.request", &net_request_inbox);
-    p.reader(topics.net_status, "echelon.request", &net_status_inbox, dds::kAllRobotsPartition);
     const auto path = std::filesystem::path(o.out) / "run.mcap";
     std::filesystem::create_directories(o.out);
     if (o.resume && std::filesystem::exists(path)) {

@@ -19,6 +19,7 @@
 #include "echelon.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/impaired_transport.hpp"
 #include "echelon/common/inbound.hpp"
@@ -514,11 +515,11 @@ int run_agent(const Options& o, const Scenario& sc) {
   // What it says of itself goes in its own partition: the permissions grant that one alone
   // (docs/security.md); everyone reads every robot's.
   const std::string own = dds::robot_partition(o.robot_id);
-  auto* world_reader =
-      p.reader(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime", &loop);
-  p.reader(topics.plan, "echelon.plan", &plan_inbox);
-  auto* writer = p.writer(topics.torque, "echelon.torque", nullptr, own);
-  const char* pose_profile = lockstep ? "echelon.pose.lockstep" : "echelon.pose.realtime";
+  const dds::Mode mode = lockstep ? dds::Mode::kLockstep : dds::Mode::kRealtime;
+  auto* world_reader = p.reader(topics.world, dds::profile(dds::kWorld, mode), &loop);
+  p.reader(topics.plan, dds::profile(dds::kPlan), &plan_inbox);
+  auto* writer = p.writer(topics.torque, dds::profile(dds::kTorque, mode), nullptr, own);
+  const char* pose_profile = dds::profile(dds::kPose, mode);
   auto* pose_writer = p.writer(topics.pose, pose_profile, nullptr, own);
   auto* pose_reader = p.reader(topics.pose, pose_profile, &poses, dds::kAllRobotsPartition);
   const int peers = static_cast<int>(sc.run.robots.size()) - 1;
@@ -554,9 +555,9 @@ int run_agent(const Options& o, const Scenario& sc) {
   if (late && !dds::g_stop)
     log::warn("robot {}: not every peer's pose reader and writer matched within {} s", o.robot_id,
               o.startup_timeout_s);
-  auto* link_writer = p.writer(topics.links, "echelon.link", nullptr, own);
-  auto* net_answers = p.writer(topics.net_status, "echelon.request", nullptr, own);
-  p.reader(topics.net_request, "echelon.request", &net_requests);
+  auto* link_writer = p.writer(topics.links, dds::profile(dds::kLinks), nullptr, own);
+  auto* net_answers = p.writer(topics.net_status, dds::profile(dds::kNetStatus), nullptr, own);
+  p.reader(topics.net_request, dds::profile(dds::kNetRequest), &net_requests);
   std::vector<dds::Inbox<msg::NetRequest>::Item> net_items;
   auto serve_net = [&] {
     net_requests.drain(net_items, std::chrono::microseconds(0));

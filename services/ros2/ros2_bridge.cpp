@@ -10,6 +10,7 @@
 
 #include "echelon.h"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/error.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/log.hpp"
@@ -51,7 +52,8 @@ struct RosSide {
   dds::fdds::DataWriter* odom_writer(std::uint32_t id) {
     auto& w = odom_writers[id];
     if (!w)
-      w = p->writer(p->topic<nav_msgs::msg::OdometryPubSubType>(odom_topic(id)), "echelon.ros2");
+      w = p->writer(p->topic<nav_msgs::msg::OdometryPubSubType>(odom_topic(id)),
+                    dds::profile(dds::kRos2Odom));
     return w;
   }
 };
@@ -79,10 +81,10 @@ int run(const Options& o) {
                                  operator_client::unique_name("ros2-bridge"),
                                  dds::late_participant_id());
   auto& fleet = client.participant();
-  fleet.reader(client.topics().world, "echelon.world.realtime", &states);
-  fleet.reader(client.topics().torque, "echelon.torque.observer", &torques,
+  fleet.reader(client.topics().world, dds::profile(dds::kWorld, dds::Mode::kObserver), &states);
+  fleet.reader(client.topics().torque, dds::profile(dds::kTorque, dds::Mode::kObserver), &torques,
                dds::kAllRobotsPartition);
-  fleet.reader(client.topics().plan, "echelon.plan", &plan_inbox);
+  fleet.reader(client.topics().plan, dds::profile(dds::kPlan), &plan_inbox);
 
   RosSide ros;
   const std::uint32_t ros_domain =
@@ -105,20 +107,24 @@ int run(const Options& o) {
         "that domain reads the fleet in clear and may request formation switches",
         ros_domain);
   ros.p = ros.own ? ros.own.get() : &fleet;
-  ros.tf =
-      ros.p->writer(ros.p->topic<tf2_msgs::msg::TFMessagePubSubType>(kTfTopic), "echelon.ros2.tf");
+  ros.tf = ros.p->writer(ros.p->topic<tf2_msgs::msg::TFMessagePubSubType>(dds::kRos2Tf.topic),
+                         dds::profile(dds::kRos2Tf));
   ros.clock =
-      ros.p->writer(ros.p->topic<rosgraph_msgs::msg::ClockPubSubType>(kClockTopic), "echelon.ros2");
+      ros.p->writer(ros.p->topic<rosgraph_msgs::msg::ClockPubSubType>(dds::kRos2Clock.topic),
+                    dds::profile(dds::kRos2Clock));
   ros.markers = ros.p->writer(
-      ros.p->topic<visualization_msgs::msg::MarkerArrayPubSubType>(kMarkersTopic), "echelon.ros2");
+      ros.p->topic<visualization_msgs::msg::MarkerArrayPubSubType>(dds::kRos2Markers.topic),
+      dds::profile(dds::kRos2Markers));
   ros.status = ros.p->writer(
-      ros.p->topic<echelon_msgs::msg::FormationStatusPubSubType>(kStatusTopic), "echelon.ros2");
-  ros.p->reader(ros.p->topic<echelon_msgs::msg::FormationRequestPubSubType>(kRequestTopic),
-                "echelon.ros2", &requests);
+      ros.p->topic<echelon_msgs::msg::FormationStatusPubSubType>(dds::kRos2Status.topic),
+      dds::profile(dds::kRos2Status));
+  ros.p->reader(
+      ros.p->topic<echelon_msgs::msg::FormationRequestPubSubType>(dds::kRos2Request.topic),
+      dds::profile(dds::kRos2Request), &requests);
   log::info(
       "ros2-bridge: fleet on domain {}, ROS 2 on domain {} (rt/robot_N/odom, rt/tf, rt/clock, {}; "
       "requests on {})",
-      o.domain, ros_domain, kMarkersTopic, kRequestTopic);
+      o.domain, ros_domain, dds::kRos2Markers.topic, dds::kRos2Request.topic);
 
   const std::optional<inbound::Bounds> bounds =
       sc ? std::optional(inbound::Bounds::of(*sc)) : std::nullopt;
@@ -156,7 +162,7 @@ int run(const Options& o) {
         echelon_msgs::msg::FormationStatus answer;
         answer.request_id(r.request_id());
         if (const auto problem = check_request(r)) {
-          refusals.add(kRequestTopic, *problem);
+          refusals.add(dds::kRos2Request.topic, *problem);
           answer.reason(*problem);
         } else {
           using Outcome = operator_client::FormationAnswer::Outcome;

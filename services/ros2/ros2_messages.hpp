@@ -23,13 +23,9 @@ struct Frames {
   std::string robot(std::uint32_t id) const { return "robot_" + std::to_string(id) + "/base_link"; }
 };
 
-// ROS 2 topic names (the "rt/" prefix is how ROS 2 names its topics on DDS).
-std::string odom_topic(std::uint32_t id);  // rt/robot_N/odom
-inline constexpr const char* kTfTopic = "rt/tf";
-inline constexpr const char* kClockTopic = "rt/clock";
-inline constexpr const char* kMarkersTopic = "rt/formation/markers";
-inline constexpr const char* kRequestTopic = "rt/formation/request";
-inline constexpr const char* kStatusTopic = "rt/formation/status";
+// A robot's odometry topic, rt/robot_N/odom (the other ROS 2 topics: dds::kRos2Tf and the rest,
+// echelon/common/endpoints.hpp).
+std::string odom_topic(std::uint32_t id);
 
 struct RobotState {
   std::uint32_t id = 0;

@@ -16,6 +16,7 @@
 #include "echelon/common/checkpoint.hpp"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
@@ -239,14 +240,14 @@ int run_sim(const Options& o) {
   dds::Participant p(o.domain, dds::profiles_file(o.qos), "echelon.sim", nullptr,
                      o.resume ? dds::late_participant_id() : -1);
   const auto topics = dds::make_topics(p);
-  auto* writer =
-      p.writer(topics.world, lockstep ? "echelon.world.lockstep" : "echelon.world.realtime");
-  p.reader(topics.torque, "echelon.torque", &torques, dds::kAllRobotsPartition);
-  p.reader(topics.plan, "echelon.plan", &plan_inbox);
+  const dds::Mode mode = lockstep ? dds::Mode::kLockstep : dds::Mode::kRealtime;
+  auto* writer = p.writer(topics.world, dds::profile(dds::kWorld, mode));
+  p.reader(topics.torque, dds::profile(dds::kTorque, mode), &torques, dds::kAllRobotsPartition);
+  p.reader(topics.plan, dds::profile(dds::kPlan), &plan_inbox);
   // Plans of the supervisor (robot loss, failover): the simulator makes them at the tick the
   // rule fires, so the same tick in every run, and names them in the world sample from then on.
-  auto* plan_writer = p.writer(topics.plan, "echelon.plan");
-  p.reader(topics.ready, "echelon.ready", &ready_inbox, dds::kEveryPartition);
+  auto* plan_writer = p.writer(topics.plan, dds::profile(dds::kPlan));
+  p.reader(topics.ready, dds::profile(dds::kReady), &ready_inbox, dds::kEveryPartition);
   auto* finished_word = ready::speaker(p, topics, ready::kSimFinished);
 
   // Start when every robot, the recorder and the manager listen (states are volatile: a reader

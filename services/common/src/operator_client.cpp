@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "echelon/common/endpoints.hpp"
 #include "echelonPubSubTypes.h"
 
 namespace echelon::operator_client {
@@ -37,10 +38,10 @@ Client::Client(std::uint32_t domain, const std::string& profiles_file,
     : client_(std::move(client)),
       participant_(domain, profiles_file, participant_name, nullptr, participant_id),
       topics_(dds::make_topics(participant_)),
-      formation_writer_(participant_.writer(topics_.request, "echelon.request")),
-      net_writer_(participant_.writer(topics_.net_request, "echelon.request")) {
-  participant_.reader(topics_.status, "echelon.request", &formation_answers_);
-  participant_.reader(topics_.net_status, "echelon.request", &net_answers_,
+      formation_writer_(participant_.writer(topics_.request, dds::profile(dds::kRequest))),
+      net_writer_(participant_.writer(topics_.net_request, dds::profile(dds::kNetRequest))) {
+  participant_.reader(topics_.status, dds::profile(dds::kStatus), &formation_answers_);
+  participant_.reader(topics_.net_status, dds::profile(dds::kNetStatus), &net_answers_,
                       dds::kAllRobotsPartition);
 }
 

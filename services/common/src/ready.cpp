@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "echelon/common/endpoints.hpp"
 #include "echelonPubSubTypes.h"
 
 namespace echelon::ready {
@@ -44,7 +45,7 @@ dds::fdds::DataWriter* speaker(dds::Participant& p, const dds::Topics& topics,
                                const std::string& name) {
   const auto partition = partition_of(name);
   if (!partition) throw std::invalid_argument("ready: " + name + " names no robot or service");
-  return p.writer(topics.ready, "echelon.ready", nullptr, *partition);
+  return p.writer(topics.ready, dds::profile(dds::kReady), nullptr, *partition);
 }
 
 void say(dds::fdds::DataWriter* speaker, const std::string& name) {

@@ -37,18 +37,6 @@ namespace echelon::dds {
 namespace fdds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
-// Topic names (one topic per kind).
-inline constexpr const char* kWorldTopic = "echelon/world_state";
-inline constexpr const char* kTorqueTopic = "echelon/wheel_torque";
-inline constexpr const char* kPlanTopic = "echelon/formation_plan";
-inline constexpr const char* kRequestTopic = "echelon/formation_request";
-inline constexpr const char* kStatusTopic = "echelon/formation_status";
-inline constexpr const char* kReadyTopic = "echelon/service_ready";
-inline constexpr const char* kPoseTopic = "echelon/robot_pose";
-inline constexpr const char* kLinkTopic = "echelon/link_status";
-inline constexpr const char* kNetRequestTopic = "echelon/net_request";
-inline constexpr const char* kNetStatusTopic = "echelon/net_status";
-
 // The profiles file: --qos, else $ECHELON_QOS, else the project's deploy/qos/loopback.xml.
 std::string profiles_file(const std::string& flag);
 
@@ -224,7 +212,8 @@ class Inbox : public fdds::DataReaderListener {
   int matched_ = 0;
 };
 
-// Every topic of the project, created on a participant (types registered as needed).
+// Every topic of the project (endpoints.hpp), created on a participant (types registered as
+// needed).
 struct Topics {
   fdds::Topic* world;  // WorldState
   fdds::Topic* torque;
