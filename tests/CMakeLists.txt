@@ -154,7 +154,14 @@ echelon_refused_scenario(integration.malformed_pattern_is_refused bad-pattern.ya
   "bad-grid.yaml:3: pattern.spacing_m: must be > 0"
   "bad-grid.yaml:3: pattern.columns: must be a whole number from 1 to 1000")
 echelon_refused_scenario(integration.pattern_closer_than_the_robots_is_refused close-pattern.yaml
-  "close-pattern.yaml:9: formation.shapes_dir: formation 'close': pattern.spacing_m 1.5 is not more than the robots' 2 m length")
+  "close-pattern.yaml:9: formation.shapes_dir: formation 'close': the leader and slot 1 are 1.5 m apart, less than the robots' 2 m length"
+  "close-pattern.yaml:9: formation.shapes_dir: formation 'narrow-vee': slot 1 and slot 2 are 0.862842 m apart, less than the robots' 2 m length")
+# More followers than a plan carries over DDS: refused before anything starts (in process it runs).
+add_test(NAME integration.fleet_too_large_for_dds_is_refused
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/expect_errors.sh
+                 "too-many-for-dds.yaml: 70 followers: a formation plan over DDS holds at most 64 (idl/echelon.idl); run it --in-process"
+                 -- $<TARGET_FILE:echelon> run ${CMAKE_CURRENT_SOURCE_DIR}/data/too-many-for-dds.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/never-too-many)
 
 # A host file that must be refused, every listed message printed; nothing is started.
 function(echelon_refused_hosts name file)
@@ -211,7 +218,10 @@ set_tests_properties(integration.killed_process_of_two_robots_is_restarted_and_b
 # Three hosts as network namespaces the test makes inside its private one (scripts/netns-hosts).
 echelon_dds_test(integration.lockstep_across_hosts_equals_one_host hosts.sh 35 lockstep)
 echelon_dds_test(integration.killed_discovery_server_is_restarted_in_real_time hosts.sh 34 realtime)
-set_tests_properties(integration.killed_discovery_server_is_restarted_in_real_time PROPERTIES LABELS wall_clock)
+# Alone: its fleet must keep real time after the restart, and beside another fleet on two cores
+# it did not (robots 0.13-0.26 m behind, in both -j 2 suites of 2026-12-18; alone it passes).
+set_tests_properties(integration.killed_discovery_server_is_restarted_in_real_time PROPERTIES
+  LABELS wall_clock RUN_SERIAL TRUE)
 # Containers: a Docker engine each test starts in its private namespace, the image that
 # scripts/setup.sh test builds into the build folder (deploy/image/build.sh, outside the
 # namespace: debootstrap needs the Debian archive). Not under the sanitizers.

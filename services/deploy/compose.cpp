@@ -122,6 +122,7 @@ void write_compose(const ComposeOptions& o) {
         throw InputError("--security " + o.security + ": no " + f +
                          " (deploy/security/make-pki.sh makes it)");
   const Scenario original = load_scenario(o.scenario, o.seed);
+  if (const auto why = too_large_for_dds(original)) throw InputError(o.scenario + ": " + *why);
   const std::string scenario_file = (fs::path(o.out) / "scenario.yaml").string();
   if (fs::exists(scenario_file) && fs::equivalent(scenario_file, o.scenario))
     throw InputError("--out " + o.out +

@@ -10,6 +10,7 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/endpoints.hpp"
+#include "echelon/common/error.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
 #include "echelon/common/ready.hpp"
@@ -22,6 +23,7 @@ namespace echelon::service {
 
 int run_manager(const Options& o) {
   const Scenario sc = load_scenario(o.scenario);
+  if (const auto why = too_large_for_dds(sc)) throw InputError(o.scenario + ": " + *why);
   // Inboxes outlive the participant: its listeners may run until it is deleted.
   dds::Inbox<msg::FormationRequest> requests;
   dds::Inbox<msg::WorldState> states;

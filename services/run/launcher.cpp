@@ -144,6 +144,8 @@ int run(const Options& given) {
     throw InputError(o.scenario +
                      ": network.model: transport impairs the DDS datagrams: run it "
                      "over DDS (without --in-process), or use model: sim");
+  if (const auto why = o.in_process ? std::nullopt : too_large_for_dds(original))
+    throw InputError(o.scenario + ": " + *why);
   fs::create_directories(o.out);
   const std::string resolved = (fs::path(o.out) / "scenario.yaml").string();
   {

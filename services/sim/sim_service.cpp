@@ -17,6 +17,7 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/dds.hpp"
 #include "echelon/common/endpoints.hpp"
+#include "echelon/common/error.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/log.hpp"
 #include "echelon/common/plans.hpp"
@@ -205,6 +206,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
 
 int run_sim(const Options& o) {
   const Scenario sc = load_scenario(o.scenario);
+  if (const auto why = too_large_for_dds(sc)) throw InputError(o.scenario + ": " + *why);
   const auto& robots = sc.run.robots;
   const std::size_t n = robots.size();
   // The same tick object as the in-process runner: world, plan schedule, tick arithmetic.

@@ -33,6 +33,16 @@ for f in files:
             problems.append(f"{f.relative_to(root)}:{n}: the profile {m.group(1)} spelled out "
                             "(take it from the endpoints table)")
 
+# The fleet bounds the table states are the IDL's.
+idl = (root / "idl/echelon.idl").read_text()
+for name, pattern in (("kMaxWorldRobots", r"sequence<RobotState, (\d+)> robots;"),
+                      ("kMaxPlanAssignments", r"sequence<Assignment, (\d+)> assignments;")):
+    stated = re.search(name + r" = (\d+);", table.read_text())
+    bound = re.search(pattern, idl)
+    if not stated or not bound or stated.group(1) != bound.group(1):
+        problems.append(f"{table.relative_to(root)}: {name} is not the bound of idl/echelon.idl "
+                        f"({bound.group(1) if bound else 'not found'})")
+
 if problems:
     print("\n".join(problems))
     sys.exit(1)

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "echelon/channels/ns3_channel.hpp"
+#include "echelon/common/endpoints.hpp"
 #include "echelon/common/error.hpp"
 #include "yaml_reader.hpp"
 
@@ -88,7 +89,8 @@ formation::Pattern read_pattern(Reader& r, const YAML::Node& n) {
   if (it == kinds.end() && !kind.empty())
     r.problem(at(n, "kind"), "pattern.kind",
               "'" + kind + "' is not grid, vee, column, chain or line");
-  if (it != kinds.end()) p.kind = it->second;
+  if (it == kinds.end()) return p;  // which keys belong depends on the kind
+  p.kind = it->second;
   r.only(n, "pattern",
          p.kind == Kind::kGrid  ? std::set<std::string>{"kind", "spacing_m", "columns"}
          : p.kind == Kind::kVee ? std::set<std::string>{"kind", "spacing_m", "angle_deg"}
@@ -97,12 +99,12 @@ formation::Pattern read_pattern(Reader& r, const YAML::Node& n) {
   if (p.kind == Kind::kGrid)
     p.columns = static_cast<std::uint32_t>(r.whole(n, "pattern", "columns", 1000, std::nullopt, 1));
   if (p.kind == Kind::kVee) {
-    const double deg = r.any(n, "pattern", "angle_deg");
+    const auto deg = r.number(n, "pattern", "angle_deg", true);
     // An arm ahead of the leader or straight behind it would run through the other.
-    if (deg <= 90.0 || deg >= 180.0)
+    if (deg && (*deg <= 90.0 || *deg >= 180.0))
       r.problem(at(n, "angle_deg"), "pattern.angle_deg",
                 "must be between 90 and 180 (exclusive): the arms open backward");
-    p.angle_rad = deg * kDeg;
+    p.angle_rad = deg.value_or(135.0) * kDeg;
   }
   return p;
 }
@@ -218,6 +220,38 @@ control::SpeedProfile read_speed(Reader& r, const YAML::Node& n, const std::stri
   return p;
 }
 
+// The followers a scenario lists (0 when it lists none or not as a list).
+std::size_t followers_of(const YAML::Node& root) {
+  const YAML::Node f = at(root, "followers");
+  return f.IsDefined() && f.IsSequence() ? f.size() : 0;
+}
+
+struct ClosestSlots {
+  double distance_m;
+  std::string what;  // "slots 1 and 2", "the leader and slot 1" (1-based)
+};
+// The closest two of the leader and these slots, placed in the leader's frame.
+std::optional<ClosestSlots> closest_slots(const std::vector<formation::Slot>& slots) {
+  std::vector<std::pair<double, double>> at_ = {{0.0, 0.0}};  // the leader first
+  for (const formation::Slot& s : slots) {
+    const auto base = s.reference == formation::Slot::Reference::kPrevious && at_.size() > 1
+                          ? at_.back()
+                          : at_.front();
+    at_.push_back({base.first + s.distance_m * std::cos(s.angle_rad),
+                   base.second + s.distance_m * std::sin(s.angle_rad)});
+  }
+  std::optional<ClosestSlots> best;
+  const auto name = [](std::size_t i) {
+    return i == 0 ? std::string("the leader") : "slot " + std::to_string(i);
+  };
+  for (std::size_t i = 0; i < at_.size(); ++i)
+    for (std::size_t j = i + 1; j < at_.size(); ++j) {
+      const double d = std::hypot(at_[i].first - at_[j].first, at_[i].second - at_[j].second);
+      if (!best || d < best->distance_m) best = ClosestSlots{d, name(i) + " and " + name(j)};
+    }
+  return best;
+}
+
 // A number as a person writes it (1.5, not 1.500000).
 std::string shortest(double v) {
   char buf[32];
@@ -269,6 +303,17 @@ sim::RobotModel load_robot_model(const std::string& path) {
 namespace {
 Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed);
 }  // namespace
+
+std::optional<std::string> too_large_for_dds(const Scenario& sc) {
+  const std::size_t robots = sc.run.robots.size();
+  if (robots > dds::kMaxWorldRobots)
+    return std::to_string(robots) + " robots: a world sample over DDS holds at most " +
+           std::to_string(dds::kMaxWorldRobots) + " (idl/echelon.idl); run it --in-process";
+  if (robots > dds::kMaxPlanAssignments + 1)
+    return std::to_string(robots - 1) + " followers: a formation plan over DDS holds at most " +
+           std::to_string(dds::kMaxPlanAssignments) + " (idl/echelon.idl); run it --in-process";
+  return std::nullopt;
+}
 
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed) {
   try {
@@ -553,14 +598,17 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       r.problem(at(form, "shapes_dir"), "formation.shapes_dir", e.what());
     }
   }
-  // A pattern's neighbours one spacing apart: closer than the robots are long, two of them
-  // would stand in each other.
+  // Where the shapes would put this fleet: two slots (or a slot and the leader) closer than the
+  // robots are long would stand robots in each other. Chained slots are placed as on a straight
+  // run, every robot heading as the leader.
+  const std::size_t follower_count = followers_of(root);
   for (const auto& [name, shape] : sc.shapes)
-    if (shape.pattern && shape.pattern->spacing_m <= sc.metrics.footprint.length_m)
+    if (const auto near = closest_slots(shape.slots_for(follower_count));
+        near && near->distance_m < sc.metrics.footprint.length_m)
       r.problem(at(form, "shapes_dir"), "formation.shapes_dir",
-                "formation '" + name + "': pattern.spacing_m " +
-                    shortest(shape.pattern->spacing_m) + " is not more than the robots' " +
-                    shortest(sc.metrics.footprint.length_m) + " m length");
+                "formation '" + name + "': " + near->what + " are " + shortest(near->distance_m) +
+                    " m apart, less than the robots' " + shortest(sc.metrics.footprint.length_m) +
+                    " m length");
 
   // Leader and path.
   const YAML::Node leader = r.child(root, "", "leader", true);

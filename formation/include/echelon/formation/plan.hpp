@@ -21,7 +21,8 @@ struct Slot {
 };
 
 // A shape of any size: its slots are made for as many followers as a plan has, so one file
-// serves a fleet of 4 or of 1000 (config/formations/grid.yaml, vee.yaml, chain.yaml).
+// serves a fleet of 4 or of 1000 (config/formations/grid.yaml, vee.yaml, chain.yaml; over DDS a
+// plan holds at most 64 followers, echelon/common/endpoints.hpp).
 struct Pattern {
   enum class Kind {
     kGrid,    // rows of `columns` behind the leader, centred on its track (a short last row too)

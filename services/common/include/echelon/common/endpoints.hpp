@@ -5,6 +5,7 @@
 // check_endpoints.py checks that, and that the table and the XML name the same profiles).
 #pragma once
 
+#include <cstddef>
 #include <string_view>
 
 namespace echelon::dds {
@@ -81,6 +82,12 @@ inline constexpr Endpoint kRos2Request{"rt/formation/request",
 inline constexpr Endpoint kRos2Status{"rt/formation/status",
                                       "echelon_msgs::msg::dds_::FormationStatus_", "echelon.ros2",
                                       "echelon.ros2", "echelon.ros2"};
+
+// The bounds of idl/echelon.idl that limit a fleet over DDS (tests/structure/check_endpoints.py
+// checks they are the IDL's): robots in one world sample, assignments in one plan. In process
+// there is no such bound. too_large_for_dds (scenario.hpp) refuses a larger fleet up front.
+inline constexpr std::size_t kMaxWorldRobots = 128;
+inline constexpr std::size_t kMaxPlanAssignments = 64;
 
 inline constexpr const Endpoint* kEndpoints[] = {
     &kWorld,     &kTorque,      &kPose,        &kPlan,      &kRequest,  &kStatus,

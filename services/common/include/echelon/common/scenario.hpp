@@ -39,6 +39,9 @@ struct Scenario {
 inline constexpr const char* kUncheckedYaml =
     "a case the loader does not check yet: please report it";
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed = std::nullopt);
+// Why this fleet cannot run over DDS (more robots than a world sample holds, more followers than
+// a plan, endpoints.hpp), or nullopt. In process it can.
+std::optional<std::string> too_large_for_dds(const Scenario& sc);
 
 // Formation shape files (config/formations/*.yaml); throws InputError.
 formation::Shape load_shape(const std::string& path);
