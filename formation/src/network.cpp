@@ -72,25 +72,55 @@ PeerView::PeerView(std::uint32_t self, const std::vector<std::uint32_t>& robots,
                    const NetworkSpec& net, double period_s)
     : channel_(net.radio.has_value()),
       every_(net.radio ? std::max<std::uint32_t>(1, net.radio->pose_every_ticks) : 1) {
+  std::vector<std::uint32_t> ids;
   for (std::uint32_t id : robots)
-    if (id != self)
-      peers_.emplace(id, Peer(LinkModel(id, self, net.between(id, self), net.seed, period_s)))
-          .first->second.id = id;
+    if (id != self) ids.push_back(id);
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  peers_.reserve(ids.size());
+  for (std::uint32_t id : ids) {
+    peers_.emplace_back(LinkModel(id, self, net.between(id, self), net.seed, period_s));
+    peers_.back().id = id;
+  }
 }
 
+PeerView::Peer* PeerView::find(std::uint32_t id) {
+  const auto it = std::lower_bound(peers_.begin(), peers_.end(), id,
+                                   [](const Peer& p, std::uint32_t v) { return p.id < v; });
+  return it != peers_.end() && it->id == id ? &*it : nullptr;
+}
+
+const PeerView::Peer* PeerView::find(std::uint32_t id) const {
+  return const_cast<PeerView*>(this)->find(id);
+}
+
+namespace {
+// The first received sample of a tick not below `tick` (received is sorted by tick).
+std::vector<PoseSample>::iterator first_from(std::vector<PoseSample>& v, std::uint64_t tick) {
+  return std::lower_bound(v.begin(), v.end(), tick,
+                          [](const PoseSample& s, std::uint64_t t) { return s.tick < t; });
+}
+}  // namespace
+
 void PeerView::receive(const PoseSample& s) {
-  const auto it = peers_.find(s.robot);
-  if (it == peers_.end()) return;  // itself, or a stranger
-  Peer& p = it->second;
+  Peer* found = find(s.robot);
+  if (!found) return;  // itself, or a stranger
+  Peer& p = *found;
   p.gone = false;
   if (p.latest && s.tick <= p.latest->tick) return;  // older than what it reads already
-  p.received.emplace(s.tick, s);
+  // In tick order as a rule: at the back, else in its place; a copy of one held is ignored.
+  if (p.received.empty() || p.received.back().tick < s.tick) {
+    p.received.push_back(s);
+    return;
+  }
+  const auto at = first_from(p.received, s.tick);
+  if (at->tick != s.tick) p.received.insert(at, s);
 }
 
 void PeerView::deliver(std::uint32_t peer, std::uint64_t tick, std::uint64_t usable) {
-  const auto it = peers_.find(peer);
-  if (!channel_ || it == peers_.end()) return;
-  Peer& p = it->second;
+  Peer* found = find(peer);
+  if (!channel_ || !found) return;
+  Peer& p = *found;
   if (p.latest && tick <= p.latest->tick) return;
   if (tick >= usable) return;  // never before the tick after it was sent: not the channel's word
   // In tick order (a channel delivers a sender's samples in order, but nothing relies on it).
@@ -130,27 +160,28 @@ std::vector<std::pair<std::uint32_t, std::uint64_t>> PeerView::missing(
     std::uint64_t k, const std::vector<std::uint32_t>& peers) {
   std::vector<std::pair<std::uint32_t, std::uint64_t>> out;
   for (std::uint32_t id : peers) {
-    const auto found = peers_.find(id);
-    if (found == peers_.end()) continue;
-    Peer& p = found->second;
+    Peer* found = find(id);
+    if (!found) continue;
+    Peer& p = *found;
     const auto t = target(p, k);
     if (!t || p.gone || (p.latest && p.latest->tick >= t->first)) continue;
-    if (!p.received.count(t->first)) out.emplace_back(id, t->first);
+    const auto got = first_from(p.received, t->first);
+    if (got == p.received.end() || got->tick != t->first) out.emplace_back(id, t->first);
   }
   return out;
 }
 
 void PeerView::advance(std::uint64_t k) {
-  for (auto& [id, p] : peers_) {
+  for (Peer& p : peers_) {
     target(p, k);
     // The newest sample that is usable by k and has come (over DDS in real time it may not
     // have: then an older one, or the one read before).
     for (auto it = p.pending.rbegin(); it != p.pending.rend(); ++it) {
       if (it->second.usable_tick > k) continue;
       if (p.latest && it->first <= p.latest->tick) break;
-      const auto got = p.received.find(it->first);
-      if (got == p.received.end()) continue;
-      PoseSample s = got->second;
+      const auto got = first_from(p.received, it->first);
+      if (got == p.received.end() || got->tick != it->first) continue;
+      PoseSample s = *got;
       const LinkNoise& n = p.link.impairment().noise;
       const double* g = it->second.noise;
       s.state.x_m += n.position_m * g[0];
@@ -166,40 +197,40 @@ void PeerView::advance(std::uint64_t k) {
     // sample older than the window can only be read when nothing newer ever arrives.
     while (p.pending.size() > kWindowTicks) p.pending.pop_front();
     if (k > kWindowTicks)
-      p.received.erase(p.received.begin(), p.received.lower_bound(k - kWindowTicks));
+      p.received.erase(p.received.begin(), first_from(p.received, k - kWindowTicks));
     if (!p.latest) continue;
     // What is not newer than the sample read can never be read.
     const std::uint64_t read = p.latest->tick;
     while (!p.pending.empty() && p.pending.front().first <= read) p.pending.pop_front();
-    p.received.erase(p.received.begin(), p.received.upper_bound(read));
+    p.received.erase(p.received.begin(), first_from(p.received, read + 1));
   }
 }
 
 const PoseSample* PeerView::latest(std::uint32_t peer) const {
-  const auto it = peers_.find(peer);
-  return it == peers_.end() || !it->second.latest ? nullptr : &*it->second.latest;
+  const Peer* p = find(peer);
+  return !p || !p->latest ? nullptr : &*p->latest;
 }
 
 void PeerView::set_gone(std::uint32_t peer, bool gone) {
-  if (const auto it = peers_.find(peer); it != peers_.end()) it->second.gone = gone;
+  if (Peer* p = find(peer)) p->gone = gone;
 }
 
 bool PeerView::set_link(std::uint32_t peer, const LinkImpairment& impairment) {
-  const auto it = peers_.find(peer);
-  if (it == peers_.end()) return false;
-  it->second.link.set_impairment(impairment);
+  Peer* p = find(peer);
+  if (!p) return false;
+  p->link.set_impairment(impairment);
   return true;
 }
 
 const LinkImpairment* PeerView::link(std::uint32_t peer) const {
-  const auto it = peers_.find(peer);
-  return it == peers_.end() ? nullptr : &it->second.link.impairment();
+  const Peer* p = find(peer);
+  return p ? &p->link.impairment() : nullptr;
 }
 
 const PeerView::Counters& PeerView::counters(std::uint32_t peer) const {
   static const Counters none;
-  const auto it = peers_.find(peer);
-  return it == peers_.end() ? none : it->second.counters;
+  const Peer* p = find(peer);
+  return p ? p->counters : none;
 }
 
 control::RobotMeasurement predict(const control::RobotMeasurement& m, double age_s) {

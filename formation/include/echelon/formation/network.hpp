@@ -162,8 +162,8 @@ class PeerView {
     LinkModel link;
     std::uint64_t decided_up_to = 0;  // samples of ticks below this are decided
     std::deque<std::pair<std::uint64_t, Delivery>> pending;  // not lost, not yet usable or newer
-    std::map<std::uint64_t, PoseSample> received;            // come over the network, unused
-    std::optional<PoseSample> latest;                        // as read (noise applied)
+    std::vector<PoseSample> received;  // come over the network, unused; by tick, one per tick
+    std::optional<PoseSample> latest;  // as read (noise applied)
     bool gone = false;
     Counters counters;
     std::uint64_t delivered = 0;  // by the channel
@@ -172,7 +172,11 @@ class PeerView {
   // Decides every sample of ticks before k; returns the newest one usable at k, if any.
   std::optional<std::pair<std::uint64_t, Delivery>> target(Peer& p, std::uint64_t k);
 
-  std::map<std::uint32_t, Peer> peers_;
+  // By id. Flat containers: at scale every robot hears every other, and a tree node per peer
+  // and per sample was most of an in-process run's time (docs/results.md, "A large fleet").
+  Peer* find(std::uint32_t id);
+  const Peer* find(std::uint32_t id) const;
+  std::vector<Peer> peers_;
   bool channel_ = false;     // deliveries come from deliver(), not from the link models
   std::uint32_t every_ = 1;  // the channel carries the samples of every this many ticks
 };
