@@ -39,6 +39,7 @@ find_package(fastrtps REQUIRED)
 add_subdirectory(simulator)
 add_subdirectory(controllers)
 add_subdirectory(formation)
+add_subdirectory(experiment)
 # Radio channels (ns-3) behind the formation network's channel interface.
 add_subdirectory(channels)
 # Reference models used to check the cores (MuJoCo).

@@ -28,7 +28,7 @@ target_compile_definitions(bench_checkpoint PRIVATE ECHELON_SOURCE_DIR="${PROJEC
 
 # The safety filter's cost per tick against one follower update.
 add_executable(bench_safety bench_safety.cpp)
-target_link_libraries(bench_safety PRIVATE echelon_formation benchmark::benchmark)
+target_link_libraries(bench_safety PRIVATE echelon_formation echelon_simulator benchmark::benchmark)
 target_compile_definitions(bench_safety PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # Discovery of N robot-like participants, simple (initial peers) or through a discovery server

@@ -14,9 +14,9 @@ namespace {
 using namespace echelon;
 
 // The README scenario's robots, `n` of them (the followers repeated).
-formation::RunSpec fleet_of(std::size_t n) {
+experiment::RunSpec fleet_of(std::size_t n) {
   static const Scenario sc = load_scenario(ECHELON_SOURCE_DIR "/scenarios/circle-column.yaml");
-  formation::RunSpec spec = sc.run;
+  experiment::RunSpec spec = sc.run;
   while (spec.robots.size() < n) {
     auto r = spec.robots.back();
     r.id += 1;
@@ -28,7 +28,7 @@ formation::RunSpec fleet_of(std::size_t n) {
 }
 
 void BM_FleetTick(benchmark::State& state) {
-  formation::Fleet fleet(fleet_of(static_cast<std::size_t>(state.range(0))));
+  experiment::Fleet fleet(fleet_of(static_cast<std::size_t>(state.range(0))));
   for (auto _ : state) {
     for (std::size_t i = 0; i < fleet.size(); ++i) fleet.set_torque(i, sim::WheelTorque{0.5, 0.6});
     fleet.step();
@@ -37,7 +37,7 @@ void BM_FleetTick(benchmark::State& state) {
 }
 
 void BM_CheckpointWrite(benchmark::State& state) {
-  formation::Fleet fleet(fleet_of(static_cast<std::size_t>(state.range(0))));
+  experiment::Fleet fleet(fleet_of(static_cast<std::size_t>(state.range(0))));
   const auto dir =
       std::filesystem::temp_directory_path() / ("echelon-bench-cp-" + std::to_string(::getpid()));
   checkpoint::Writer writer(dir.string());

@@ -1,4 +1,6 @@
-# Pure core: formations, the per-robot decision logic and the in-process lockstep run.
+# Pure core: formations, plans and the per-robot decision logic (the agent, its network view,
+# planned transitions, the supervisor, the safety filter). No simulator: an agent only sees
+# measurements (experiment/ runs agents against the simulator).
 add_library(echelon_formation
   src/plan.cpp
   src/agent.cpp
@@ -6,10 +8,7 @@ add_library(echelon_formation
   src/footprint.cpp
   src/transition.cpp
   src/network.cpp
-  src/fleet.cpp
   src/supervisor.cpp
-  src/run.cpp
-  src/metrics.cpp
   src/safety.cpp)
 target_include_directories(echelon_formation PUBLIC include)
-target_link_libraries(echelon_formation PUBLIC echelon_controllers echelon_simulator)
+target_link_libraries(echelon_formation PUBLIC echelon_controllers)

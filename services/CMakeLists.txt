@@ -18,7 +18,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 # Host profiles (echelon/common/hosts.hpp) are Fast DDS XML written from the project's own.
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
-target_link_libraries(echelon_common PUBLIC echelon_formation echelon_channels spdlog::spdlog yaml-cpp
+target_link_libraries(echelon_common PUBLIC echelon_experiment echelon_channels spdlog::spdlog yaml-cpp
                                      PRIVATE PkgConfig::ZSTD PkgConfig::TINYXML2)
 
 # Files the executable carries, embedded when configuring: what the recorder writes into its

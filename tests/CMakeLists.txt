@@ -24,7 +24,7 @@ target_compile_definitions(test_controllers PRIVATE ECHELON_CONFIG_DIR="${PROJEC
 
 echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_filter.cpp
               formation/test_transition.cpp formation/test_network.cpp formation/test_safety.cpp)
-target_link_libraries(test_formation PRIVATE echelon_formation)
+target_link_libraries(test_formation PRIVATE echelon_experiment)
 target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # The ns-3 radio channel on its own: range, contention, determinism.

@@ -189,7 +189,7 @@ int status(const OperatorOptions& o) {
           e == shape_of_epoch.end() ? "-" : e->second + " #" + std::to_string(e->first);
       // Alive: its agent commands (a sample marked "no command", status 255, is a hung agent).
       const bool alive = r.has_torque && Clock::now() - r.commanded < std::chrono::seconds(2) &&
-                         r.torque.status() != formation::kNoCommandStatus;
+                         r.torque.status() != experiment::kNoCommandStatus;
       std::printf("%-6u %-10s %-9s %-14s %10.3f %10llu %8.2f %s%s\n", id, role, ref.c_str(),
                   shape.c_str(), r.has_torque ? r.torque.error() : 0.0,
                   static_cast<unsigned long long>(r.state.tick()), r.state.t(),

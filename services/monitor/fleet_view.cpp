@@ -8,7 +8,7 @@
 #include "echelon/common/error.hpp"
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon::monitor {
 
@@ -76,12 +76,12 @@ std::string FleetView::json(Clock::time_point now) const {
     const auto& r = robots_[i];
     double xd = 0, yd = 0;
     const bool desired =
-        formation::desired_position(r.id, t_, plan, leader_id_, path_.get(), lookup, xd, yd);
+        experiment::desired_position(r.id, t_, plan, leader_id_, path_.get(), lookup, xd, yd);
     const auto c = commands_.find(r.id);
     const bool heard = c != commands_.end();
     // Alive: its agent commanded within 2 s (status 255 is the simulator's "no command").
     const bool alive = heard && now - c->second.at < std::chrono::seconds(2) &&
-                       c->second.command.status != formation::kNoCommandStatus;
+                       c->second.command.status != experiment::kNoCommandStatus;
     out += fmt::format(
         R"({}{{"id":{},"x":{},"y":{},"phi":{},"speed":{},"role":{},"reference":{},"status":{},"safety":{},"error":{},"epoch":{},"alive":{},"desired":{}}})",
         i ? "," : "", r.id, num(r.x), num(r.y), num(r.phi), num(r.speed),

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "echelon/controllers/paths.hpp"
+#include "echelon/experiment/metrics.hpp"
 #include "echelon/formation/footprint.hpp"
-#include "echelon/formation/metrics.hpp"
 #include "echelon/formation/plan.hpp"
 
 namespace echelon::monitor {

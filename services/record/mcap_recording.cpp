@@ -129,7 +129,7 @@ void McapRecording::flush() {
 void McapRecording::tick(const msg::WorldState& world,
                          const std::map<std::uint32_t, msg::WheelTorque>& torques,
                          const std::map<std::uint32_t, msg::RobotPose>& poses,
-                         const std::vector<formation::TrajectoryRow>& rows) {
+                         const std::vector<experiment::TrajectoryRow>& rows) {
   const double t = world.t();
   put(world_, t, cdr<msg::WorldStatePubSubType>(world));
   for (const auto& [id, m] : torques) put(torque_, t, cdr<msg::WheelTorquePubSubType>(m));
@@ -159,9 +159,9 @@ void McapRecording::tick(const msg::WorldState& world,
   put(trajectory_, t, traj + "]}");
 }
 
-void McapRecording::scene(const std::vector<formation::TrajectoryRow>& rows,
+void McapRecording::scene(const std::vector<experiment::TrajectoryRow>& rows,
                           const std::map<std::uint32_t, msg::WheelTorque>& torques, double t) {
-  std::map<std::uint32_t, const formation::TrajectoryRow*> by_id;
+  std::map<std::uint32_t, const experiment::TrajectoryRow*> by_id;
   for (const auto& r : rows) by_id[r.robot] = &r;
   std::string out = R"({"deletions":[],"entities":[)";
   const auto entity = [&](const std::string& frame, const std::string& id, bool locked,

@@ -19,7 +19,7 @@
 #include "echelon.h"
 #include "echelon/common/mcap.hpp"
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/metrics.hpp"
+#include "echelon/experiment/metrics.hpp"
 
 namespace echelon::service {
 
@@ -32,7 +32,7 @@ class McapRecording {
   // robot id), then the Foxglove channels built from the trajectory rows.
   void tick(const msg::WorldState& world, const std::map<std::uint32_t, msg::WheelTorque>& torques,
             const std::map<std::uint32_t, msg::RobotPose>& poses,
-            const std::vector<formation::TrajectoryRow>& rows);
+            const std::vector<experiment::TrajectoryRow>& rows);
 
   // Messages that belong to no tick, stamped with the sim time `t` (s). A plan is written at
   // the tick the simulator's world first names it (or a later plan) in force.
@@ -57,7 +57,7 @@ class McapRecording {
   };
   void put(Channel& c, double t, const std::string& data);
   void guarded(const std::function<void()>& call);
-  void scene(const std::vector<formation::TrajectoryRow>& rows,
+  void scene(const std::vector<experiment::TrajectoryRow>& rows,
              const std::map<std::uint32_t, msg::WheelTorque>& torques, double t);
 
   mcap::Writer writer_;

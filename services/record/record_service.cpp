@@ -112,16 +112,16 @@ int run_record(const Options& o) {
   std::map<std::uint64_t, msg::WorldState> world_at;
   std::map<std::uint64_t, std::map<std::uint32_t, msg::RobotPose>> pose_at;
   std::size_t plans_written = 0;
-  std::vector<formation::TrajectoryRow> tick_rows;
+  std::vector<experiment::TrajectoryRow> tick_rows;
   // Written as it goes (a killed recorder leaves every tick it had flushed); a restarted one
   // resumes the file.
   std::filesystem::create_directories(o.out);
   // The metrics are tallied as rows are written: a long run's rows are not kept in memory.
-  formation::RunTally tally = results::tally_for(sc);
+  experiment::RunTally tally = results::tally_for(sc);
   if (o.resume) tally.set_channel_partial();  // the arrivals before the restart are gone
   results::TrajectoryAppender trajectory((std::filesystem::path(o.out) / "trajectory.csv").string(),
                                          n, o.resume,
-                                         [&](const formation::TrajectoryRow& r) { tally.add(r); });
+                                         [&](const experiment::TrajectoryRow& r) { tally.add(r); });
   // The first tick not written yet.
   std::uint64_t next = trajectory.next_tick();
   if (o.resume)
@@ -195,9 +195,9 @@ int run_record(const Options& o) {
         const auto s = st.find(r.id);
         if (s == st.end()) continue;
         const auto& m = s->second;
-        formation::TrajectoryRow row{
+        experiment::TrajectoryRow row{
             next,   t,      r.id, m.x(), m.y(), m.phi(), m.speed(), m.yaw_rate(),
-            m.wl(), m.wr(), 0,    0,     0,     0,       0,         formation::kNoCommandStatus};
+            m.wl(), m.wr(), 0,    0,     0,     0,       0,         experiment::kNoCommandStatus};
         if (const auto q = tq.find(r.id); q != tq.end()) {
           row.tau_l_nm = q->second.tau_l();
           row.tau_r_nm = q->second.tau_r();
@@ -205,8 +205,8 @@ int run_record(const Options& o) {
           row.safety = q->second.safety();
           row.safety_change_nm = q->second.safety_change();
         }
-        if (formation::desired_position(r.id, t, plan, sc.run.leader_id, sc.run.path.get(), lookup,
-                                        row.x_d_m, row.y_d_m))
+        if (experiment::desired_position(r.id, t, plan, sc.run.leader_id, sc.run.path.get(), lookup,
+                                         row.x_d_m, row.y_d_m))
           row.error_m = std::hypot(row.x_d_m - row.x_m, row.y_d_m - row.y_m);
         trajectory.append(row);
         if (mcap) tick_rows.push_back(row);

@@ -377,7 +377,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
         msg::WheelTorque none;
         none.robot_id(o_.robot_id);
         none.tick(world.tick());
-        none.status(formation::kNoCommandStatus);
+        none.status(experiment::kNoCommandStatus);
         none.role(static_cast<std::uint8_t>(formation::Role::kUnassigned));
         torque_writer_->write(&none);
         last_torque_ = none;
@@ -438,7 +438,7 @@ class ControlLoop : public dds::fdds::DataReaderListener {
   const inbound::Bounds bounds_;
   inbound::Refusals refusals_;  // samples dropped (inbound.hpp)
   const std::int64_t final_tick_;
-  std::vector<formation::SilentAgent> silent_;  // faults.silent: spans it sends nothing
+  std::vector<experiment::SilentAgent> silent_;  // faults.silent: spans it sends nothing
   bool silent_logged_ = false;
   // One sample at a time, and arm() against the listeners. Recursive: a sample from a peer can
   // come in the same call as its own, delivered inside its own write (in_step_).

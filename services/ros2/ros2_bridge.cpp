@@ -17,7 +17,7 @@
 #include "echelon/common/operator_client.hpp"
 #include "echelon/common/plans.hpp"
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/metrics.hpp"
+#include "echelon/experiment/metrics.hpp"
 #include "ros2_interfaces.h"
 #include "ros2_interfacesPubSubTypes.h"
 #include "ros2_messages.hpp"
@@ -227,7 +227,7 @@ int run(const Options& o) {
     for (const auto& t : ti)
       if (!refused(t.data, "echelon/torque"))
         heard[t.data.robot_id()] = {{t.data.robot_id(), t.data.role(), t.data.reference_id(),
-                                     t.data.status() != formation::kNoCommandStatus},
+                                     t.data.status() != experiment::kNoCommandStatus},
                                     now};
     if (!newest) continue;
     std::vector<RobotState> robots;

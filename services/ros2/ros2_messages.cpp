@@ -3,7 +3,7 @@
 #include <cmath>
 #include <map>
 
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon::ros2 {
 
@@ -155,7 +155,7 @@ visualization_msgs::msg::MarkerArray markers(const std::vector<RobotState>& robo
     out.markers().push_back(std::move(label));
 
     double xd = 0, yd = 0;
-    if (formation::desired_position(r.id, t, plan, leader_id, path, lookup, xd, yd)) {
+    if (experiment::desired_position(r.id, t, plan, leader_id, path, lookup, xd, yd)) {
       auto desired = marker("desired", id, kSphere, t, f.fixed);
       desired.pose().position(point(xd, yd, 0.05));
       desired.scale().x(0.3), desired.scale().y(0.3), desired.scale().z(0.1);

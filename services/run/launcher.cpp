@@ -105,8 +105,8 @@ void terminate(std::vector<Child>& children, int signal) {
 
 int in_process(const Scenario& sc, const std::string& out) {
   const auto started = std::chrono::steady_clock::now();
-  formation::RunTally tally = results::tally_for(sc);
-  const auto rows = formation::run_in_process(
+  experiment::RunTally tally = results::tally_for(sc);
+  const auto rows = experiment::run_in_process(
       sc.run, [&](double t) { log::debug("t = {:.1f} / {:.0f} s", t, sc.run.duration_s); },
       log::switch_outcome, log::fleet_event,
       [&](const std::vector<formation::Arrival>& arrivals) { tally.add(arrivals); });

@@ -25,7 +25,7 @@
 #include "echelon/common/scenario.hpp"
 #include "echelon/common/service.hpp"
 #include "echelon/common/switch_log.hpp"
-#include "echelon/formation/fleet.hpp"
+#include "echelon/experiment/fleet.hpp"
 #include "echelonPubSubTypes.h"
 
 namespace echelon::service {
@@ -48,7 +48,7 @@ struct Command {
 class TorqueBoard : public dds::fdds::DataReaderListener {
  public:
   // final_tick: the run's last tick; a robot that has answered it and goes is done, not lost.
-  TorqueBoard(const std::vector<formation::RobotSetup>& robots, std::uint64_t final_tick,
+  TorqueBoard(const std::vector<experiment::RobotSetup>& robots, std::uint64_t final_tick,
               const inbound::Bounds& bounds)
       : robots_(robots),
         final_tick_(final_tick),
@@ -74,7 +74,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
       // The robot gets what its drivers do without a command (zero, then the brake).
       // Status 255: an agent that says it has no command (faults.silent): it answers the tick,
       // its drivers get nothing.
-      const bool none = t.status() == formation::kNoCommandStatus;
+      const bool none = t.status() == experiment::kNoCommandStatus;
       const auto problem = inbound::check(t, bounds_);
       const bool usable = !none && !problem;
       if (problem && refused_[i]++ == 0)
@@ -187,7 +187,7 @@ class TorqueBoard : public dds::fdds::DataReaderListener {
     return true;
   }
 
-  const std::vector<formation::RobotSetup>& robots_;
+  const std::vector<experiment::RobotSetup>& robots_;
   const std::uint64_t final_tick_;
   const inbound::Bounds& bounds_;
   std::map<std::uint32_t, std::size_t> index_;
@@ -210,7 +210,7 @@ int run_sim(const Options& o) {
   const auto& robots = sc.run.robots;
   const std::size_t n = robots.size();
   // The same tick object as the in-process runner: world, plan schedule, tick arithmetic.
-  formation::Fleet fleet(sc.run);
+  experiment::Fleet fleet(sc.run);
   fleet.plans().clear();  // the schedule comes from the manager, with the runtime plans
   // A restarted simulator (--resume): the tick object as it was at the start of the newest
   // checkpointed tick, its plans with it; the agents are waiting for that tick (checkpoint.hpp).

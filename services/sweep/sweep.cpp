@@ -143,8 +143,8 @@ std::string transport_cell(const Job& job, const Scenario& sc) {
 }
 
 Result measure(const Job& job, const Scenario& sc,
-               const std::vector<formation::TrajectoryRow>& rows) {
-  formation::RunTally tally(sc.run.leader_id, sc.metrics);
+               const std::vector<experiment::TrajectoryRow>& rows) {
+  experiment::RunTally tally(sc.run.leader_id, sc.metrics);
   for (const auto& row : rows) tally.add(row);
   const auto metrics = tally.robots();
   Result r{job, {}};
@@ -174,7 +174,7 @@ Result measure(const Job& job, const Scenario& sc,
 
 Result run_in_process(Scenario sc, const Job& job) {
   apply(job, sc);
-  return measure(job, sc, formation::run_in_process(sc.run));
+  return measure(job, sc, experiment::run_in_process(sc.run));
 }
 
 std::string cell_name(const Job& job) {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon {
 namespace {
@@ -25,7 +25,7 @@ Outcome run(const std::string& scenario, std::uint64_t seed, const formation::Li
       load_scenario(std::string(ECHELON_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", seed);
   sc.run.network.links = {{std::nullopt, std::nullopt, im}};
   Outcome out;
-  formation::run_in_process(
+  experiment::run_in_process(
       sc.run, {},
       [&](std::uint32_t robot, const formation::Plan& plan, double, const formation::Decision& d) {
         ++out.kinds[d.switched];

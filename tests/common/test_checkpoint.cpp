@@ -14,7 +14,7 @@ namespace {
 struct Checkpoints : ::testing::Test {
   Scenario sc = load_scenario(std::string(ECHELON_SOURCE_DIR) + "/tests/data/failover.yaml");
   // Runs the fleet from `from` to `to` with a fixed torque pattern; the leader silent from 100.
-  static void drive(formation::Fleet& f, std::uint64_t from, std::uint64_t to) {
+  static void drive(experiment::Fleet& f, std::uint64_t from, std::uint64_t to) {
     for (std::uint64_t k = from; k < to; ++k) {
       f.supervise(k);
       for (std::size_t i = 0; i < f.size(); ++i) {
@@ -30,7 +30,7 @@ struct Checkpoints : ::testing::Test {
 };
 
 TEST_F(Checkpoints, ARestoredFleetGoesOnBitForBit) {
-  formation::Fleet a(sc.run);
+  experiment::Fleet a(sc.run);
   drive(a, 0, 150);  // past the leader's loss (0.5 s after tick 100): a supervisor plan is in
   const auto text = checkpoint::encode(a.checkpoint(150));
   const auto back = checkpoint::decode(text);
@@ -39,7 +39,7 @@ TEST_F(Checkpoints, ARestoredFleetGoesOnBitForBit) {
   EXPECT_GT(back->plans.size(), sc.run.plans.size());
   EXPECT_TRUE(back->supervisor.lost.count(0));
 
-  formation::Fleet b(sc.run);
+  experiment::Fleet b(sc.run);
   b.restore(*back);
   drive(a, 150, 400);
   drive(b, 150, 400);
@@ -53,7 +53,7 @@ TEST_F(Checkpoints, ARestoredFleetGoesOnBitForBit) {
 }
 
 TEST_F(Checkpoints, ASlotCutShortOrAlteredIsRefusedAndTheOtherIsRead) {
-  formation::Fleet f(sc.run);
+  experiment::Fleet f(sc.run);
   drive(f, 0, 10);
   const std::string text = checkpoint::encode(f.checkpoint(10));
   EXPECT_FALSE(checkpoint::decode(text.substr(0, text.size() / 2)));

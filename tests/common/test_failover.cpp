@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon {
 namespace {
@@ -19,8 +19,8 @@ using Kind = formation::Supervisor::Event::Kind;
 struct Failover : ::testing::Test {
   Scenario sc = load_scenario(std::string(ECHELON_SOURCE_DIR) + "/tests/data/failover.yaml");
   std::vector<formation::Supervisor::Event> events;
-  std::vector<formation::TrajectoryRow> rows =
-      formation::run_in_process(sc.run, {}, {}, [this](const auto& e) { events.push_back(e); });
+  std::vector<experiment::TrajectoryRow> rows =
+      experiment::run_in_process(sc.run, {}, {}, [this](const auto& e) { events.push_back(e); });
   const formation::Supervisor::Event* first(Kind kind, std::uint32_t robot) const {
     for (const auto& e : events)
       if (e.kind == kind && e.robot == robot) return &e;
@@ -46,7 +46,7 @@ TEST_F(Failover, AFollowerIsPromotedWithinOneSecondOfTheLeadersDeath) {
 }
 
 TEST_F(Failover, TheFormationReformsWithoutContactBesideTheStoppedLeader) {
-  const auto contact = formation::smallest_clearance(rows, sc.metrics.footprint);
+  const auto contact = experiment::smallest_clearance(rows, sc.metrics.footprint);
   EXPECT_GT(contact.distance_m, 0.3)
       << "robots " << contact.a << " and " << contact.b << " at " << contact.t_s << " s";
   // The dead leader's drivers braked it to rest where it died.
@@ -66,7 +66,7 @@ TEST_F(Failover, AHungRobotIsLostThenRejoinsItsSlot) {
 }
 
 TEST_F(Failover, ALockstepRunWithFaultsRepeatsExactly) {
-  const auto again = formation::run_in_process(sc.run);
+  const auto again = experiment::run_in_process(sc.run);
   ASSERT_EQ(again.size(), rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ASSERT_EQ(again[i].x_m, rows[i].x_m) << i;
@@ -74,7 +74,7 @@ TEST_F(Failover, ALockstepRunWithFaultsRepeatsExactly) {
   }
 }
 
-double speed_at(const std::vector<formation::TrajectoryRow>& rows, std::uint32_t robot, double t) {
+double speed_at(const std::vector<experiment::TrajectoryRow>& rows, std::uint32_t robot, double t) {
   for (const auto& r : rows)
     if (r.robot == robot && std::abs(r.t_s - t) < 1e-9) return r.speed_mps;
   return -1.0;
@@ -84,7 +84,7 @@ TEST_F(Failover, WithoutTheSupervisorTheFleetParksBehindItsDeadLeader) {
   EXPECT_GT(speed_at(rows, 3, 50.0), 0.3);  // with it: the formation drives on
   sc.run.supervisor.enabled = false;
   events.clear();
-  rows = formation::run_in_process(sc.run, {}, {}, [this](const auto& e) { events.push_back(e); });
+  rows = experiment::run_in_process(sc.run, {}, {}, [this](const auto& e) { events.push_back(e); });
   EXPECT_TRUE(events.empty());
   EXPECT_LT(std::abs(speed_at(rows, 3, 50.0)), 0.05);
 }

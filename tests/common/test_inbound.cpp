@@ -9,8 +9,8 @@
 #include "echelon/common/convert.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/scenario.hpp"
+#include "echelon/experiment/fleet.hpp"
 #include "echelon/formation/agent.hpp"
-#include "echelon/formation/fleet.hpp"
 #include "request_desk.hpp"
 
 namespace echelon {
@@ -34,7 +34,7 @@ TEST_F(Inbound, EveryShapeAndEverySupervisorPlanPassesThePlanCheck) {
     EXPECT_FALSE(formation::check_plan(*r.plan, bounds.robots)) << name;
   }
   // The supervisor's plans: the leader lost at 1 s, then robot 2 too.
-  formation::Fleet fleet(sc.run);
+  experiment::Fleet fleet(sc.run);
   std::vector<double> silent(fleet.size(), 0.0);
   int replans = 0;
   for (std::uint64_t k = 0; k < 200; ++k) {
@@ -91,7 +91,7 @@ TEST_F(Inbound, TorquesPosesAndWorldSamplesOutOfRangeAreRefused) {
   EXPECT_FALSE(inbound::check(t, bounds));  // at the limit
   t.tau_r(kNaN);
   EXPECT_TRUE(inbound::check(t, bounds));
-  t.status(formation::kNoCommandStatus);  // no command: its values are not read
+  t.status(experiment::kNoCommandStatus);  // no command: its values are not read
   EXPECT_FALSE(inbound::check(t, bounds));
   t.status(0);
   t.tau_r(5.01);

@@ -8,7 +8,7 @@
 #include "echelon.h"
 #include "echelon/common/results.hpp"
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 #include "echelonPubSubTypes.h"
 
 namespace echelon {
@@ -19,15 +19,15 @@ Scenario radio_column(std::uint64_t seed) {
 }
 
 struct Outcome {
-  formation::RunTally tally;
+  experiment::RunTally tally;
   std::uint64_t sent = 0, delivered = 0;
   double worst_rms_after = 0, worst_final = 0;
 };
 
 Outcome run(const Scenario& sc) {
   Outcome o{results::tally_for(sc)};
-  const auto rows = formation::run_in_process(sc.run, {}, {}, {},
-                                              [&](const auto& arrivals) { o.tally.add(arrivals); });
+  const auto rows = experiment::run_in_process(
+      sc.run, {}, {}, {}, [&](const auto& arrivals) { o.tally.add(arrivals); });
   for (const auto& r : rows) o.tally.add(r);
   for (const auto& l : o.tally.channel_links()) o.sent += l.sent, o.delivered += l.delivered;
   for (const auto& m : o.tally.robots())

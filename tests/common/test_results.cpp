@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 struct ShortRun : ::testing::Test {
   Scenario sc = load_scenario(std::string(ECHELON_SOURCE_DIR) + "/tests/data/short-circle.yaml");
-  std::vector<formation::TrajectoryRow> rows = formation::run_in_process(sc.run);
+  std::vector<experiment::TrajectoryRow> rows = experiment::run_in_process(sc.run);
   fs::path dir = fs::temp_directory_path() / ("echelon-results-" + std::to_string(::getpid()));
   void SetUp() override {
     fs::create_directories(dir);
@@ -67,9 +67,9 @@ TEST_F(ShortRun, AResumedTrajectoryDropsATornLineAndAnIncompleteTick) {
   const std::size_t cut = t.rfind('\n', t.size() - 2);
   const std::size_t torn = t.rfind('\n', cut - 1) + 20;  // 20 bytes into the last-but-one line
   std::ofstream(path, std::ios::trunc) << t.substr(0, torn);
-  std::vector<formation::TrajectoryRow> kept;
+  std::vector<experiment::TrajectoryRow> kept;
   results::TrajectoryAppender resumed(
-      path.string(), 4, true, [&](const formation::TrajectoryRow& r) { kept.push_back(r); });
+      path.string(), 4, true, [&](const experiment::TrajectoryRow& r) { kept.push_back(r); });
   // Ticks are 4 rows each: the torn line's tick had 2 whole rows left, so it goes.
   ASSERT_EQ(kept.size(), rows.size() - 4);
   EXPECT_EQ(resumed.rows(), kept.size());
@@ -91,10 +91,10 @@ TEST_F(ShortRun, MetricsTalliedAcrossAResumeEqualThoseOfTheRows) {
     for (std::size_t i = 0; i < half; ++i) first.append(rows[i]);
     first.flush();
   }
-  formation::RunTally tally = results::tally_for(sc);
+  experiment::RunTally tally = results::tally_for(sc);
   {
     results::TrajectoryAppender resumed(path.string(), 4, true,
-                                        [&](const formation::TrajectoryRow& r) { tally.add(r); });
+                                        [&](const experiment::TrajectoryRow& r) { tally.add(r); });
     ASSERT_EQ(resumed.next_tick(), rows[half].tick);
     for (std::size_t i = half; i < rows.size(); ++i) resumed.append(rows[i]);
     resumed.flush();
@@ -116,7 +116,7 @@ TEST_F(ShortRun, AFinishedRunIsComplete) {
 
 TEST_F(ShortRun, ARunCutBeforeTheWindowWritesNullsAndSaysWhy) {
   // Interrupted at 2 s, before the 5 s metrics window and the clearance check.
-  std::vector<formation::TrajectoryRow> cut;
+  std::vector<experiment::TrajectoryRow> cut;
   for (const auto& r : rows)
     if (r.t_s < 2.0) cut.push_back(r);
   ASSERT_LT(cut.back().t_s, sc.metrics.window_start_s);

@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon {
 namespace {
@@ -24,8 +24,8 @@ Scenario with_safety(const std::string& file, bool on, std::optional<std::uint64
 
 TEST(SafetyRuns, ARunThatNeverComesCloseIsTheSameBytesWithTheFilterOn) {
   // Line abreast 3.5 m apart on a straight path: no command is ever changed.
-  const auto off = formation::run_in_process(with_safety("tests/data/switch.yaml", false).run);
-  const auto on = formation::run_in_process(with_safety("tests/data/switch.yaml", true).run);
+  const auto off = experiment::run_in_process(with_safety("tests/data/switch.yaml", false).run);
+  const auto on = experiment::run_in_process(with_safety("tests/data/switch.yaml", true).run);
   ASSERT_EQ(off.size(), on.size());
   for (std::size_t i = 0; i < off.size(); ++i) {
     EXPECT_EQ(on[i].safety, 0) << "row " << i;
@@ -38,16 +38,16 @@ TEST(SafetyRuns, ARunThatNeverComesCloseIsTheSameBytesWithTheFilterOn) {
 TEST(SafetyRuns, ThePapersPursuitFromRandomStartsKeepsTheClearanceWithTheFilter) {
   // Seed 201: robots 0 and 1 touch without the filter.
   const Scenario off_sc = with_safety("scenarios/circle-column.yaml", false, 201);
-  const auto off = formation::run_in_process(off_sc.run);
-  ASSERT_EQ(formation::smallest_clearance(off, off_sc.metrics.footprint).distance_m, 0.0);
+  const auto off = experiment::run_in_process(off_sc.run);
+  ASSERT_EQ(experiment::smallest_clearance(off, off_sc.metrics.footprint).distance_m, 0.0);
   const Scenario on_sc = with_safety("scenarios/circle-column.yaml", true, 201);
-  const auto on = formation::run_in_process(on_sc.run);
-  EXPECT_GE(formation::smallest_clearance(on, on_sc.metrics.footprint).distance_m, 0.3 - 1e-3);
+  const auto on = experiment::run_in_process(on_sc.run);
+  EXPECT_GE(experiment::smallest_clearance(on, on_sc.metrics.footprint).distance_m, 0.3 - 1e-3);
   std::uint64_t changed = 0;
   for (const auto& r : on) changed += r.safety != 0;
   EXPECT_GT(changed, 0u);
   // And the formation still assembles in this seed (robots that were held gave way).
-  const auto metrics = formation::compute_metrics(on, on_sc.run.leader_id, on_sc.metrics);
+  const auto metrics = experiment::compute_metrics(on, on_sc.run.leader_id, on_sc.metrics);
   for (const auto& m : metrics) EXPECT_LT(m.rms_error_after_m, 0.1) << "robot " << m.robot;
 }
 

@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon {
 namespace {
@@ -39,7 +39,7 @@ struct Follower {
 
 std::map<std::uint32_t, Follower> followers(const Scenario& sc) {
   std::map<std::uint32_t, Follower> out;
-  for (const auto& r : formation::run_in_process(sc.run)) {
+  for (const auto& r : experiment::run_in_process(sc.run)) {
     if (r.robot == sc.run.leader_id) continue;
     Follower& f = out[r.robot];
     if (f.ticks++ == 0) f.x0 = r.x_m;

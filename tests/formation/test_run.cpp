@@ -3,11 +3,16 @@
 
 #include <cmath>
 
+#include "echelon/experiment/run.hpp"
 #include "echelon/formation/plan.hpp"
-#include "echelon/formation/run.hpp"
 
 namespace echelon::formation {
 namespace {
+
+using experiment::Closest;
+using experiment::closest_approach;
+using experiment::smallest_clearance;
+using experiment::TrajectoryRow;
 
 const Footprint kTable1{2.0, 1.5};  // 2 m long, 1.5 m wide, centred on the axle midpoint
 

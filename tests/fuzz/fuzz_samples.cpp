@@ -15,7 +15,7 @@
 #include "echelon/common/guarded_type.hpp"
 #include "echelon/common/inbound.hpp"
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/fleet.hpp"
+#include "echelon/experiment/fleet.hpp"
 #include "echelonPubSubTypes.h"
 #include "fuzz_support.hpp"
 #include "request_desk.hpp"
@@ -52,7 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   formation::RobotAgent agent(*spec);
   formation::PeerView view(kSelf, bounds.robots, sc.run.network, sc.run.control_period_s);
   std::vector<formation::Plan> plans = sc.run.plans;
-  formation::Fleet fleet(sc.run);
+  experiment::Fleet fleet(sc.run);
   manager::RequestDesk desk(sc, 1);
   const double limit = bounds.max_torque_nm.at(kSelf) * (1.0 + 1e-9);
   std::int64_t done = -1;
@@ -108,7 +108,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 3: {
         msg::WheelTorque m;
         if (!deserialize<msg::WheelTorquePubSubType>(bytes, m)) break;
-        const bool usable = !inbound::check(m, bounds) && m.status() != formation::kNoCommandStatus;
+        const bool usable =
+            !inbound::check(m, bounds) && m.status() != experiment::kNoCommandStatus;
         for (std::size_t i = 0; i < fleet.size(); ++i)
           if (fleet.id(i) == m.robot_id())
             fleet.set_torque(

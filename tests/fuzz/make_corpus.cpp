@@ -9,7 +9,7 @@
 #include "echelon.h"
 #include "echelon/common/convert.hpp"
 #include "echelon/common/scenario.hpp"
-#include "echelon/formation/fleet.hpp"
+#include "echelon/experiment/fleet.hpp"
 #include "echelonPubSubTypes.h"
 
 namespace {
@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   if (argc != 2) return 2;
   const std::filesystem::path dir = argv[1];
   const Scenario sc = load_scenario(ECHELON_SOURCE_DIR "/scenarios/line-to-column.yaml");
-  formation::Fleet fleet(sc.run);
+  experiment::Fleet fleet(sc.run);
   // samples: the plans, then per tick a world sample and robot 0's and 2's poses, robot 1's torque.
   Record run, plans_only;
   for (const auto& p : sc.run.plans) {

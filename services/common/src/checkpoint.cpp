@@ -77,13 +77,13 @@ class Fields {
 
 }  // namespace
 
-std::string encode(const formation::Fleet::Checkpoint& c) {
+std::string encode(const experiment::Fleet::Checkpoint& c) {
   std::string out;
   encode(c, out);
   return out;
 }
 
-void encode(const formation::Fleet::Checkpoint& c, std::string& out) {
+void encode(const experiment::Fleet::Checkpoint& c, std::string& out) {
   out.assign(kMagic);
   out += "\ntick";
   put(out, c.tick);
@@ -139,7 +139,7 @@ void encode(const formation::Fleet::Checkpoint& c, std::string& out) {
   out += sum;
 }
 
-std::optional<formation::Fleet::Checkpoint> decode(const std::string& text) {
+std::optional<experiment::Fleet::Checkpoint> decode(const std::string& text) {
   const auto end = text.find("\nend ");
   if (end == std::string::npos || text.compare(0, std::strlen(kMagic), kMagic) != 0)
     return std::nullopt;
@@ -151,7 +151,7 @@ std::optional<formation::Fleet::Checkpoint> decode(const std::string& text) {
   std::istringstream lines(text.substr(0, body));
   std::string line;
   std::getline(lines, line);  // magic
-  formation::Fleet::Checkpoint c;
+  experiment::Fleet::Checkpoint c;
   bool ok = true;
   auto next = [&](const char* key) -> Fields {
     if (!std::getline(lines, line) || line.compare(0, std::strlen(key), key) != 0) ok = false;
@@ -240,7 +240,7 @@ Writer::~Writer() {
     if (fd >= 0) ::close(fd);
 }
 
-void Writer::write(const formation::Fleet::Checkpoint& c) {
+void Writer::write(const experiment::Fleet::Checkpoint& c) {
   encode(c, buffer_);  // into the same buffer every tick: no allocation once it has grown
   // In place from the start: what an older, longer checkpoint leaves after the end line is
   // never read.
@@ -257,8 +257,8 @@ void Writer::write(const formation::Fleet::Checkpoint& c) {
   }
 }
 
-std::optional<formation::Fleet::Checkpoint> read_newest(const std::string& dir) {
-  std::optional<formation::Fleet::Checkpoint> best;
+std::optional<experiment::Fleet::Checkpoint> read_newest(const std::string& dir) {
+  std::optional<experiment::Fleet::Checkpoint> best;
   for (int s = 0; s < 2; ++s) {
     std::ifstream in(std::filesystem::path(dir) / ("checkpoint." + std::to_string(s)),
                      std::ios::binary);

@@ -4,8 +4,8 @@ namespace echelon::convert {
 
 msg::RobotState to_msg(std::uint32_t id, std::uint64_t tick, double t, const sim::RobotModel& model,
                        const sim::RobotState& s, const sim::CommandCounters& counters) {
-  // The speeds are computed here exactly as formation::measure() computes them in process.
-  const control::RobotMeasurement m = formation::measure(model, s);
+  // The speeds are computed here exactly as experiment::measure() computes them in process.
+  const control::RobotMeasurement m = experiment::measure(model, s);
   msg::RobotState out;
   out.robot_id(id);
   out.tick(tick);

@@ -5,7 +5,7 @@
 
 #include "echelon/common/convert.hpp"
 #include "echelon/common/log.hpp"
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon::inbound {
 
@@ -50,7 +50,7 @@ std::optional<std::string> check(const msg::WheelTorque& m, const Bounds& b) {
   if (!b.has(m.robot_id())) return "no " + robot_name(m.robot_id()) + " in this run";
   if (m.tick() > b.final_tick)
     return "tick " + std::to_string(m.tick()) + " is after the run's end";
-  if (m.status() == formation::kNoCommandStatus) return std::nullopt;
+  if (m.status() == experiment::kNoCommandStatus) return std::nullopt;
   // The relative slack: a command at the limit, rounded, is the limit.
   const double max = b.max_torque_nm.at(m.robot_id());
   const double limit = max * (1.0 + 1e-9);

@@ -46,7 +46,7 @@ void write_header(std::FILE* f) {
 }
 
 // %.17g: the file holds the doubles exactly, so two runs can be compared byte for byte.
-void write_row(std::FILE* f, const formation::TrajectoryRow& r) {
+void write_row(std::FILE* f, const experiment::TrajectoryRow& r) {
   std::fprintf(f,
                "%" PRIu64
                ",%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
@@ -59,7 +59,7 @@ void write_row(std::FILE* f, const formation::TrajectoryRow& r) {
 
 }  // namespace
 
-void write_trajectory(const std::string& path, const std::vector<formation::TrajectoryRow>& rows) {
+void write_trajectory(const std::string& path, const std::vector<experiment::TrajectoryRow>& rows) {
   File out{std::fopen(path.c_str(), "w")};
   if (!out.f) throw InputError(path + ": cannot write file");
   write_header(out.f);
@@ -70,7 +70,7 @@ void write_trajectory(const std::string& path, const std::vector<formation::Traj
 TrajectoryAppender::TrajectoryAppender(const std::string& path, std::size_t robots, bool resume,
                                        RowObserver kept)
     : path_(path), kept_(std::move(kept)) {
-  std::vector<formation::TrajectoryRow> resumed;
+  std::vector<experiment::TrajectoryRow> resumed;
   std::error_code ec;
   if (resume && std::filesystem::exists(path, ec)) {
     // Cut a torn last line, read what is whole, drop an incomplete last tick, write it back.
@@ -98,7 +98,7 @@ TrajectoryAppender::~TrajectoryAppender() {
   if (file_) std::fclose(file_);
 }
 
-void TrajectoryAppender::append(const formation::TrajectoryRow& row) {
+void TrajectoryAppender::append(const experiment::TrajectoryRow& row) {
   write_row(file_, row);
   ++rows_;
   next_tick_ = row.tick + 1;
@@ -109,12 +109,12 @@ void TrajectoryAppender::flush() {
   if (std::fflush(file_) != 0 || std::ferror(file_)) throw InputError(path_ + ": write failed");
 }
 
-std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path) {
+std::vector<experiment::TrajectoryRow> read_trajectory(const std::string& path) {
   const csv::Table t = csv::read_numeric(path, kHeader);
-  std::vector<formation::TrajectoryRow> rows;
+  std::vector<experiment::TrajectoryRow> rows;
   rows.reserve(t.rows.size());
   for (const auto& v : t.rows) {
-    formation::TrajectoryRow r;
+    experiment::TrajectoryRow r;
     r.tick = static_cast<std::uint64_t>(v[0]);
     r.t_s = v[1];
     r.robot = static_cast<std::uint32_t>(v[2]);
@@ -129,19 +129,19 @@ std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path) {
   return rows;
 }
 
-formation::RunTally tally_for(const Scenario& sc) {
-  return formation::RunTally(sc.run.leader_id, sc.metrics);
+experiment::RunTally tally_for(const Scenario& sc) {
+  return experiment::RunTally(sc.run.leader_id, sc.metrics);
 }
 
 void write_metrics(const std::string& path, const Scenario& sc,
-                   const std::vector<formation::TrajectoryRow>& rows, const std::string& mode,
+                   const std::vector<experiment::TrajectoryRow>& rows, const std::string& mode,
                    const std::vector<LinkReport>& links, const std::string& ended) {
-  formation::RunTally tally = tally_for(sc);
+  experiment::RunTally tally = tally_for(sc);
   for (const auto& r : rows) tally.add(r);
   write_metrics(path, sc, tally, mode, links, ended);
 }
 
-void write_metrics(const std::string& path, const Scenario& sc, const formation::RunTally& tally,
+void write_metrics(const std::string& path, const Scenario& sc, const experiment::RunTally& tally,
                    const std::string& mode, const std::vector<LinkReport>& links,
                    const std::string& ended) {
   const auto metrics = tally.robots();
@@ -269,10 +269,10 @@ void write_metrics(const std::string& path, const Scenario& sc, const formation:
 void recover(const std::string& dir, const Scenario& sc, const std::string& ended) {
   const std::filesystem::path d(dir);
   try {
-    formation::RunTally tally = tally_for(sc);
+    experiment::RunTally tally = tally_for(sc);
     tally.set_channel_partial();  // the rows alone: no arrivals
     const TrajectoryAppender trajectory((d / "trajectory.csv").string(), sc.run.robots.size(), true,
-                                        [&](const formation::TrajectoryRow& r) { tally.add(r); });
+                                        [&](const experiment::TrajectoryRow& r) { tally.add(r); });
     write_metrics((d / "metrics.json").string(), sc, tally,
                   sc.mode == TimingMode::kLockstep ? "dds-lockstep" : "dds-realtime", {}, ended);
     log::warn("metrics.json written from the {} rows the recorder had flushed ({})",

@@ -930,7 +930,7 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
     const std::string prefix = "faults.silent[" + std::to_string(i) + "]";
     const YAML::Node s = silent[i];
     r.only(s, prefix, {"robot", "from_s", "to_s"});
-    formation::SilentAgent a;
+    experiment::SilentAgent a;
     a.robot = static_cast<std::uint32_t>(r.whole(s, prefix, "robot", kMaxRobotId));
     if (!ids.count(a.robot)) r.problem(at(s, "robot"), prefix + ".robot", "no such robot");
     a.from_s = r.non_negative(s, prefix, "from_s");

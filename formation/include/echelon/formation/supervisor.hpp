@@ -1,5 +1,5 @@
 // Robot loss and leader failover (beyond the paper): who is in the formation. The simulator's
-// side of the tick runs it (formation::Fleet), so the same rule holds in process and over DDS,
+// side of the tick runs it (experiment::Fleet), so the same rule holds in process and over DDS,
 // and a lockstep run repeats exactly.
 //
 // - A robot whose motor drivers have had no valid command for loss_after_s of sim time is

@@ -1,4 +1,4 @@
-// The simulator's checkpoint: the whole tick object (formation::Fleet::Checkpoint) at the start
+// The simulator's checkpoint: the whole tick object (experiment::Fleet::Checkpoint) at the start
 // of a tick, written before that tick's world sample goes out, so that a simulator started
 // again with --resume publishes exactly the tick the agents wait for and the run goes on as if
 // nothing had happened (a lockstep run stays byte-identical: tests/integration/sim_restart.sh).
@@ -12,14 +12,14 @@
 #include <optional>
 #include <string>
 
-#include "echelon/formation/fleet.hpp"
+#include "echelon/experiment/fleet.hpp"
 
 namespace echelon::checkpoint {
 
-std::string encode(const formation::Fleet::Checkpoint& c);
-void encode(const formation::Fleet::Checkpoint& c, std::string& out);  // replaces out's text
+std::string encode(const experiment::Fleet::Checkpoint& c);
+void encode(const experiment::Fleet::Checkpoint& c, std::string& out);  // replaces out's text
 // nullopt when the text is not a whole checkpoint (cut short, or its checksum fails).
-std::optional<formation::Fleet::Checkpoint> decode(const std::string& text);
+std::optional<experiment::Fleet::Checkpoint> decode(const std::string& text);
 
 class Writer {
  public:
@@ -27,7 +27,7 @@ class Writer {
   ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
-  void write(const formation::Fleet::Checkpoint& c);  // into slot tick % 2
+  void write(const experiment::Fleet::Checkpoint& c);  // into slot tick % 2
 
  private:
   int fd_[2] = {-1, -1};
@@ -35,6 +35,6 @@ class Writer {
 };
 
 // The newest whole checkpoint in `dir` (nullopt: none).
-std::optional<formation::Fleet::Checkpoint> read_newest(const std::string& dir);
+std::optional<experiment::Fleet::Checkpoint> read_newest(const std::string& dir);
 
 }  // namespace echelon::checkpoint

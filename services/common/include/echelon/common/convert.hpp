@@ -3,7 +3,7 @@
 
 #include "echelon.h"
 #include "echelon/common/results.hpp"
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon::convert {
 

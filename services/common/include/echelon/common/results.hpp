@@ -14,10 +14,10 @@ namespace echelon::results {
 
 // Columns: tick,t,robot,x,y,phi,speed,yaw_rate,wl,wr,x_d,y_d,error,tau_l,tau_r,status,safety,
 // safety_change
-void write_trajectory(const std::string& path, const std::vector<formation::TrajectoryRow>& rows);
+void write_trajectory(const std::string& path, const std::vector<experiment::TrajectoryRow>& rows);
 // Reads what write_trajectory wrote (exactly: the file holds the doubles to 17 digits). Throws
 // InputError naming the file, line and column of the first problem.
-std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path);
+std::vector<experiment::TrajectoryRow> read_trajectory(const std::string& path);
 
 // The recorder's file, written as the run goes: rows are appended and flushed to the kernel
 // (a killed recorder loses nothing it flushed). Opening an existing file resumes it: a line
@@ -26,7 +26,7 @@ std::vector<formation::TrajectoryRow> read_trajectory(const std::string& path);
 // `kept` (may be empty) hears of every row the file holds, the resumed ones first.
 class TrajectoryAppender {
  public:
-  using RowObserver = std::function<void(const formation::TrajectoryRow&)>;
+  using RowObserver = std::function<void(const experiment::TrajectoryRow&)>;
   TrajectoryAppender(const std::string& path, std::size_t robots, bool resume,
                      RowObserver kept = {});
   ~TrajectoryAppender();
@@ -36,7 +36,7 @@ class TrajectoryAppender {
   std::uint64_t rows() const { return rows_; }
   // The tick after the last row (0 when empty): where a resumed recording goes on.
   std::uint64_t next_tick() const { return next_tick_; }
-  void append(const formation::TrajectoryRow& row);
+  void append(const experiment::TrajectoryRow& row);
   void flush();  // throws InputError when the disk refused a write
 
  private:
@@ -60,15 +60,15 @@ struct LinkReport {
 // reached, no pair of robots) is null, and "notes" says why; "complete" is true only for a
 // finished run with every tick recorded.
 void write_metrics(const std::string& path, const Scenario& scenario,
-                   const formation::RunTally& tally, const std::string& mode,
+                   const experiment::RunTally& tally, const std::string& mode,
                    const std::vector<LinkReport>& links = {},
                    const std::string& ended = "finished");
 void write_metrics(const std::string& path, const Scenario& scenario,
-                   const std::vector<formation::TrajectoryRow>& rows, const std::string& mode,
+                   const std::vector<experiment::TrajectoryRow>& rows, const std::string& mode,
                    const std::vector<LinkReport>& links = {},
                    const std::string& ended = "finished");
 // The tally metrics.json is written from (the scenario's leader and metrics options).
-formation::RunTally tally_for(const Scenario& scenario);
+experiment::RunTally tally_for(const Scenario& scenario);
 
 // For a run whose recorder died: repairs DIR/trajectory.csv (TrajectoryAppender's resume) and
 // writes DIR/metrics.json from it with `ended`. Never throws: a failure is logged.

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
 namespace echelon {
 
@@ -26,10 +26,10 @@ struct Scenario {
   // network.model: "sim" (the sim-time link model, run.network) or "transport" (the same
   // impairments applied to the RTPS datagrams in real time).
   std::string network_model = "sim";
-  formation::RunSpec run;
+  experiment::RunSpec run;
   std::vector<std::uint32_t> follower_ids;
   std::map<std::string, formation::Shape> shapes;  // every shape in shapes_dir
-  formation::MetricsOptions metrics;
+  experiment::MetricsOptions metrics;
   std::string resolved_yaml;  // the scenario with everything inlined, poses drawn
 };
 

@@ -1,10 +1,10 @@
-#include "echelon/formation/metrics.hpp"
+#include "echelon/experiment/metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace echelon::formation {
+namespace echelon::experiment {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -145,4 +145,4 @@ Closest smallest_clearance(const std::vector<TrajectoryRow>& rows, const Footpri
   return tally.clearance();
 }
 
-}  // namespace echelon::formation
+}  // namespace echelon::experiment

@@ -10,10 +10,10 @@
 #include <optional>
 #include <vector>
 
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 #include "echelon/simulator/motor_driver.hpp"
 
-namespace echelon::formation {
+namespace echelon::experiment {
 
 class Fleet {
  public:
@@ -99,4 +99,4 @@ class Fleet {
   std::vector<Arrival> arrivals_;
 };
 
-}  // namespace echelon::formation
+}  // namespace echelon::experiment

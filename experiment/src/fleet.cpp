@@ -1,11 +1,11 @@
-#include "echelon/formation/fleet.hpp"
+#include "echelon/experiment/fleet.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace echelon::formation {
+namespace echelon::experiment {
 
 sim::World Fleet::make_world(const RunSpec& spec) {
   std::vector<sim::RobotModel> models;
@@ -95,4 +95,4 @@ void Fleet::step() {
   for (int j = 0; j < substeps_; ++j) world_.step(h);
 }
 
-}  // namespace echelon::formation
+}  // namespace echelon::experiment

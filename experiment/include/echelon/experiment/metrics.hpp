@@ -11,7 +11,13 @@
 #include "echelon/formation/channel.hpp"
 #include "echelon/formation/footprint.hpp"
 
-namespace echelon::formation {
+namespace echelon::experiment {
+
+// From the formation core: what the metrics are about.
+using formation::Arrival;
+using formation::ChannelLink;
+using formation::Footprint;
+using formation::on_air;
 
 // TrajectoryRow::status of a robot whose command for the tick never arrived (DDS runs).
 constexpr std::uint8_t kNoCommandStatus = 255;
@@ -132,4 +138,4 @@ Closest closest_approach(const std::vector<TrajectoryRow>& rows);
 Closest smallest_clearance(const std::vector<TrajectoryRow>& rows, const Footprint& footprint,
                            double from_s = 0.0);
 
-}  // namespace echelon::formation
+}  // namespace echelon::experiment

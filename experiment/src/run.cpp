@@ -1,6 +1,6 @@
-#include "echelon/formation/run.hpp"
+#include "echelon/experiment/run.hpp"
 
-#include "echelon/formation/fleet.hpp"
+#include "echelon/experiment/fleet.hpp"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include <map>
 #include <stdexcept>
 
-namespace echelon::formation {
+namespace echelon::experiment {
 
 control::RobotMeasurement measure(const sim::RobotModel& model, const sim::RobotState& s) {
   return {s.x0_m, s.y0_m, s.phi_rad, sim::forward_speed(model, s), sim::yaw_rate(model, s)};
@@ -134,4 +134,4 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
   return rows;
 }
 
-}  // namespace echelon::formation
+}  // namespace echelon::experiment

@@ -10,15 +10,35 @@
 #include <string>
 #include <vector>
 
+#include "echelon/experiment/metrics.hpp"
 #include "echelon/formation/agent.hpp"
 #include "echelon/formation/footprint.hpp"
-#include "echelon/formation/metrics.hpp"
 #include "echelon/formation/network.hpp"
 #include "echelon/formation/supervisor.hpp"
 #include "echelon/simulator/motor_driver.hpp"
 #include "echelon/simulator/world.hpp"
 
-namespace echelon::formation {
+namespace echelon::experiment {
+
+// The agents and their formation, from the formation core.
+using formation::AgentSpec;
+using formation::Assignment;
+using formation::Channel;
+using formation::ChannelFactory;
+using formation::Decision;
+using formation::leader_reference;
+using formation::NetworkSpec;
+using formation::PeerView;
+using formation::place;
+using formation::Plan;
+using formation::plan_at;
+using formation::RadioSpec;
+using formation::RobotAgent;
+using formation::Safety;
+using formation::Shape;
+using formation::StateLookup;
+using formation::Supervisor;
+using formation::SupervisorParams;
 
 struct RobotSetup {
   std::uint32_t id = 0;
@@ -84,4 +104,4 @@ std::vector<TrajectoryRow> run_in_process(const RunSpec& spec,
                                           const FleetObserver& events = {},
                                           const ArrivalObserver& arrivals = {});
 
-}  // namespace echelon::formation
+}  // namespace echelon::experiment
