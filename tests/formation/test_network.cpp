@@ -141,6 +141,25 @@ TEST(PeerView, ReadsThePoseOfTheTickBeforeOnAPerfectNetwork) {
   EXPECT_EQ(view.latest(1), nullptr);  // itself: never a peer
 }
 
+TEST(PeerView, TakesSamplesOutOfOrderAndKeepsTheFirstCopyOfATick) {
+  PeerView view(1, {0, 1}, {}, kPeriod);
+  view.advance(0);
+  view.receive(sample(0, 1));
+  view.receive(sample(0, 0));  // older, after a newer one: still read in its turn
+  PoseSample copy = sample(0, 1);
+  copy.state.x_m = 100.0;
+  view.receive(copy);  // a second copy of tick 1: the first one stays
+  view.advance(1);
+  ASSERT_NE(view.latest(0), nullptr);
+  EXPECT_EQ(view.latest(0)->tick, 0u);
+  view.advance(2);
+  EXPECT_EQ(view.latest(0)->tick, 1u);
+  EXPECT_EQ(view.latest(0)->state.x_m, 1.0);
+  view.receive(sample(0, 0));  // older than what it reads: ignored
+  view.advance(3);
+  EXPECT_EQ(view.latest(0)->tick, 1u);
+}
+
 TEST(PeerView, SaysWhatALockstepReceiverMustWaitFor) {
   PeerView view(1, {0, 1, 2}, {}, kPeriod);
   view.advance(0);

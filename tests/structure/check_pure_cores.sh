@@ -13,7 +13,8 @@ if bad=$(grep -nE "$pattern" $files); then
   echo "$bad"
   exit 1
 fi
-if bad=$(grep -rnE '#[[:space:]]*include[[:space:]]*"echelon/(simulator|experiment)/' formation); then
+if bad=$(grep -rnE '#[[:space:]]*include[[:space:]]*[<"]echelon/(simulator|experiment)/' formation ||
+  grep -nE 'echelon_(simulator|experiment)' formation/CMakeLists.txt); then
   echo "the agent's core (formation/) includes the simulator or the experiment:"
   echo "$bad"
   exit 1
