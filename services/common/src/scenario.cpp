@@ -220,33 +220,28 @@ control::SpeedProfile read_speed(Reader& r, const YAML::Node& n, const std::stri
   return p;
 }
 
-// The followers a scenario lists (0 when it lists none or not as a list).
-std::size_t followers_of(const YAML::Node& root) {
-  const YAML::Node f = at(root, "followers");
-  return f.IsDefined() && f.IsSequence() ? f.size() : 0;
-}
-
 struct ClosestSlots {
   double distance_m;
   std::string what;  // "slots 1 and 2", "the leader and slot 1" (1-based)
 };
 // The closest two of the leader and these slots, placed in the leader's frame.
 std::optional<ClosestSlots> closest_slots(const std::vector<formation::Slot>& slots) {
-  std::vector<std::pair<double, double>> at_ = {{0.0, 0.0}};  // the leader first
+  std::vector<std::pair<double, double>> placed = {{0.0, 0.0}};  // the leader first
   for (const formation::Slot& s : slots) {
-    const auto base = s.reference == formation::Slot::Reference::kPrevious && at_.size() > 1
-                          ? at_.back()
-                          : at_.front();
-    at_.push_back({base.first + s.distance_m * std::cos(s.angle_rad),
-                   base.second + s.distance_m * std::sin(s.angle_rad)});
+    const auto base = s.reference == formation::Slot::Reference::kPrevious && placed.size() > 1
+                          ? placed.back()
+                          : placed.front();
+    placed.push_back({base.first + s.distance_m * std::cos(s.angle_rad),
+                      base.second + s.distance_m * std::sin(s.angle_rad)});
   }
   std::optional<ClosestSlots> best;
   const auto name = [](std::size_t i) {
     return i == 0 ? std::string("the leader") : "slot " + std::to_string(i);
   };
-  for (std::size_t i = 0; i < at_.size(); ++i)
-    for (std::size_t j = i + 1; j < at_.size(); ++j) {
-      const double d = std::hypot(at_[i].first - at_[j].first, at_[i].second - at_[j].second);
+  for (std::size_t i = 0; i < placed.size(); ++i)
+    for (std::size_t j = i + 1; j < placed.size(); ++j) {
+      const double d =
+          std::hypot(placed[i].first - placed[j].first, placed[i].second - placed[j].second);
       if (!best || d < best->distance_m) best = ClosestSlots{d, name(i) + " and " + name(j)};
     }
   return best;
@@ -598,17 +593,6 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       r.problem(at(form, "shapes_dir"), "formation.shapes_dir", e.what());
     }
   }
-  // Where the shapes would put this fleet: two slots (or a slot and the leader) closer than the
-  // robots are long would stand robots in each other. Chained slots are placed as on a straight
-  // run, every robot heading as the leader.
-  const std::size_t follower_count = followers_of(root);
-  for (const auto& [name, shape] : sc.shapes)
-    if (const auto near = closest_slots(shape.slots_for(follower_count));
-        near && near->distance_m < sc.metrics.footprint.length_m)
-      r.problem(at(form, "shapes_dir"), "formation.shapes_dir",
-                "formation '" + name + "': " + near->what + " are " + shortest(near->distance_m) +
-                    " m apart, less than the robots' " + shortest(sc.metrics.footprint.length_m) +
-                    " m length");
 
   // Leader and path.
   const YAML::Node leader = r.child(root, "", "leader", true);
@@ -667,6 +651,17 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       sc.follower_ids.push_back(e.id);
     }
   }
+
+  // Where the shapes would put this fleet: two slots (or a slot and the leader) closer than the
+  // robots are long would stand robots in each other. Chained slots are placed as on a straight
+  // run, every robot heading as the leader.
+  for (const auto& [name, shape] : sc.shapes)
+    if (const auto near = closest_slots(shape.slots_for(sc.follower_ids.size()));
+        near && near->distance_m < sc.metrics.footprint.length_m)
+      r.problem(at(form, "shapes_dir"), "formation.shapes_dir",
+                "formation '" + name + "': " + near->what + " are " + shortest(near->distance_m) +
+                    " m apart, less than the robots' " + shortest(sc.metrics.footprint.length_m) +
+                    " m length");
 
   // Plans: the initial formation at t = 0 and the schedule.
   const std::string initial = r.text(form, "formation", "initial");
