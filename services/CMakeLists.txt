@@ -80,6 +80,7 @@ add_executable(echelon
   cli/operator.cpp
   cli/mcap.cpp
   cli/deploy.cpp
+  cli/keys.cpp
   deploy/compose.cpp
   run/launcher.cpp
   sweep/sweep.cpp

@@ -36,7 +36,7 @@ echelon_gtest(test_common common/test_agreement.cpp common/test_wire.cpp common/
               common/test_failover.cpp common/test_inbound.cpp common/test_checkpoint.cpp
               common/test_safety_runs.cpp common/test_stale_data.cpp common/test_mcap.cpp
               common/test_fleet_view.cpp common/test_ros2_messages.cpp common/test_ready.cpp
-              common/test_radio.cpp common/test_endpoints.cpp)
+              common/test_radio.cpp common/test_endpoints.cpp common/test_scenario_keys.cpp)
 target_link_libraries(test_common PRIVATE echelon_common echelon_dds echelon_manager echelon_monitor_view echelon_ros2
                                           nlohmann_json::nlohmann_json)
 target_compile_definitions(test_common PRIVATE ECHELON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -61,6 +61,10 @@ add_test(NAME structure.ros2_messages_mirror_their_msg_files
 
 add_test(NAME structure.endpoints_take_their_profiles_from_one_table
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_endpoints.py ${PROJECT_SOURCE_DIR})
+
+add_test(NAME structure.scenario_keys_are_documented
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_scenario_keys.sh $<TARGET_FILE:echelon>
+                 ${PROJECT_SOURCE_DIR})
 
 include(cli/cli_tests.cmake)
 

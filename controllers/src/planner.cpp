@@ -56,6 +56,13 @@ VirtualFollower virtual_follower(const RobotMeasurement& ref, const FormationOff
                offset.distance_m * std::sin(offset.angle_rad), blend_speed);
 }
 
+SlotPosition slot_position(const RobotMeasurement& ref, const FormationOffset& offset) {
+  const double ox = offset.distance_m * std::cos(offset.angle_rad);
+  const double oy = offset.distance_m * std::sin(offset.angle_rad);
+  const double c = std::cos(ref.heading_rad), s = std::sin(ref.heading_rad);
+  return {ref.x_m + c * ox - s * oy, ref.y_m + s * ox + c * oy};
+}
+
 HeadingPlanner::HeadingPlanner(const PlannerParams& params, fuzzy::SugenoSystem co_md,
                                fuzzy::SugenoSystem co_k)
     : params_(params), co_md_(std::move(co_md)), co_k_(std::move(co_k)) {}

@@ -30,8 +30,8 @@ bool desired_position(std::uint32_t robot, double t, const Plan* plan, std::uint
   if (!a) return false;
   const control::RobotMeasurement* reference = states(a->reference_id);
   if (!reference) return false;
-  const auto vf = control::virtual_follower(*reference, a->offset, 0.05);
-  x_d = vf.x_m, y_d = vf.y_m;
+  const auto slot = control::slot_position(*reference, a->offset);
+  x_d = slot.x_m, y_d = slot.y_m;
   return true;
 }
 

@@ -1,6 +1,7 @@
 #include "echelon/formation/network.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
@@ -38,13 +39,28 @@ LinkModel::LinkModel(std::uint32_t from, std::uint32_t to, const LinkImpairment&
   if (!(period_s > 0.0)) throw std::invalid_argument("link model: the period must be > 0");
 }
 
+std::array<double, 6> LinkModel::draw(double (&noise)[5]) {
+  // In this order (a braced list is evaluated left to right).
+  const std::array<double, 6> u = {uniform_(rng_), uniform_(rng_), gauss_(rng_),
+                                   uniform_(rng_), uniform_(rng_), gauss_(rng_)};
+  for (double& n : noise) n = gauss_(rng_);
+  return u;
+}
+
 Delivery LinkModel::next(std::uint64_t tick) {
-  // Always the same eleven draws, whatever is configured, so that the fate of a sample does
-  // not depend on which impairments are on.
-  const double u_state = uniform_(rng_), u_loss = uniform_(rng_), g_delay = gauss_(rng_);
-  const double u_dup = uniform_(rng_), u_loss2 = uniform_(rng_), g_delay2 = gauss_(rng_);
   Delivery d;
-  for (double& n : d.noise) n = gauss_(rng_);
+  // A perfect link delivers every sample at the next tick, whatever it would draw: it draws
+  // nothing (in a large fleet the draws were most of the cost), and owes them.
+  if (impairment_.perfect()) {
+    ++owed_;
+    d.usable_tick = tick + 1;
+    return d;
+  }
+  // Otherwise always the same eleven draws, whatever is configured, so that the fate of a
+  // sample does not depend on which impairments are on; first those a perfect spell skipped
+  // (echelon net set), so that it depends on the seed and the sample's number alone.
+  for (; owed_ > 0; --owed_) draw(d.noise);
+  const auto [u_state, u_loss, g_delay, u_dup, u_loss2, g_delay2] = draw(d.noise);
   const LinkImpairment& im = impairment_;
   double loss = im.loss;
   if (im.burst) {

@@ -18,5 +18,6 @@ void add_services(CLI::App& app);
 void add_operator(CLI::App& app);
 void add_mcap(CLI::App& app);
 void add_deploy(CLI::App& app);
+void add_keys(CLI::App& app);
 
 }  // namespace echelon::cli

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   echelon::cli::add_operator(app);
   echelon::cli::add_mcap(app);
   echelon::cli::add_deploy(app);
+  echelon::cli::add_keys(app);
 
   try {
     app.parse(argc, argv);

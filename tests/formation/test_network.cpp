@@ -114,6 +114,34 @@ TEST(LinkModel, AFatesDrawsDoNotDependOnWhatIsConfigured) {
   for (std::uint64_t m = 0; m < 1000; ++m) EXPECT_EQ(a.next(m).lost, b.next(m).lost);
 }
 
+TEST(LinkModel, APerfectSpellSkipsItsDrawsAndMakesThemUpWhenImpaired) {
+  // A perfect link draws nothing; impaired later (echelon net set), sample m's fate is still
+  // what it is on a link impaired from the start: the skipped draws are made up first.
+  LinkImpairment lossy;
+  lossy.loss = 0.3;
+  lossy.delay_ms = 30;
+  lossy.jitter_ms = 20;
+  lossy.noise.position_m = 0.1;
+  LinkModel spell(4, 9, {}, 21, kPeriod), always(4, 9, lossy, 21, kPeriod);
+  for (std::uint64_t m = 0; m < 200; ++m) {
+    const Delivery d = spell.next(m);
+    EXPECT_FALSE(d.lost);
+    EXPECT_EQ(d.usable_tick, m + 1);
+    EXPECT_EQ(d.noise[0], 0.0);
+    always.next(m);
+  }
+  spell.set_impairment(lossy);
+  int lost = 0;
+  for (std::uint64_t m = 200; m < 1200; ++m) {
+    const Delivery x = spell.next(m), y = always.next(m);
+    EXPECT_EQ(x.lost, y.lost);
+    EXPECT_EQ(x.usable_tick, y.usable_tick);
+    EXPECT_EQ(x.noise[4], y.noise[4]);
+    lost += x.lost;
+  }
+  EXPECT_GT(lost, 200);  // the impairment did take effect
+}
+
 TEST(NetworkSpec, ALaterRuleThatMatchesReplacesAnEarlierOne) {
   LinkImpairment everywhere, from_leader;
   everywhere.loss = 0.1;

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -10,10 +11,12 @@
 #include <optional>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "echelon/channels/ns3_channel.hpp"
 #include "echelon/common/endpoints.hpp"
 #include "echelon/common/error.hpp"
+#include "yaml_fields.hpp"
 #include "yaml_reader.hpp"
 
 namespace echelon {
@@ -23,6 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 constexpr double kMaxRobotId = 2147483647.0;  // robot ids are 32-bit keys on the wire
 
+using yaml::Absent;
 using yaml::at;
 using yaml::load_yaml;
 using yaml::Reader;
@@ -34,45 +38,30 @@ fs::path relative_to(const std::string& file, const std::string& path) {
   return p.is_absolute() ? p : fs::path(file).parent_path() / p;
 }
 
-sim::RobotParams read_robot(Reader& r, const YAML::Node& n, const std::string& prefix,
-                            sim::ModelVariant& variant, formation::Footprint* footprint = nullptr,
-                            sim::WatchdogParams* watchdog = nullptr) {
-  r.only(
-      n, prefix,
-      {"half_track_m", "com_offset_m", "platform_mass_kg", "wheel_mass_kg", "platform_inertia_kgm2",
-       "wheel_spin_inertia_kgm2", "wheel_yaw_inertia_kgm2", "wheel_radius_m", "max_torque_nm",
-       "wheel_viscous_nms", "model", "footprint_length_m", "footprint_width_m", "watchdog"});
-  if (footprint) {
-    footprint->length_m = r.positive(n, prefix, "footprint_length_m", footprint->length_m);
-    footprint->width_m = r.positive(n, prefix, "footprint_width_m", footprint->width_m);
+// A robot model (a file of its own, or inline in a resolved scenario): every parameter of the
+// dynamics must be given; the outline, the variant and the drivers' watchdog have defaults.
+struct RobotModelSpec {
+  sim::RobotParams params = sim::RobotParams::table1();
+  sim::ModelVariant variant = sim::ModelVariant::kFirstPrinciples;
+  formation::Footprint footprint;
+  sim::WatchdogParams watchdog;  // the motor drivers' command watchdog (docs/dynamics.md)
+
+  template <class Fields>
+  void fields(Fields& f) {
+    params.fields(f);
+    f.optional_from_here();
+    f.one_of("model", variant,
+             {std::pair{"first-principles", sim::ModelVariant::kFirstPrinciples},
+              std::pair{"paper", sim::ModelVariant::kPaperEq5}});
+    footprint.fields(f);
+    f.section("watchdog", watchdog);
   }
-  if (watchdog) {  // the motor drivers' command watchdog (docs/dynamics.md)
-    const std::string wp = Reader::join(prefix, "watchdog");
-    const YAML::Node w = r.child(n, prefix, "watchdog", false);
-    r.only(w, wp, {"timeout_s", "deceleration_mps2", "settle_speed_mps"});
-    watchdog->timeout_s = r.positive(w, wp, "timeout_s", watchdog->timeout_s);
-    watchdog->deceleration_mps2 =
-        r.positive(w, wp, "deceleration_mps2", watchdog->deceleration_mps2);
-    watchdog->settle_speed_mps = r.positive(w, wp, "settle_speed_mps", watchdog->settle_speed_mps);
-  }
-  sim::RobotParams p{};
-  p.half_track_m = r.positive(n, prefix, "half_track_m");
-  p.com_offset_m = r.non_negative(n, prefix, "com_offset_m");
-  p.platform_mass_kg = r.positive(n, prefix, "platform_mass_kg");
-  p.wheel_mass_kg = r.non_negative(n, prefix, "wheel_mass_kg");
-  p.platform_inertia_kgm2 = r.positive(n, prefix, "platform_inertia_kgm2");
-  p.wheel_spin_inertia_kgm2 = r.non_negative(n, prefix, "wheel_spin_inertia_kgm2");
-  p.wheel_yaw_inertia_kgm2 = r.non_negative(n, prefix, "wheel_yaw_inertia_kgm2");
-  p.wheel_radius_m = r.positive(n, prefix, "wheel_radius_m");
-  p.max_torque_nm = r.positive(n, prefix, "max_torque_nm");
-  p.wheel_viscous_nms = r.non_negative(n, prefix, "wheel_viscous_nms", 0.0);
-  const std::string model = r.text(n, prefix, "model", std::string("first-principles"));
-  try {
-    variant = sim::parse_model_variant(model);
-  } catch (const std::invalid_argument& e) {
-    r.problem(at(n, "model"), Reader::join(prefix, "model"), e.what());
-  }
-  return p;
+};
+
+RobotModelSpec read_robot(Reader& r, const YAML::Node& n, const std::string& prefix) {
+  RobotModelSpec spec;
+  yaml::read_fields(r, n, prefix, Absent::kMissing, spec);
+  return spec;
 }
 
 // `pattern: {kind, spacing_m, columns (grid), angle_deg (vee)}`: slots for any fleet.
@@ -289,10 +278,9 @@ std::map<std::string, formation::Shape> load_shapes(const std::string& folder) {
 sim::RobotModel load_robot_model(const std::string& path) {
   const YAML::Node n = load_yaml(path);
   Reader r(path);
-  sim::ModelVariant variant = sim::ModelVariant::kFirstPrinciples;
-  const sim::RobotParams p = read_robot(r, n, "", variant);
+  const RobotModelSpec spec = read_robot(r, n, "");
   r.throw_if_any();
-  return sim::RobotModel(p, variant);
+  return sim::RobotModel(spec.params, spec.variant);
 }
 
 namespace {
@@ -327,37 +315,139 @@ namespace {
 // (4 + 224; tests/common checks it against the generated type).
 constexpr std::uint32_t kPoseOnAirBytes = 20 + 12 + 24 + 24 + 4 + 224;
 
+// Written back by FieldWriter when the resolved scenario is made.
+template <class T>
+void write_fields(YAML::Node map, T& fields) {
+  yaml::FieldWriter w(std::move(map));
+  fields.fields(w);
+}
+
+// `timing:`.
+struct Timing {
+  // Resolved once the mode is known: 1 in real time, 0 (no ceiling) in lockstep.
+  static constexpr double kByMode = std::numeric_limits<double>::quiet_NaN();
+
+  TimingMode mode = TimingMode::kLockstep;
+  double control_period_s = 0.02;
+  int physics_substeps = 20;
+  sim::TorqueProfile torque_profile = sim::TorqueProfile::kHeld;
+  // Real time: sim seconds per wall second. Lockstep: a ceiling on the speed (0: as fast as
+  // the machine allows).
+  double realtime_factor = kByMode;
+  double torque_lifespan_s = 0.1;  // real time: older torques are not applied
+
+  template <class Fields>
+  void fields(Fields& f) {
+    f.one_of("mode", mode,
+             {std::pair{"lockstep", TimingMode::kLockstep},
+              std::pair{"realtime", TimingMode::kRealtime}});
+    f.positive("control_period_s", control_period_s);
+    // At most 10000 integration steps a control period (a 0.02 s period: 2 us steps).
+    f.whole("physics_substeps", physics_substeps, 1, 10000);
+    f.optional_from_here();
+    f.one_of("torque_profile", torque_profile,
+             {std::pair{"held", sim::TorqueProfile::kHeld},
+              std::pair{"linear", sim::TorqueProfile::kLinear}});
+    f.non_negative("realtime_factor", realtime_factor);
+    f.positive("torque_lifespan_s", torque_lifespan_s);
+  }
+};
+
+// `controllers:` (config/controllers.yaml). The gains must all be given; the planned
+// transitions' parameters have defaults. What the robot model decides (torque limit, wheel
+// geometry, inertia) is filled in from it.
+struct Controllers {
+  std::string rules_dir;
+  control::FollowerParams follower{};
+  control::KinematicParams kinematic{};
+  control::DesaiParams desai{};
+  control::TrackerParams tracker{};  // with its velocity loop, which the baselines share
+  formation::ChainParams chain;
+  formation::TransitionParams transition;
+  std::shared_ptr<const control::FollowerRules> follower_rules;  // from rules_dir
+  std::shared_ptr<const control::KinematicRules> kinematic_rules;
+  YAML::Node source;  // what was read: the file's tree, or the scenario's inline map
+
+  template <class Fields>
+  void fields(Fields& f) {
+    f.text("rules_dir", rules_dir);
+    f.section("follower", follower, Absent::kMissing);
+    f.section("kinematic", kinematic, Absent::kMissing);
+    f.section("desai", desai, Absent::kMissing);
+    f.section("tracker", tracker, Absent::kMissing);
+    f.section("velocity_loop", tracker.loop, Absent::kMissing);
+    f.section("chain", chain, Absent::kMissing);
+    f.section("transition", transition);
+  }
+};
+
+// `faults:` beside its list of silent agents.
+struct Faults {
+  formation::SupervisorParams& supervisor;
+  template <class Fields>
+  void fields(Fields& f) {
+    supervisor.fields(f);
+  }
+};
+
+// `initial_poses.random:`.
+struct RandomStarts {
+  double radius_m = 0.0;
+  double min_separation_m = 0.0;
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("radius_m", radius_m);
+    f.non_negative("min_separation_m", min_separation_m);
+  }
+};
+
+// Keys whose default is another key's value: what `echelon keys` says. A resolved scenario
+// leaves them out when the scenario does, so that they still follow that key when a tool edits
+// the resolved file (a shorter control period, a later metrics window).
+const std::map<std::string, std::string> kDerivedDefaults = {
+    {"controllers.transition.min_clearance_m", "0.1, or clearance_m if smaller"},
+    {"metrics.clearance_from_s", "metrics.window_start_s"},
+    {"safety.clearance_m", "metrics.safety_clearance_m"},
+    {"safety.peer_decel_mps2", "robot_model.watchdog.deceleration_mps2"},
+    {"safety.peer_silent_after_s", "faults.loss_after_s"},
+    {"network.radio.send_spread_ms", "the control period"},
+};
+// And the default that depends on the mode, which a resolved scenario states.
+constexpr const char* kRealtimeFactorDefault = "1 in real time, 0 (no ceiling) in lockstep";
+
+// Removes the derived keys the scenario did not give (`given`: the scenario with its
+// controllers file inlined) from its resolved copy.
+void keep_derived(const YAML::Node& given, YAML::Node& resolved) {
+  for (const auto& [key, from] : kDerivedDefaults) {
+    std::vector<std::string> path;
+    std::stringstream parts(key);
+    for (std::string part; std::getline(parts, part, '.');) path.push_back(part);
+    YAML::Node in = given, out = resolved;  // rebound with reset(), never assigned
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      in.reset(at(in, path[i].c_str()));
+      out.reset(at(out, path[i].c_str()));
+    }
+    if (!at(in, path.back().c_str()).IsDefined() && out.IsMap()) out.remove(path.back());
+  }
+}
+
 // network.radio (network.model: ns3): the radio every robot has and the channel between them.
 void read_radio(Reader& r, const YAML::Node& net, Scenario& sc) {
   formation::RadioSpec radio;
   const YAML::Node rn = r.child(net, "network", "radio", false);
   const std::string pre = "network.radio";
-  r.only(rn, pre,
-         {"standard", "rate_mbps", "tx_power_dbm", "propagation", "exponent", "reference_loss_db",
-          "nakagami_m", "send_spread_ms", "pose_rate_hz"});
+  yaml::read_fields(r, rn, pre, Absent::kKeepsDefault, radio, {"pose_rate_hz"});
+  // Resolved as the channel takes it: the whole control period.
+  if (radio.send_spread_ms < 0.0) radio.send_spread_ms = sc.run.control_period_s * 1e3;
   if (rn.IsDefined()) {
-    radio.standard = r.text(rn, pre, "standard", radio.standard);
-    if (radio.standard != "80211a" && radio.standard != "80211g")
-      r.problem(at(rn, "standard"), pre + ".standard", "must be 80211a or 80211g");
-    radio.rate_mbps = r.positive(rn, pre, "rate_mbps", radio.rate_mbps);
     bool ofdm = false;
     for (double rate : {6.0, 9.0, 12.0, 18.0, 24.0, 36.0, 48.0, 54.0})
       ofdm = ofdm || rate == radio.rate_mbps;
     if (!ofdm)
       r.problem(at(rn, "rate_mbps"), pre + ".rate_mbps",
                 "must be an OFDM rate: 6, 9, 12, 18, 24, 36, 48 or 54");
-    radio.tx_power_dbm = r.any(rn, pre, "tx_power_dbm", radio.tx_power_dbm);
-    if (radio.tx_power_dbm < -30.0 || radio.tx_power_dbm > 30.0)
-      r.problem(at(rn, "tx_power_dbm"), pre + ".tx_power_dbm", "must be from -30 to 30 dBm");
-    radio.propagation = r.text(rn, pre, "propagation", radio.propagation);
-    if (radio.propagation != "log-distance" && radio.propagation != "friis")
-      r.problem(at(rn, "propagation"), pre + ".propagation", "must be log-distance or friis");
-    radio.exponent = r.positive(rn, pre, "exponent", radio.exponent);
-    radio.reference_loss_db = r.non_negative(rn, pre, "reference_loss_db", radio.reference_loss_db);
-    radio.nakagami_m = r.non_negative(rn, pre, "nakagami_m", radio.nakagami_m);
     if (radio.nakagami_m > 0.0 && radio.nakagami_m < 0.5)
       r.problem(at(rn, "nakagami_m"), pre + ".nakagami_m", "must be 0 (no fading) or at least 0.5");
-    radio.send_spread_ms = r.non_negative(rn, pre, "send_spread_ms", radio.send_spread_ms);
     if (radio.send_spread_ms * 1e-3 > sc.run.control_period_s * (1 + 1e-9))
       r.problem(at(rn, "send_spread_ms"), pre + ".send_spread_ms",
                 "must be at most the control period");
@@ -375,6 +465,360 @@ void read_radio(Reader& r, const YAML::Node& net, Scenario& sc) {
   radio.payload_bytes = kPoseOnAirBytes;
   sc.run.network.radio = radio;
   sc.run.make_channel = channels::ns3_channel_factory();
+}
+
+void read_timing(Reader& r, const YAML::Node& root, Scenario& sc, Timing& timing) {
+  const YAML::Node n = r.child(root, "", "timing", true);
+  yaml::read_fields(r, n, "timing", Absent::kMissing, timing);
+  sc.mode = timing.mode;
+  sc.run.control_period_s = timing.control_period_s;
+  sc.run.physics_substeps = timing.physics_substeps;
+  sc.run.torque_profile = timing.torque_profile;
+  if (std::isnan(timing.realtime_factor))
+    timing.realtime_factor = sc.mode == TimingMode::kRealtime ? 1.0 : 0.0;
+  if (sc.mode == TimingMode::kRealtime && timing.realtime_factor == 0.0)
+    r.problem(at(n, "realtime_factor"), "timing.realtime_factor", "must be > 0 in real time");
+  sc.realtime_factor = timing.realtime_factor;
+  sc.torque_lifespan_s = timing.torque_lifespan_s;
+}
+
+// The robot model: a file, or inline (a resolved scenario).
+RobotModelSpec read_robot_model(Reader& r, const std::string& path, const YAML::Node& root) {
+  RobotModelSpec spec;
+  const YAML::Node n = r.child(root, "", "robot_model", true);
+  if (n.IsDefined() && n.IsScalar()) {
+    const std::string file = relative_to(path, n.as<std::string>()).string();
+    try {
+      Reader rr(file);
+      spec = read_robot(rr, load_yaml(file), "");
+      rr.throw_if_any();
+    } catch (const InputError& e) {
+      r.problem(at(root, "robot_model"), "robot_model", e.what());
+    }
+  } else if (n.IsDefined() && n.IsMap()) {
+    spec = read_robot(r, n, "robot_model");
+  }
+  return spec;
+}
+
+// The controllers: a file, or inline. A file's problems are listed under `controllers`.
+Controllers read_controllers(Reader& r, const std::string& path, const YAML::Node& root) {
+  YAML::Node ctrl = r.child(root, "", "controllers", true);
+  std::string file = path;
+  if (ctrl.IsDefined() && ctrl.IsScalar()) {
+    file = relative_to(path, ctrl.as<std::string>()).string();
+    try {
+      ctrl.reset(load_yaml(file));  // (assigning would write the file into the scenario's tree)
+    } catch (const InputError& e) {
+      r.problem(at(root, "controllers"), "controllers", e.what());
+      ctrl.reset();
+    }
+  }
+  // A file's problems are listed under `controllers`; inline ones (a resolved scenario) as
+  // the scenario's own.
+  Reader file_reader(file);
+  Reader& cr = file == path ? r : file_reader;
+  const std::string cp = file == path ? "controllers" : "";
+  Controllers c;
+  c.source = ctrl;
+  yaml::read_fields(cr, ctrl, cp, Absent::kMissing, c);
+  c.rules_dir = fs::absolute(relative_to(file, c.rules_dir)).lexically_normal();
+  try {
+    c.follower_rules =
+        std::make_shared<control::FollowerRules>(control::FollowerRules::load(c.rules_dir));
+    c.kinematic_rules =
+        std::make_shared<control::KinematicRules>(control::KinematicRules::load(c.rules_dir));
+  } catch (const fuzzy::LoadError& e) {
+    // No controllers node at all (a file that is not a scenario): no line to name.
+    cr.problem(at(ctrl, "rules_dir"), Reader::join(cp, "rules_dir"), e.what());
+  }
+  if (c.chain.ignore_error_m <= c.chain.trust_error_m)
+    cr.problem(at(at(ctrl, "chain"), "ignore_error_m"), Reader::join(cp, "chain.ignore_error_m"),
+               "must be larger than trust_error_m");
+  const YAML::Node tn = at(ctrl, "transition");
+  if (!at(tn, "min_clearance_m").IsDefined())
+    c.transition.min_clearance_m = std::min(c.transition.min_clearance_m, c.transition.clearance_m);
+  if (c.transition.min_clearance_m > c.transition.clearance_m)
+    cr.problem(at(tn, "min_clearance_m"), Reader::join(cp, "transition.min_clearance_m"),
+               "must not be larger than clearance_m");
+  if (file != path) {
+    try {
+      cr.throw_if_any();
+    } catch (const InputError& e) {
+      r.problem(at(root, "controllers"), "controllers", e.what());
+    }
+  }
+  return c;
+}
+
+// The robot model's part of the controllers' parameters.
+void fit_to_model(Controllers& c, const sim::RobotModel& model,
+                  const formation::Footprint& footprint) {
+  control::VelocityLoopParams& loop = c.tracker.loop;
+  loop.mass_u_kg = model.reduced().mass_u;
+  loop.inertia_w_kgm2 = model.reduced().inertia_w;
+  loop.mcd_kgm = model.reduced().mcd;
+  loop.wheel_radius_m = model.r();
+  loop.half_track_m = model.b();
+  loop.max_torque_nm = model.max_torque_nm();
+  c.follower.max_torque_nm = model.max_torque_nm();
+  c.kinematic.wheel_radius_m = c.desai.wheel_radius_m = model.r();
+  c.kinematic.half_track_m = c.desai.half_track_m = model.b();
+  c.transition.footprint = footprint;
+}
+
+// One `network.links` entry; `ids` are the scenario's robots.
+formation::LinkRule read_link(Reader& r, const YAML::Node& l, const std::string& pre,
+                              const std::set<std::uint32_t>& ids, const std::string& model) {
+  formation::LinkRule rule;
+  formation::LinkImpairment& im = rule.impairment;
+  yaml::read_fields(r, l, pre, Absent::kKeepsDefault, im,
+                    {"from", "to", "topic", "burst", "noise"});
+  for (auto [key, end] : {std::pair{"from", &rule.from}, std::pair{"to", &rule.to}}) {
+    const std::string who = r.text(l, pre, key, "*");
+    if (who == "*") continue;
+    if (who == "manager") {
+      r.problem(l[key], pre + "." + key,
+                "the manager's links carry plans, which the sim model does not impair "
+                "(only robot-to-robot poses)");
+      continue;
+    }
+    char* rest = nullptr;
+    const unsigned long id = std::strtoul(who.c_str(), &rest, 10);
+    if (who.empty() || *rest || !ids.count(static_cast<std::uint32_t>(id)))
+      r.problem(l[key], pre + "." + key, "'" + who + "' is not a robot of this scenario (nor '*')");
+    else
+      *end = static_cast<std::uint32_t>(id);
+  }
+  const std::string topic = r.text(l, pre, "topic", "pose");
+  if (topic == "plan" || topic == "torque")
+    r.problem(at(l, "topic"), pre + ".topic",
+              "the sim model impairs robot-to-robot poses only ('" + topic +
+                  "' travels reliably between the services)");
+  else if (topic != "pose" && topic != "*")
+    r.problem(at(l, "topic"), pre + ".topic", "must be pose, plan, torque or *");
+  if (im.bandwidth_kbps > 0.0 && model != "transport")
+    r.problem(at(l, "bandwidth_kbps"), pre + ".bandwidth_kbps",
+              "a capacity limits datagrams on the wire: model: transport only (a pose "
+              "sample every tick is a few kbit/s)");
+  if (at(l, "burst").IsDefined()) {
+    formation::BurstLoss burst;
+    yaml::read_fields(r, at(l, "burst"), pre + ".burst", Absent::kKeepsDefault, burst);
+    if (at(l, "loss").IsDefined())
+      r.problem(at(l, "loss"), pre + ".loss", "give loss or burst, not both");
+    im.burst = burst;
+  }
+  if (at(l, "noise").IsDefined())
+    yaml::read_fields(r, at(l, "noise"), pre + ".noise", Absent::kKeepsDefault, im.noise);
+  return rule;
+}
+
+// `network:` (docs/scenarios.md): the model, the links, what the followers do with what they
+// receive.
+struct NetworkExtras {
+  std::optional<formation::ReferenceFilterParams> filter;
+  std::optional<formation::CompensationParams> compensation;
+};
+NetworkExtras read_network(Reader& r, const YAML::Node& root, const std::set<std::uint32_t>& ids,
+                           Scenario& sc) {
+  NetworkExtras extras;
+  sc.run.network.seed = sc.seed;
+  if (at(root, "link").IsDefined())
+    r.problem(at(root, "link"), "link",
+              "moved: noise is per link (network.links[].noise), the filter is network.filter");
+  const YAML::Node net = r.child(root, "", "network", false);
+  r.only(net, "network", {"model", "links", "filter", "compensation", "radio"});
+  if (!net.IsDefined()) return extras;
+  sc.network_model = r.text(net, "network", "model", "sim");
+  if (sc.network_model != "sim" && sc.network_model != "transport" && sc.network_model != "ns3")
+    r.problem(at(net, "model"), "network.model", "must be sim, transport or ns3");
+  if (sc.network_model == "ns3")
+    read_radio(r, net, sc);
+  else if (at(net, "radio").IsDefined())
+    r.problem(at(net, "radio"), "network.radio", "is the ns3 model's (network.model: ns3)");
+  if (sc.network_model == "ns3" && at(net, "links").IsDefined())
+    r.problem(at(net, "links"), "network.links",
+              "the ns3 model's channel decides every delivery (network.radio), not per-link rules");
+  if (sc.network_model == "transport" && sc.mode == TimingMode::kLockstep)
+    r.problem(at(net, "model"), "network.model",
+              "transport impairs the datagrams in wall-clock time, which a lockstep run does not "
+              "follow: use it with timing.mode: realtime (or model: sim)");
+  const YAML::Node links = r.child(net, "network", "links", false);
+  if (links.IsDefined() && !links.IsSequence())
+    r.problem(links, "network.links", "must be a list of links");
+  for (std::size_t i = 0; links.IsDefined() && links.IsSequence() && i < links.size(); ++i)
+    sc.run.network.links.push_back(
+        read_link(r, links[i], "network.links[" + std::to_string(i) + "]", ids, sc.network_model));
+  if (at(net, "filter").IsDefined())
+    yaml::read_fields(r, at(net, "filter"), "network.filter", Absent::kKeepsDefault,
+                      extras.filter.emplace());
+  if (at(net, "compensation").IsDefined())
+    yaml::read_fields(r, at(net, "compensation"), "network.compensation", Absent::kMissing,
+                      extras.compensation.emplace());
+  return extras;
+}
+
+// The robots at t = 0: the leader at its start (the path's start by default), followers at
+// theirs or drawn at random around their desired poses in the initial formation.
+sim::RobotState read_start(Reader& r, const YAML::Node& n, const std::string& prefix) {
+  r.only(n, prefix, {"x_m", "y_m", "heading_deg"});
+  sim::RobotState s;
+  s.x0_m = r.any(n, prefix, "x_m");
+  s.y0_m = r.any(n, prefix, "y_m");
+  s.phi_rad = r.any(n, prefix, "heading_deg") * kDeg;
+  return s;
+}
+
+struct FollowerEntry {
+  std::uint32_t id;
+  formation::ControllerKind kind;
+  std::optional<sim::RobotState> start;
+};
+
+std::map<std::uint32_t, sim::RobotState> place_followers(Reader& r, const YAML::Node& root,
+                                                         const std::vector<FollowerEntry>& entries,
+                                                         const formation::Plan& first,
+                                                         std::uint32_t leader_id,
+                                                         const sim::RobotState& leader_start,
+                                                         std::uint64_t seed) {
+  std::map<std::uint32_t, sim::RobotState> starts = {{leader_id, leader_start}};
+  const YAML::Node poses = r.child(root, "", "initial_poses", false);
+  r.only(poses, "initial_poses", {"random"});
+  const YAML::Node random = poses.IsDefined() ? at(poses, "random") : YAML::Node();
+  std::optional<RandomStarts> spread;
+  std::mt19937_64 rng(seed);
+  for (const FollowerEntry& e : entries) {
+    if (e.start) {
+      starts[e.id] = *e.start;
+      continue;
+    }
+    if (!random.IsDefined()) {
+      r.problem_at("followers", "robot " + std::to_string(e.id) +
+                                    " has no start and initial_poses.random is not given");
+      continue;
+    }
+    if (!spread)
+      yaml::read_fields(r, random, "initial_poses.random", Absent::kMissing, spread.emplace());
+    // Around its slot as placed from its reference's start (references come first in a plan).
+    // (A robot with no slot, or whose reference could not be placed, has its problem listed.)
+    const formation::Assignment* a = first.find(e.id);
+    if (!a || !starts.count(a->reference_id)) continue;
+    const sim::RobotState& ref = starts.at(a->reference_id);
+    const auto [slot_x, slot_y] =
+        control::slot_position({ref.x0_m, ref.y0_m, ref.phi_rad, 0, 0}, a->offset);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    bool placed = false;
+    for (int attempt = 0; attempt < 10000 && !placed; ++attempt) {
+      const double rr = spread->radius_m * std::sqrt(u(rng)), ang = 2.0 * M_PI * u(rng);
+      sim::RobotState s;
+      s.x0_m = slot_x + rr * std::cos(ang);
+      s.y0_m = slot_y + rr * std::sin(ang);
+      s.phi_rad = M_PI * (2.0 * u(rng) - 1.0);
+      placed = true;
+      for (const auto& [id, other] : starts)
+        if (std::hypot(other.x0_m - s.x0_m, other.y0_m - s.y0_m) < spread->min_separation_m)
+          placed = false;
+      if (placed) starts[e.id] = s;
+    }
+    if (!placed)
+      r.problem(random, "initial_poses.random",
+                "cannot place robot " + std::to_string(e.id) + " " +
+                    std::to_string(spread->min_separation_m) + " m from the others within " +
+                    std::to_string(spread->radius_m) + " m of its slot");
+  }
+  return starts;
+}
+
+std::map<std::uint32_t, std::vector<sim::Disturbance>> read_disturbances(
+    Reader& r, const YAML::Node& root, const std::set<std::uint32_t>& ids) {
+  std::map<std::uint32_t, std::vector<sim::Disturbance>> disturbances;
+  const YAML::Node dist = r.child(root, "", "disturbances", false);
+  if (!dist.IsDefined() || !dist.IsSequence()) return disturbances;
+  for (std::size_t i = 0; i < dist.size(); ++i) {
+    const std::string prefix = "disturbances[" + std::to_string(i) + "]";
+    const YAML::Node d = dist[i];
+    r.only(d, prefix, {"robot", "start_s", "end_s", "force_n", "torque_nm"});
+    const auto robot = static_cast<std::uint32_t>(r.whole(d, prefix, "robot", kMaxRobotId));
+    if (!ids.count(robot)) r.problem(at(d, "robot"), prefix + ".robot", "no such robot");
+    sim::Disturbance x;
+    x.start_s = r.non_negative(d, prefix, "start_s");
+    x.end_s = r.positive(d, prefix, "end_s");
+    if (x.end_s <= x.start_s) r.problem(at(d, "end_s"), prefix + ".end_s", "must be after start_s");
+    const YAML::Node f = at(d, "force_n");
+    if (f.IsDefined()) {
+      if (!f.IsSequence() || f.size() != 2)
+        r.problem(f, prefix + ".force_n", "must be [fx, fy]");
+      else
+        x.wrench.fx_n = r.element(f[0], prefix + ".force_n").value_or(0.0),
+        x.wrench.fy_n = r.element(f[1], prefix + ".force_n").value_or(0.0);
+    }
+    x.wrench.mz_nm = r.any(d, prefix, "torque_nm", 0.0);
+    disturbances[robot].push_back(x);
+  }
+  return disturbances;
+}
+
+// `faults:` (docs/scenarios.md): robot loss and failover, and agents made silent in process for
+// the experiments.
+void read_faults(Reader& r, const YAML::Node& root, const std::set<std::uint32_t>& ids,
+                 Scenario& sc) {
+  const YAML::Node faults = r.child(root, "", "faults", false);
+  Faults f{sc.run.supervisor};
+  yaml::read_fields(r, faults, "faults", Absent::kKeepsDefault, f, {"silent"});
+  const YAML::Node silent = r.child(faults, "faults", "silent", false);
+  const bool listed = silent.IsDefined() && silent.IsSequence();  // (a missing key: no Type())
+  if (silent.IsDefined() && !listed)
+    r.problem(silent, "faults.silent", "must be a list of {robot, from_s, to_s}");
+  for (std::size_t i = 0; listed && i < silent.size(); ++i) {
+    const std::string prefix = "faults.silent[" + std::to_string(i) + "]";
+    const YAML::Node s = silent[i];
+    r.only(s, prefix, {"robot", "from_s", "to_s"});
+    experiment::SilentAgent a;
+    a.robot = static_cast<std::uint32_t>(r.whole(s, prefix, "robot", kMaxRobotId));
+    if (!ids.count(a.robot)) r.problem(at(s, "robot"), prefix + ".robot", "no such robot");
+    a.from_s = r.non_negative(s, prefix, "from_s");
+    a.to_s = r.positive(s, prefix, "to_s", std::numeric_limits<double>::infinity());
+    if (a.to_s <= a.from_s) r.problem(at(s, "to_s"), prefix + ".to_s", "must be after from_s");
+    sc.run.silent.push_back(a);
+  }
+}
+
+// The safety filter (docs/controller-design.md, "The safety filter"): under every robot's
+// controller. Its defaults come from what the scenario says elsewhere: the clearance the
+// metrics check, the drivers' watchdog (how a silent robot brakes) and the loss limit (when a
+// peer not heard of is taken as silent).
+formation::SafetyParams read_safety(Reader& r, const YAML::Node& root, const Scenario& sc,
+                                    const sim::WatchdogParams& watchdog,
+                                    const control::VelocityLoopParams& loop) {
+  formation::SafetyParams safety;
+  safety.clearance_m = sc.metrics.safety_clearance_m;
+  safety.peer_decel_mps2 = watchdog.deceleration_mps2;
+  safety.peer_silent_after_s = sc.run.supervisor.loss_after_s;
+  safety.watchdog_timeout_s = watchdog.timeout_s;
+  const YAML::Node n = r.child(root, "", "safety", false);
+  yaml::read_fields(r, n, "safety", Absent::kKeepsDefault, safety);
+  // The brakes must be within what the motors can do at cruise: both wheels' torque for
+  // both decelerations at 1 m/s and 1 rad/s.
+  if (safety.enabled) {
+    const double need =
+        loop.wheel_radius_m * (loop.mass_u_kg * safety.brake_decel_mps2 + loop.mcd_kgm) +
+        loop.wheel_radius_m * (loop.inertia_w_kgm2 * safety.brake_yaw_decel_radps2 + loop.mcd_kgm) /
+            loop.half_track_m;
+    if (need > 2.0 * loop.max_torque_nm)
+      r.problem(at(n, "brake_decel_mps2"), "safety.brake_decel_mps2",
+                "with brake_yaw_decel_radps2 needs more torque than the motors have (" +
+                    std::to_string(need) + " of " + std::to_string(2.0 * loop.max_torque_nm) +
+                    " N m at 1 m/s and 1 rad/s)");
+  }
+  return safety;
+}
+
+YAML::Node start_node(const sim::RobotState& s) {
+  YAML::Node n;
+  n["x_m"] = yaml::round_trip(s.x0_m);
+  n["y_m"] = yaml::round_trip(s.y0_m);
+  n["heading_deg"] = yaml::round_trip(s.phi_rad / kDeg);
+  return n;
 }
 
 Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed) {
@@ -397,184 +841,20 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   sc.seed = r.whole(root, "", "seed", 9007199254740992.0);  // 2^53: every whole double below it
   if (seed) sc.seed = *seed;
 
-  // Timing.
-  const YAML::Node timing = r.child(root, "", "timing", true);
-  r.only(timing, "timing",
-         {"mode", "control_period_s", "physics_substeps", "torque_profile", "realtime_factor",
-          "torque_lifespan_s"});
-  const std::string mode = r.text(timing, "timing", "mode");
-  if (mode == "realtime")
-    sc.mode = TimingMode::kRealtime;
-  else if (mode != "lockstep" && !mode.empty())
-    r.problem(at(timing, "mode"), "timing.mode", "must be lockstep or realtime");
-  sc.run.control_period_s = r.positive(timing, "timing", "control_period_s");
-  // At most 10000 integration steps a control period (a 0.02 s period: 2 us steps).
-  sc.run.physics_substeps =
-      static_cast<int>(r.whole(timing, "timing", "physics_substeps", 10000.0));
-  if (sc.run.physics_substeps == 0 && at(timing, "physics_substeps").IsDefined())
-    r.problem(at(timing, "physics_substeps"), "timing.physics_substeps", "must be > 0");
-  const std::string profile = r.text(timing, "timing", "torque_profile", std::string("held"));
-  if (profile == "linear")
-    sc.run.torque_profile = sim::TorqueProfile::kLinear;
-  else if (profile != "held")
-    r.problem(at(timing, "torque_profile"), "timing.torque_profile", "must be held or linear");
-  // Real time: sim seconds per wall second (1 by default). Lockstep: an optional ceiling on
-  // the speed (0, the default, runs as fast as the machine allows).
-  sc.realtime_factor = r.non_negative(timing, "timing", "realtime_factor",
-                                      sc.mode == TimingMode::kRealtime ? 1.0 : 0.0);
-  if (sc.mode == TimingMode::kRealtime && sc.realtime_factor == 0.0)
-    r.problem(at(timing, "realtime_factor"), "timing.realtime_factor", "must be > 0 in real time");
-  sc.torque_lifespan_s = r.positive(timing, "timing", "torque_lifespan_s", 0.1);
-
-  // The robot model (a file, or inline in a resolved scenario).
-  sim::ModelVariant variant = sim::ModelVariant::kFirstPrinciples;
-  sim::RobotParams params = sim::RobotParams::table1();
-  sim::WatchdogParams watchdog;
-  YAML::Node robot_node = r.child(root, "", "robot_model", true);
-  if (robot_node.IsDefined() && robot_node.IsScalar()) {
-    const std::string file = relative_to(path, robot_node.as<std::string>()).string();
-    try {
-      robot_node = load_yaml(file);
-      Reader rr(file);
-      params = read_robot(rr, robot_node, "", variant, &sc.metrics.footprint, &watchdog);
-      rr.throw_if_any();
-    } catch (const InputError& e) {
-      r.problem(at(root, "robot_model"), "robot_model", e.what());
-    }
-  } else if (robot_node.IsDefined() && robot_node.IsMap()) {
-    params = read_robot(r, robot_node, "robot_model", variant, &sc.metrics.footprint, &watchdog);
-  }
-
-  // Controllers (a file, or inline).
-  YAML::Node ctrl = r.child(root, "", "controllers", true);
-  std::string ctrl_file = path;
-  if (ctrl.IsDefined() && ctrl.IsScalar()) {
-    ctrl_file = relative_to(path, ctrl.as<std::string>()).string();
-    try {
-      ctrl = load_yaml(ctrl_file);
-    } catch (const InputError& e) {
-      r.problem(at(root, "controllers"), "controllers", e.what());
-      ctrl = YAML::Node();
-    }
-  }
-  Reader cr(ctrl_file);
-  const std::string cp = ctrl_file == path ? "controllers" : "";
-  cr.only(ctrl, cp,
-          {"rules_dir", "follower", "kinematic", "desai", "tracker", "velocity_loop", "chain",
-           "transition"});
-  const std::string rules_dir =
-      fs::absolute(relative_to(ctrl_file, cr.text(ctrl, cp, "rules_dir"))).lexically_normal();
-  auto sub = [&](const char* key) { return cr.child(ctrl, cp, key, true); };
-  auto pre = [&](const char* key) { return Reader::join(cp, key); };
-  const YAML::Node chain_node = sub("chain");
-  cr.only(chain_node, pre("chain"), {"trust_error_m", "ignore_error_m"});
-  const formation::ChainParams chain{cr.non_negative(chain_node, pre("chain"), "trust_error_m"),
-                                     cr.positive(chain_node, pre("chain"), "ignore_error_m")};
-  if (chain.ignore_error_m <= chain.trust_error_m)
-    cr.problem(at(chain_node, "ignore_error_m"), Reader::join(pre("chain"), "ignore_error_m"),
-               "must be larger than trust_error_m");
-  // Planned transitions (used by scenarios that ask for them): the defaults stand for absent keys.
-  formation::TransitionParams transition;
-  transition.footprint = sc.metrics.footprint;
-  {
-    const YAML::Node tn = cr.child(ctrl, cp, "transition", false);
-    const std::string tp = pre("transition");
-    cr.only(tn, tp,
-            {"max_speed_mps", "max_accel_mps2", "brake_mps2", "max_yaw_rate_radps",
-             "max_yaw_accel_radps2", "merge_time_s", "clearance_m", "min_clearance_m", "at_slot_m",
-             "at_slot_heading_rad", "grid_s", "horizon_s", "check_step_s", "replan_error_m",
-             "replan_interval_s", "input_timeout_s"});
-    for (auto [key, value] :
-         {std::pair{"max_speed_mps", &transition.max_speed_mps},
-          std::pair{"max_accel_mps2", &transition.max_accel_mps2},
-          std::pair{"brake_mps2", &transition.brake_mps2},
-          std::pair{"max_yaw_rate_radps", &transition.max_yaw_rate_radps},
-          std::pair{"max_yaw_accel_radps2", &transition.max_yaw_accel_radps2},
-          std::pair{"merge_time_s", &transition.merge_time_s},
-          std::pair{"at_slot_m", &transition.at_slot_m},
-          std::pair{"at_slot_heading_rad", &transition.at_slot_heading_rad},
-          std::pair{"grid_s", &transition.grid_s}, std::pair{"horizon_s", &transition.horizon_s},
-          std::pair{"check_step_s", &transition.check_step_s},
-          std::pair{"replan_error_m", &transition.replan_error_m},
-          std::pair{"replan_interval_s", &transition.replan_interval_s},
-          std::pair{"input_timeout_s", &transition.input_timeout_s}})
-      *value = cr.positive(tn, tp, key, *value);
-    transition.clearance_m = cr.non_negative(tn, tp, "clearance_m", transition.clearance_m);
-    transition.min_clearance_m =
-        cr.non_negative(tn, tp, "min_clearance_m", transition.min_clearance_m);
-    if (tn.IsMap() && tn["min_clearance_m"] && transition.min_clearance_m > transition.clearance_m)
-      cr.problem(at(tn, "min_clearance_m"), Reader::join(tp, "min_clearance_m"),
-                 "must not be larger than clearance_m");
-  }
-  const YAML::Node fo = sub("follower"), ki = sub("kinematic"), de = sub("desai"),
-                   tr = sub("tracker"), vl = sub("velocity_loop");
-  std::shared_ptr<const control::FollowerRules> follower_rules;
-  std::shared_ptr<const control::KinematicRules> kinematic_rules;
-  try {
-    follower_rules =
-        std::make_shared<control::FollowerRules>(control::FollowerRules::load(rules_dir));
-    kinematic_rules =
-        std::make_shared<control::KinematicRules>(control::KinematicRules::load(rules_dir));
-  } catch (const fuzzy::LoadError& e) {
-    // No controllers node at all (a file that is not a scenario): no line to name.
-    cr.problem(ctrl.IsMap() ? at(ctrl, "rules_dir") : YAML::Node(YAML::NodeType::Undefined),
-               pre("rules_dir"), e.what());
-  }
-
+  Timing timing;
+  read_timing(r, root, sc, timing);
+  RobotModelSpec robot = read_robot_model(r, path, root);
+  sc.metrics.footprint = robot.footprint;
+  Controllers controllers = read_controllers(r, path, root);
   std::optional<sim::RobotModel> valid_model;
   try {
-    valid_model.emplace(params, variant);
+    valid_model.emplace(robot.params, robot.variant);
   } catch (const std::invalid_argument& e) {
     r.problem(at(root, "robot_model"), "robot_model", e.what());
     r.throw_if_any();
   }
   const sim::RobotModel& model = *valid_model;
-  const control::VelocityLoopParams loop{model.reduced().mass_u,
-                                         model.reduced().inertia_w,
-                                         model.reduced().mcd,
-                                         model.r(),
-                                         model.b(),
-                                         model.max_torque_nm(),
-                                         cr.positive(vl, pre("velocity_loop"), "speed_gain_per_s"),
-                                         cr.positive(vl, pre("velocity_loop"), "yaw_gain_per_s")};
-  control::FollowerParams follower{
-      model.max_torque_nm(),
-      cr.positive(fo, pre("follower"), "max_reference_age_s"),
-      cr.non_negative(fo, pre("follower"), "brake_speed_gain"),
-      cr.non_negative(fo, pre("follower"), "brake_yaw_gain"),
-      {cr.positive(fo, pre("follower"), "derivative_time_constant_s"),
-       cr.positive(fo, pre("follower"), "heading_blend_speed_mps"),
-       cr.flag(fo, pre("follower"), "approach_backward"),
-       cr.positive(fo, pre("follower"), "backward_catch_up_s"),
-       cr.non_negative(fo, pre("follower"), "backward_hysteresis_mps")}};
-  control::KinematicParams kinematic{
-      {cr.positive(ki, pre("kinematic"), "derivative_time_constant_s"),
-       cr.positive(ki, pre("kinematic"), "heading_blend_speed_mps"),
-       cr.flag(ki, pre("kinematic"), "approach_backward"),
-       cr.positive(ki, pre("kinematic"), "backward_catch_up_s"),
-       cr.non_negative(ki, pre("kinematic"), "backward_hysteresis_mps")},
-      cr.flag(ki, pre("kinematic"), "feedforward"),
-      cr.positive(ki, pre("kinematic"), "max_wheel_speed_radps"),
-      model.r(),
-      model.b()};
-  control::DesaiParams desai{cr.positive(de, pre("desai"), "lookahead_m"),
-                             cr.positive(de, pre("desai"), "heading_blend_speed_mps"),
-                             cr.positive(de, pre("desai"), "distance_gain_per_s"),
-                             cr.positive(de, pre("desai"), "bearing_gain_per_s"),
-                             cr.positive(de, pre("desai"), "max_wheel_speed_radps"),
-                             model.r(),
-                             model.b()};
-  control::TrackerParams tracker{
-      cr.positive(tr, pre("tracker"), "k_x_per_s"), cr.positive(tr, pre("tracker"), "k_y_per_m2"),
-      cr.positive(tr, pre("tracker"), "k_theta_per_m"),
-      cr.non_negative(tr, pre("tracker"), "min_heading_speed_mps"), loop};
-  if (ctrl_file != path) {
-    try {
-      cr.throw_if_any();
-    } catch (const InputError& e) {
-      r.problem(at(root, "controllers"), "controllers", e.what());
-    }
-  }
+  fit_to_model(controllers, model, robot.footprint);
 
   // Formation shapes and schedule.
   const YAML::Node form = r.child(root, "", "formation", true);
@@ -615,20 +895,7 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   // Followers.
   const YAML::Node followers = r.child(root, "", "followers", true);
   std::set<std::uint32_t> ids = {sc.run.leader_id};
-  struct FollowerEntry {
-    std::uint32_t id;
-    formation::ControllerKind kind;
-    std::optional<sim::RobotState> start;
-  };
   std::vector<FollowerEntry> entries;
-  auto read_start = [&](const YAML::Node& n, const std::string& prefix) {
-    r.only(n, prefix, {"x_m", "y_m", "heading_deg"});
-    sim::RobotState s;
-    s.x0_m = r.any(n, prefix, "x_m");
-    s.y0_m = r.any(n, prefix, "y_m");
-    s.phi_rad = r.any(n, prefix, "heading_deg") * kDeg;
-    return s;
-  };
   if (followers.IsDefined() && !followers.IsSequence())
     r.problem(followers, "followers", "must be a list");
   if (followers.IsDefined() && followers.IsSequence()) {
@@ -646,7 +913,7 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
       } catch (const std::invalid_argument& ex) {
         r.problem(at(f, "controller"), prefix + ".controller", ex.what());
       }
-      if (at(f, "start").IsDefined()) e.start = read_start(at(f, "start"), prefix + ".start");
+      if (at(f, "start").IsDefined()) e.start = read_start(r, at(f, "start"), prefix + ".start");
       entries.push_back(e);
       sc.follower_ids.push_back(e.id);
     }
@@ -691,135 +958,13 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
     }
   }
 
-  // The network between the robots (docs/scenarios.md, "network").
-  if (at(root, "link").IsDefined())
-    r.problem(at(root, "link"), "link",
-              "moved: noise is per link (network.links[].noise), the filter is network.filter");
-  std::optional<formation::ReferenceFilterParams> filter;
-  std::optional<formation::CompensationParams> compensation;
-  sc.run.network.seed = sc.seed;
-  const YAML::Node net = r.child(root, "", "network", false);
-  r.only(net, "network", {"model", "links", "filter", "compensation", "radio"});
-  if (net.IsDefined()) {
-    sc.network_model = r.text(net, "network", "model", "sim");
-    if (sc.network_model != "sim" && sc.network_model != "transport" && sc.network_model != "ns3")
-      r.problem(at(net, "model"), "network.model", "must be sim, transport or ns3");
-    if (sc.network_model == "ns3")
-      read_radio(r, net, sc);
-    else if (at(net, "radio").IsDefined())
-      r.problem(at(net, "radio"), "network.radio", "is the ns3 model's (network.model: ns3)");
-    if (sc.network_model == "ns3" && at(net, "links").IsDefined())
-      r.problem(
-          at(net, "links"), "network.links",
-          "the ns3 model's channel decides every delivery (network.radio), not per-link rules");
-    if (sc.network_model == "transport" && sc.mode == TimingMode::kLockstep)
-      r.problem(at(net, "model"), "network.model",
-                "transport impairs the datagrams in wall-clock time, which a lockstep run does not "
-                "follow: use it with timing.mode: realtime (or model: sim)");
-    const YAML::Node links = r.child(net, "network", "links", false);
-    if (links.IsDefined() && !links.IsSequence())
-      r.problem(links, "network.links", "must be a list of links");
-    for (std::size_t i = 0; links.IsDefined() && links.IsSequence() && i < links.size(); ++i) {
-      const std::string pre = "network.links[" + std::to_string(i) + "]";
-      const YAML::Node l = links[i];
-      r.only(l, pre,
-             {"from", "to", "topic", "delay_ms", "jitter_ms", "loss", "burst", "duplicate",
-              "bandwidth_kbps", "noise"});
-      formation::LinkRule rule;
-      for (auto [key, end] : {std::pair{"from", &rule.from}, std::pair{"to", &rule.to}}) {
-        const std::string who = r.text(l, pre, key, "*");
-        if (who == "*") continue;
-        if (who == "manager") {
-          r.problem(l[key], pre + "." + key,
-                    "the manager's links carry plans, which the sim model does not impair "
-                    "(only robot-to-robot poses)");
-          continue;
-        }
-        char* rest = nullptr;
-        const unsigned long id = std::strtoul(who.c_str(), &rest, 10);
-        if (who.empty() || *rest || !ids.count(static_cast<std::uint32_t>(id)))
-          r.problem(l[key], pre + "." + key,
-                    "'" + who + "' is not a robot of this scenario (nor '*')");
-        else
-          *end = static_cast<std::uint32_t>(id);
-      }
-      const std::string topic = r.text(l, pre, "topic", "pose");
-      if (topic == "plan" || topic == "torque")
-        r.problem(at(l, "topic"), pre + ".topic",
-                  "the sim model impairs robot-to-robot poses only ('" + topic +
-                      "' travels reliably between the services)");
-      else if (topic != "pose" && topic != "*")
-        r.problem(at(l, "topic"), pre + ".topic", "must be pose, plan, torque or *");
-      formation::LinkImpairment& im = rule.impairment;
-      im.delay_ms = r.non_negative(l, pre, "delay_ms", 0.0);
-      im.jitter_ms = r.non_negative(l, pre, "jitter_ms", 0.0);
-      const auto probability = [&](const YAML::Node& node, const std::string& prefix,
-                                   const std::string& key, double fallback) {
-        const double p = r.non_negative(node, prefix, key, fallback);
-        if (p > 1.0) r.problem(node[key], prefix + "." + key, "is a probability: at most 1");
-        return p;
-      };
-      im.loss = probability(l, pre, "loss", 0.0);
-      im.duplicate = probability(l, pre, "duplicate", 0.0);
-      im.bandwidth_kbps = r.non_negative(l, pre, "bandwidth_kbps", 0.0);
-      if (im.bandwidth_kbps > 0.0 && sc.network_model != "transport")
-        r.problem(at(l, "bandwidth_kbps"), pre + ".bandwidth_kbps",
-                  "a capacity limits datagrams on the wire: model: transport only (a pose "
-                  "sample every tick is a few kbit/s)");
-      if (at(l, "burst").IsDefined()) {
-        const YAML::Node bn = at(l, "burst");
-        const std::string bp = pre + ".burst";
-        r.only(bn, bp, {"p_good_to_bad", "p_bad_to_good", "loss_good", "loss_bad"});
-        formation::BurstLoss burst;
-        burst.p_good_to_bad = probability(bn, bp, "p_good_to_bad", burst.p_good_to_bad);
-        burst.p_bad_to_good = probability(bn, bp, "p_bad_to_good", burst.p_bad_to_good);
-        burst.loss_good = probability(bn, bp, "loss_good", burst.loss_good);
-        burst.loss_bad = probability(bn, bp, "loss_bad", burst.loss_bad);
-        if (at(l, "loss").IsDefined())
-          r.problem(at(l, "loss"), pre + ".loss", "give loss or burst, not both");
-        im.burst = burst;
-      }
-      if (at(l, "noise").IsDefined()) {
-        const YAML::Node nn = at(l, "noise");
-        const std::string np = pre + ".noise";
-        r.only(nn, np, {"position_m", "heading_rad", "speed_mps", "yaw_rate_radps"});
-        im.noise.position_m = r.non_negative(nn, np, "position_m", 0.0);
-        im.noise.heading_rad = r.non_negative(nn, np, "heading_rad", 0.0);
-        im.noise.speed_mps = r.non_negative(nn, np, "speed_mps", 0.0);
-        im.noise.yaw_rate_radps = r.non_negative(nn, np, "yaw_rate_radps", 0.0);
-      }
-      sc.run.network.links.push_back(rule);
-    }
-    if (at(net, "filter").IsDefined()) {
-      const YAML::Node fn = at(net, "filter");
-      r.only(fn, "network.filter", {"position_gain", "heading_gain", "rate_gain"});
-      filter.emplace();
-      for (auto [key, value] : {std::pair{"position_gain", &filter->position_gain},
-                                std::pair{"heading_gain", &filter->heading_gain},
-                                std::pair{"rate_gain", &filter->rate_gain}}) {
-        *value = r.positive(fn, "network.filter", key, *value);
-        if (*value > 1.0)
-          r.problem(fn[key], std::string("network.filter.") + key, "must be at most 1");
-      }
-    }
-    if (at(net, "compensation").IsDefined()) {
-      const YAML::Node cn = at(net, "compensation");
-      r.only(cn, "network.compensation", {"max_age_s"});
-      compensation.emplace();
-      compensation->max_age_s = r.positive(cn, "network.compensation", "max_age_s");
-    }
-  }
+  NetworkExtras network = read_network(r, root, ids, sc);
 
   // Metrics.
   const YAML::Node metrics = r.child(root, "", "metrics", false);
-  r.only(metrics, "metrics",
-         {"window_start_s", "settling_threshold_m", "safety_clearance_m", "clearance_from_s"});
-  sc.metrics.safety_clearance_m =
-      r.non_negative(metrics, "metrics", "safety_clearance_m", sc.metrics.safety_clearance_m);
-  sc.metrics.window_start_s = r.non_negative(metrics, "metrics", "window_start_s", 20.0);
-  sc.metrics.settling_threshold_m = r.positive(metrics, "metrics", "settling_threshold_m", 0.1);
-  sc.metrics.clearance_from_s =
-      r.non_negative(metrics, "metrics", "clearance_from_s", sc.metrics.window_start_s);
+  yaml::read_fields(r, metrics, "metrics", Absent::kKeepsDefault, sc.metrics);
+  if (!at(metrics, "clearance_from_s").IsDefined())
+    sc.metrics.clearance_from_s = sc.metrics.window_start_s;
   sc.metrics.control_period_s = sc.run.control_period_s;
   if (sc.run.network.radio) sc.metrics.pose_every_ticks = sc.run.network.radio->pose_every_ticks;
 
@@ -830,151 +975,19 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
                                       std::to_string(entries.size() + 1) + ")");
   r.throw_if_any();  // what follows needs a consistent scenario
 
-  // Robots: the leader at its start (the path's start by default), followers at theirs or
-  // drawn at random around their desired poses in the initial formation.
   sim::RobotState leader_start;
   {
     const control::PathSample s0 = sc.run.path->sample(0.0);
     leader_start.x0_m = s0.x_m, leader_start.y0_m = s0.y_m, leader_start.phi_rad = s0.heading_rad;
     if (at(leader, "start").IsDefined())
-      leader_start = read_start(at(leader, "start"), "leader.start");
+      leader_start = read_start(r, at(leader, "start"), "leader.start");
   }
-  std::map<std::uint32_t, sim::RobotState> starts = {{sc.run.leader_id, leader_start}};
-  const YAML::Node poses = r.child(root, "", "initial_poses", false);
-  r.only(poses, "initial_poses", {"random"});
-  const YAML::Node random = poses.IsDefined() ? at(poses, "random") : YAML::Node();
-  std::mt19937_64 rng(sc.seed);
-  const formation::Plan& first = sc.run.plans.front();
-  for (const FollowerEntry& e : entries) {
-    if (e.start) {
-      starts[e.id] = *e.start;
-      continue;
-    }
-    if (!random.IsDefined()) {
-      r.problem_at("followers", "robot " + std::to_string(e.id) +
-                                    " has no start and initial_poses.random is not given");
-      continue;
-    }
-    const double radius = r.positive(random, "initial_poses.random", "radius_m");
-    const double separation = r.non_negative(random, "initial_poses.random", "min_separation_m");
-    // Desired pose at t = 0 from its reference's start (references come first in a plan).
-    // (A robot with no slot, or whose reference could not be placed, has its problem listed.)
-    const formation::Assignment* a = first.find(e.id);
-    if (!a || !starts.count(a->reference_id)) continue;
-    const sim::RobotState& ref = starts.at(a->reference_id);
-    const auto vf =
-        control::virtual_follower({ref.x0_m, ref.y0_m, ref.phi_rad, 0, 0}, a->offset, 0.05);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    bool placed = false;
-    for (int attempt = 0; attempt < 10000 && !placed; ++attempt) {
-      const double rr = radius * std::sqrt(u(rng)), ang = 2.0 * M_PI * u(rng);
-      sim::RobotState s;
-      s.x0_m = vf.x_m + rr * std::cos(ang);
-      s.y0_m = vf.y_m + rr * std::sin(ang);
-      s.phi_rad = M_PI * (2.0 * u(rng) - 1.0);
-      placed = true;
-      for (const auto& [id, other] : starts)
-        if (std::hypot(other.x0_m - s.x0_m, other.y0_m - s.y0_m) < separation) placed = false;
-      if (placed) starts[e.id] = s;
-    }
-    if (!placed)
-      r.problem(random, "initial_poses.random",
-                "cannot place robot " + std::to_string(e.id) + " " + std::to_string(separation) +
-                    " m from the others within " + std::to_string(radius) + " m of its slot");
-  }
-
-  // Disturbances.
-  std::map<std::uint32_t, std::vector<sim::Disturbance>> disturbances;
-  const YAML::Node dist = r.child(root, "", "disturbances", false);
-  if (dist.IsDefined() && dist.IsSequence()) {
-    for (std::size_t i = 0; i < dist.size(); ++i) {
-      const std::string prefix = "disturbances[" + std::to_string(i) + "]";
-      const YAML::Node d = dist[i];
-      r.only(d, prefix, {"robot", "start_s", "end_s", "force_n", "torque_nm"});
-      const auto robot = static_cast<std::uint32_t>(r.whole(d, prefix, "robot", kMaxRobotId));
-      if (!ids.count(robot)) r.problem(at(d, "robot"), prefix + ".robot", "no such robot");
-      sim::Disturbance x;
-      x.start_s = r.non_negative(d, prefix, "start_s");
-      x.end_s = r.positive(d, prefix, "end_s");
-      if (x.end_s <= x.start_s)
-        r.problem(at(d, "end_s"), prefix + ".end_s", "must be after start_s");
-      const YAML::Node f = at(d, "force_n");
-      if (f.IsDefined()) {
-        if (!f.IsSequence() || f.size() != 2)
-          r.problem(f, prefix + ".force_n", "must be [fx, fy]");
-        else
-          x.wrench.fx_n = r.element(f[0], prefix + ".force_n").value_or(0.0),
-          x.wrench.fy_n = r.element(f[1], prefix + ".force_n").value_or(0.0);
-      }
-      x.wrench.mz_nm = r.any(d, prefix, "torque_nm", 0.0);
-      disturbances[robot].push_back(x);
-    }
-  }
-
-  // Faults (docs/scenarios.md, "faults"): robot loss and failover, and agents made silent in
-  // process for the experiments.
-  const YAML::Node faults = r.child(root, "", "faults", false);
-  r.only(faults, "faults", {"supervise", "loss_after_s", "silent"});
-  sc.run.supervisor.enabled = r.flag(faults, "faults", "supervise", true);
-  sc.run.supervisor.loss_after_s = r.positive(faults, "faults", "loss_after_s", 0.5);
-  const YAML::Node silent = r.child(faults, "faults", "silent", false);
-  const bool listed = silent.IsDefined() && silent.IsSequence();  // (a missing key: no Type())
-  if (silent.IsDefined() && !listed)
-    r.problem(silent, "faults.silent", "must be a list of {robot, from_s, to_s}");
-  for (std::size_t i = 0; listed && i < silent.size(); ++i) {
-    const std::string prefix = "faults.silent[" + std::to_string(i) + "]";
-    const YAML::Node s = silent[i];
-    r.only(s, prefix, {"robot", "from_s", "to_s"});
-    experiment::SilentAgent a;
-    a.robot = static_cast<std::uint32_t>(r.whole(s, prefix, "robot", kMaxRobotId));
-    if (!ids.count(a.robot)) r.problem(at(s, "robot"), prefix + ".robot", "no such robot");
-    a.from_s = r.non_negative(s, prefix, "from_s");
-    a.to_s = r.positive(s, prefix, "to_s", std::numeric_limits<double>::infinity());
-    if (a.to_s <= a.from_s) r.problem(at(s, "to_s"), prefix + ".to_s", "must be after from_s");
-    sc.run.silent.push_back(a);
-  }
-  // The safety filter (docs/controller-design.md, "The safety filter"): under every robot's
-  // controller. Its defaults come from what the scenario says elsewhere: the clearance the
-  // metrics check, the drivers' watchdog (how a silent robot brakes) and the loss limit (when a
-  // peer not heard of is taken as silent).
-  const YAML::Node safety_node = r.child(root, "", "safety", false);
-  r.only(
-      safety_node, "safety",
-      {"enabled", "clearance_m", "brake_decel_mps2", "brake_yaw_decel_radps2", "peer_decel_mps2",
-       "peer_silent_after_s", "model_margin_m", "yield_after_s", "yield_for_s", "yield_speed_mps"});
-  formation::SafetyParams safety;
-  safety.enabled = r.flag(safety_node, "safety", "enabled", false);
-  safety.clearance_m =
-      r.non_negative(safety_node, "safety", "clearance_m", sc.metrics.safety_clearance_m);
-  safety.brake_decel_mps2 =
-      r.positive(safety_node, "safety", "brake_decel_mps2", safety.brake_decel_mps2);
-  safety.brake_yaw_decel_radps2 =
-      r.positive(safety_node, "safety", "brake_yaw_decel_radps2", safety.brake_yaw_decel_radps2);
-  safety.peer_decel_mps2 =
-      r.positive(safety_node, "safety", "peer_decel_mps2", watchdog.deceleration_mps2);
-  safety.peer_silent_after_s =
-      r.positive(safety_node, "safety", "peer_silent_after_s", sc.run.supervisor.loss_after_s);
-  safety.watchdog_timeout_s = watchdog.timeout_s;
-  safety.model_margin_m =
-      r.non_negative(safety_node, "safety", "model_margin_m", safety.model_margin_m);
-  safety.yield_after_s =
-      r.non_negative(safety_node, "safety", "yield_after_s", safety.yield_after_s);
-  safety.yield_for_s = r.non_negative(safety_node, "safety", "yield_for_s", safety.yield_for_s);
-  safety.yield_speed_mps =
-      r.non_negative(safety_node, "safety", "yield_speed_mps", safety.yield_speed_mps);
-  // The brakes must be within what the motors can do at cruise: both wheels' torque for
-  // both decelerations at 1 m/s and 1 rad/s.
-  if (safety.enabled) {
-    const double need =
-        loop.wheel_radius_m * (loop.mass_u_kg * safety.brake_decel_mps2 + loop.mcd_kgm) +
-        loop.wheel_radius_m * (loop.inertia_w_kgm2 * safety.brake_yaw_decel_radps2 + loop.mcd_kgm) /
-            loop.half_track_m;
-    if (need > 2.0 * loop.max_torque_nm)
-      r.problem(at(safety_node, "brake_decel_mps2"), "safety.brake_decel_mps2",
-                "with brake_yaw_decel_radps2 needs more torque than the motors have (" +
-                    std::to_string(need) + " of " + std::to_string(2.0 * loop.max_torque_nm) +
-                    " N m at 1 m/s and 1 rad/s)");
-  }
+  const std::map<std::uint32_t, sim::RobotState> starts = place_followers(
+      r, root, entries, sc.run.plans.front(), sc.run.leader_id, leader_start, sc.seed);
+  auto disturbances = read_disturbances(r, root, ids);
+  read_faults(r, root, ids, sc);
+  const formation::SafetyParams safety =
+      read_safety(r, root, sc, robot.watchdog, controllers.tracker.loop);
   sc.run.shapes = sc.shapes;
   r.throw_if_any();
 
@@ -982,52 +995,68 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   std::vector<std::uint32_t> order = {sc.run.leader_id};
   order.insert(order.end(), sc.follower_ids.begin(), sc.follower_ids.end());
   for (std::uint32_t id : order) {
-    sc.run.robots.push_back({id, model, starts.at(id), disturbances[id], watchdog});
+    sc.run.robots.push_back({id, model, starts.at(id), disturbances[id], robot.watchdog});
     formation::AgentSpec a;
     a.id = id;
     a.path = id == sc.run.leader_id ? sc.run.path : nullptr;
-    a.tracker = tracker;
-    a.follower = follower;
-    a.kinematic = kinematic;
-    a.desai = desai;
-    a.loop = loop;
-    a.chain = chain;
-    a.follower_rules = follower_rules;
-    a.kinematic_rules = kinematic_rules;
-    a.reference_filter = filter;
-    a.compensation = compensation;
+    a.tracker = controllers.tracker;
+    a.follower = controllers.follower;
+    a.kinematic = controllers.kinematic;
+    a.desai = controllers.desai;
+    a.loop = controllers.tracker.loop;
+    a.chain = controllers.chain;
+    a.follower_rules = controllers.follower_rules;
+    a.kinematic_rules = controllers.kinematic_rules;
+    a.reference_filter = network.filter;
+    a.compensation = network.compensation;
     if (safety.enabled) a.safety = safety;
     a.footprint = sc.metrics.footprint;
     a.fleet = order;
     // Every agent has the leader's path: a follower may be promoted to lead (supervisor.hpp),
     // and planned transitions predict the leader along it.
     a.leader_path = sc.run.path;
-    if (transition_kind == "planned") a.transition = transition;
+    if (transition_kind == "planned") a.transition = controllers.transition;
     for (const FollowerEntry& e : entries)
       if (e.id == id) a.controller = e.kind;
     sc.run.agents.push_back(std::move(a));
   }
 
-  // The resolved scenario: files inlined, folders absolute, starts explicit.
+  // The resolved scenario: every declared key with the value the run used (defaults written
+  // out), files inlined, folders absolute, starts explicit.
   YAML::Node resolved = YAML::Clone(root);
   resolved["seed"] = sc.seed;
-  resolved["robot_model"] = robot_node;
-  YAML::Node ctrl_inline = YAML::Clone(ctrl);
-  ctrl_inline["rules_dir"] = rules_dir;
-  resolved["controllers"] = ctrl_inline;
+  write_fields(resolved["timing"], timing);
+  resolved["robot_model"] = YAML::Node(YAML::NodeType::Map);
+  write_fields(resolved["robot_model"], robot);
+  resolved["controllers"] = YAML::Node(YAML::NodeType::Map);
+  write_fields(resolved["controllers"], controllers);
   resolved["formation"]["shapes_dir"] = shapes_dir;
   resolved.remove("initial_poses");
-  YAML::Node lead = resolved["leader"];
-  auto start_node = [](const sim::RobotState& s) {
-    YAML::Node n;
-    n["x_m"] = s.x0_m;
-    n["y_m"] = s.y0_m;
-    n["heading_deg"] = s.phi_rad / kDeg;
-    return n;
-  };
-  lead["start"] = start_node(leader_start);
+  resolved["leader"]["start"] = start_node(leader_start);
   for (std::size_t i = 0; i < entries.size(); ++i)
     resolved["followers"][i]["start"] = start_node(starts.at(entries[i].id));
+  if (YAML::Node net = resolved["network"]; net.IsMap()) {
+    for (std::size_t i = 0; net["links"].IsSequence() && i < net["links"].size(); ++i) {
+      formation::LinkImpairment& im = sc.run.network.links[i].impairment;
+      write_fields(net["links"][i], im);
+      if (im.burst) {
+        net["links"][i].remove("loss");  // given with burst: the burst decides
+        write_fields(net["links"][i]["burst"], *im.burst);
+      }
+      if (net["links"][i]["noise"]) write_fields(net["links"][i]["noise"], im.noise);
+    }
+    if (network.filter) write_fields(net["filter"], *network.filter);
+    if (network.compensation) write_fields(net["compensation"], *network.compensation);
+    if (sc.run.network.radio) write_fields(net["radio"], *sc.run.network.radio);
+  }
+  write_fields(resolved["metrics"], sc.metrics);
+  Faults faults{sc.run.supervisor};
+  write_fields(resolved["faults"], faults);
+  formation::SafetyParams safety_keys = safety;
+  write_fields(resolved["safety"], safety_keys);
+  YAML::Node given = YAML::Clone(root);
+  given["controllers"] = YAML::Clone(controllers.source);
+  keep_derived(given, resolved);
   YAML::Emitter out;
   emit_double_precision(out);
   out << resolved;
@@ -1035,5 +1064,36 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   return sc;
 }
 }  // namespace
+
+std::vector<ScenarioKey> scenario_keys() {
+  std::vector<yaml::KeyRow> rows;
+  const auto list = [&rows](const std::string& prefix, Absent absent, auto fields) {
+    yaml::FieldLister lister(rows, prefix, absent);
+    fields.fields(lister);
+  };
+  list("timing", Absent::kMissing, Timing{});
+  list("robot_model", Absent::kMissing, RobotModelSpec{});
+  list("controllers", Absent::kMissing, Controllers{});
+  list("initial_poses.random", Absent::kMissing, RandomStarts{});
+  list("network.links[]", Absent::kKeepsDefault, formation::LinkImpairment{});
+  list("network.links[].burst", Absent::kKeepsDefault, formation::BurstLoss{});
+  list("network.links[].noise", Absent::kKeepsDefault, formation::LinkNoise{});
+  list("network.filter", Absent::kKeepsDefault, formation::ReferenceFilterParams{});
+  list("network.compensation", Absent::kMissing, formation::CompensationParams{});
+  list("network.radio", Absent::kKeepsDefault, formation::RadioSpec{});
+  list("metrics", Absent::kKeepsDefault, experiment::MetricsOptions{});
+  formation::SupervisorParams supervisor;
+  list("faults", Absent::kKeepsDefault, Faults{supervisor});
+  list("safety", Absent::kKeepsDefault, formation::SafetyParams{});
+  std::vector<ScenarioKey> keys;
+  for (yaml::KeyRow& row : rows) {
+    const auto it = kDerivedDefaults.find(row.key);
+    const bool derived = it != kDerivedDefaults.end();
+    if (derived) row.fallback = it->second;
+    if (row.key == "timing.realtime_factor") row.fallback = kRealtimeFactorDefault;
+    keys.push_back({row.key, row.range, row.fallback, derived});
+  }
+  return keys;
+}
 
 }  // namespace echelon

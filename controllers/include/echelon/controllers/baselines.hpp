@@ -30,6 +30,13 @@ struct KinematicParams {
   double wheel_radius_m;
   double half_track_m;
   std::vector<std::string> validate() const;
+  // Its keys under `kinematic:` (the wheel geometry is the robot model's).
+  template <class Fields>
+  void fields(Fields& f) {
+    planner.fields(f);
+    f.flag("feedforward", feedforward);
+    f.positive("max_wheel_speed_radps", max_wheel_speed_radps);
+  }
 };
 
 struct WheelSpeedPlan {
@@ -60,6 +67,15 @@ struct DesaiParams {
   double wheel_radius_m;
   double half_track_m;
   std::vector<std::string> validate() const;
+  // Its keys under `desai:` (the wheel geometry is the robot model's).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("lookahead_m", lookahead_m);
+    f.positive("heading_blend_speed_mps", heading_blend_speed_mps);
+    f.positive("distance_gain_per_s", distance_gain_per_s);
+    f.positive("bearing_gain_per_s", bearing_gain_per_s);
+    f.positive("max_wheel_speed_radps", max_wheel_speed_radps);
+  }
 };
 
 class DesaiFollower {

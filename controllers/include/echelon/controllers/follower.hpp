@@ -38,6 +38,14 @@ struct FollowerParams {
   PlannerParams planner;
 
   std::vector<std::string> validate() const;
+  // Its keys under `follower:` (max_torque_nm is the robot model's).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("max_reference_age_s", max_reference_age_s);
+    f.non_negative("brake_speed_gain", brake_speed_gain);
+    f.non_negative("brake_yaw_gain", brake_yaw_gain);
+    planner.fields(f);
+  }
 };
 
 struct FollowerDiagnostics {

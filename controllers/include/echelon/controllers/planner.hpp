@@ -23,6 +23,16 @@ struct PlannerParams {
   // between the last choice holds, so the plan does not flip at every tick).
   double backward_catch_up_s;
   double backward_hysteresis_mps;
+
+  // Its keys, beside the controller's own (services/common/src/yaml_fields.hpp).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("derivative_time_constant_s", derivative_time_constant_s);
+    f.positive("heading_blend_speed_mps", heading_blend_speed_mps);
+    f.flag("approach_backward", approach_backward);
+    f.positive("backward_catch_up_s", backward_catch_up_s);
+    f.non_negative("backward_hysteresis_mps", backward_hysteresis_mps);
+  }
 };
 
 // Where the virtual follower is and how it moves: offset (distance, angle) in the reference
@@ -35,6 +45,11 @@ struct VirtualFollower {
 };
 VirtualFollower virtual_follower(const RobotMeasurement& reference, const FormationOffset& offset,
                                  double heading_blend_speed_mps);
+// Its position alone, the same bits (the heading blend changes only its heading).
+struct SlotPosition {
+  double x_m, y_m;
+};
+SlotPosition slot_position(const RobotMeasurement& reference, const FormationOffset& offset);
 
 struct Plan {
   double K = 0, alpha = 0, l_e = 0, dl_e = 0, e_theta = 0, de_theta = 0;

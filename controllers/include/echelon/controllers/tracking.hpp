@@ -26,6 +26,12 @@ struct VelocityLoopParams {
   double yaw_gain_per_s;
 
   std::vector<std::string> validate() const;
+  // Its keys under `velocity_loop:` (the rest is the robot model's).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("speed_gain_per_s", speed_gain_per_s);
+    f.positive("yaw_gain_per_s", yaw_gain_per_s);
+  }
 };
 
 struct VelocityTarget {
@@ -68,6 +74,14 @@ struct TrackerParams {
   VelocityLoopParams loop;
 
   std::vector<std::string> validate() const;
+  // Its keys under `tracker:` (the loop's are under `velocity_loop:`).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("k_x_per_s", k_x_per_s);
+    f.positive("k_y_per_m2", k_y_per_m2);
+    f.positive("k_theta_per_m", k_theta_per_m);
+    f.non_negative("min_heading_speed_mps", min_heading_speed_mps);
+  }
 };
 
 struct TrackerCommand {

@@ -66,6 +66,15 @@ struct MetricsOptions {
   double clearance_from_s = 20.0;   // the safety check's start (after the approach from the starts)
   std::uint32_t pose_every_ticks =
       1;  // network.radio: its poses on the air (on_air in channel.hpp)
+  // Its keys under `metrics:` (services/common/src/yaml_fields.hpp); the rest comes from the
+  // scenario's other sections.
+  template <class Fields>
+  void fields(Fields& f) {
+    f.non_negative("window_start_s", window_start_s);
+    f.positive("settling_threshold_m", settling_threshold_m);
+    f.non_negative("safety_clearance_m", safety_clearance_m);
+    f.non_negative("clearance_from_s", clearance_from_s);
+  }
 };
 
 // Smallest distance between two robots over the run (and when and who); infinite when no two

@@ -30,6 +30,11 @@ ControllerKind parse_controller_kind(const std::string& name);  // throws std::i
 // the prediction; data older than max_age_s brakes the robot instead.
 struct CompensationParams {
   double max_age_s = 0.5;
+  // Its key under `network.compensation:`.
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("max_age_s", max_age_s);
+  }
 };
 
 // Chains (a follower keeping station on another follower): a follower does not chase a
@@ -39,6 +44,12 @@ struct CompensationParams {
 struct ChainParams {
   double trust_error_m = 0.05;
   double ignore_error_m = 0.3;
+  // Its keys under `chain:` in the controllers (services/common/src/yaml_fields.hpp).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.non_negative("trust_error_m", trust_error_m);
+    f.positive("ignore_error_m", ignore_error_m);
+  }
 };
 
 // Everything a robot's agent needs, already loaded and validated.

@@ -39,6 +39,20 @@ struct RadioSpec {
   // The sample's size on the air above UDP (the serialized RobotPose in its RTPS message):
   // resolved when the scenario loads, from the DDS type.
   std::uint32_t payload_bytes = 0;
+
+  // Its keys under `network.radio:` (services/common/src/yaml_fields.hpp); pose_rate_hz, which
+  // gives pose_every_ticks, is read with the control period.
+  template <class Fields>
+  void fields(Fields& f) {
+    f.one_of("standard", standard, {"80211a", "80211g"});
+    f.positive("rate_mbps", rate_mbps);
+    f.between("tx_power_dbm", tx_power_dbm, -30.0, 30.0, "dBm");
+    f.one_of("propagation", propagation, {"log-distance", "friis"});
+    f.positive("exponent", exponent);
+    f.non_negative("reference_loss_db", reference_loss_db);
+    f.non_negative("nakagami_m", nakagami_m);
+    f.non_negative("send_spread_ms", send_spread_ms);
+  }
 };
 
 // Robot `from`'s sample of tick `tick` is read by robot `to` from the tick this arrival is

@@ -9,6 +9,12 @@ namespace echelon::formation {
 struct Footprint {
   double length_m = 2.0;
   double width_m = 1.5;
+  // Its keys in the robot model, as footprint_length_m and footprint_width_m.
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("footprint_length_m", length_m);
+    f.positive("footprint_width_m", width_m);
+  }
 };
 
 // The gap between two robots' outlines at poses (x, y, phi); 0 when they overlap.

@@ -9,6 +9,7 @@
 // tick k; docs/architecture.md says why not tick k).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -50,6 +51,14 @@ struct LinkNoise {
   bool any() const {
     return position_m > 0 || heading_rad > 0 || speed_mps > 0 || yaw_rate_radps > 0;
   }
+  // Its keys under a link's `noise:` (standard deviations).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.non_negative("position_m", position_m);
+    f.non_negative("heading_rad", heading_rad);
+    f.non_negative("speed_mps", speed_mps);
+    f.non_negative("yaw_rate_radps", yaw_rate_radps);
+  }
 };
 
 // Gilbert-Elliott burst loss: a two-state chain advanced once per sample.
@@ -58,6 +67,14 @@ struct BurstLoss {
   double p_bad_to_good = 1.0;
   double loss_good = 0.0;
   double loss_bad = 1.0;
+  // Its keys under a link's `burst:`.
+  template <class Fields>
+  void fields(Fields& f) {
+    f.probability("p_good_to_bad", p_good_to_bad);
+    f.probability("p_bad_to_good", p_bad_to_good);
+    f.probability("loss_good", loss_good);
+    f.probability("loss_bad", loss_bad);
+  }
 };
 
 // One directed link's impairment (what a `network.links` entry resolves to).
@@ -74,6 +91,15 @@ struct LinkImpairment {
   bool perfect() const {
     return delay_ms == 0 && jitter_ms == 0 && loss == 0 && !burst && duplicate == 0 &&
            bandwidth_kbps == 0 && !noise.any();
+  }
+  // Its keys in a `network.links` entry (burst and noise are maps of their own).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.non_negative("delay_ms", delay_ms);
+    f.non_negative("jitter_ms", jitter_ms);
+    f.probability("loss", loss);
+    f.probability("duplicate", duplicate);
+    f.non_negative("bandwidth_kbps", bandwidth_kbps);
   }
 };
 
@@ -101,7 +127,8 @@ struct Delivery {
 };
 
 // One directed link's model: decides samples in tick order, the same draws for every sample
-// whatever its outcome, so that the outcome of sample m depends on the seed and m alone.
+// whatever its outcome, so that the outcome of sample m depends on the seed and m alone (a
+// perfect link skips them, and makes them up if it stops being perfect).
 class LinkModel {
  public:
   LinkModel(std::uint32_t from, std::uint32_t to, const LinkImpairment& impairment,
@@ -113,12 +140,17 @@ class LinkModel {
   void set_impairment(const LinkImpairment& impairment) { impairment_ = impairment; }
 
  private:
+  // A sample's draws: the Gilbert-Elliott state's, loss, delay, the copy's, its loss, its
+  // delay; and the noise.
+  std::array<double, 6> draw(double (&noise)[5]);
+
   LinkImpairment impairment_;
   double period_s_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::normal_distribution<double> gauss_{0.0, 1.0};
-  bool bad_ = false;  // Gilbert-Elliott state
+  bool bad_ = false;        // Gilbert-Elliott state
+  std::uint64_t owed_ = 0;  // samples decided while perfect, whose draws were skipped
 };
 
 // One robot's view of the others: the samples that have come over the network, and the link

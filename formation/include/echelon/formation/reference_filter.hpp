@@ -13,6 +13,13 @@ struct ReferenceFilterParams {
   double position_gain = 0.2;  // share of the position innovation taken per tick, (0, 1]
   double heading_gain = 0.2;
   double rate_gain = 0.1;  // speed and yaw rate
+  // Its keys under `network.filter:` (services/common/src/yaml_fields.hpp).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.fraction("position_gain", position_gain);
+    f.fraction("heading_gain", heading_gain);
+    f.fraction("rate_gain", rate_gain);
+  }
 };
 
 class ReferenceFilter {

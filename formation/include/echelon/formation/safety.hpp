@@ -50,6 +50,21 @@ struct SafetyParams {
   double yield_for_s = 1.5;
   double yield_speed_mps = 0.3;
   std::vector<std::string> validate() const;
+  // Its keys under `safety:` (services/common/src/yaml_fields.hpp). watchdog_timeout_s is the
+  // robot model's.
+  template <class Fields>
+  void fields(Fields& f) {
+    f.flag("enabled", enabled);
+    f.non_negative("clearance_m", clearance_m);
+    f.positive("brake_decel_mps2", brake_decel_mps2);
+    f.positive("brake_yaw_decel_radps2", brake_yaw_decel_radps2);
+    f.positive("peer_decel_mps2", peer_decel_mps2);
+    f.positive("peer_silent_after_s", peer_silent_after_s);
+    f.non_negative("model_margin_m", model_margin_m);
+    f.non_negative("yield_after_s", yield_after_s);
+    f.non_negative("yield_for_s", yield_for_s);
+    f.non_negative("yield_speed_mps", yield_speed_mps);
+  }
 };
 
 // A peer as this robot has it: its newest sample, `age_s` old.

@@ -38,6 +38,14 @@ struct SupervisorParams {
   // between two 1.5 m wide outlines side by side).
   double keep_clear_m = 2.5;
   double lookahead_s = 60.0;
+  // Its keys under `faults:` (services/common/src/yaml_fields.hpp).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.flag("supervise", enabled);
+    f.positive("loss_after_s", loss_after_s);
+    f.positive("keep_clear_m", keep_clear_m);
+    f.positive("lookahead_s", lookahead_s);
+  }
 };
 
 // Epochs of the plans the supervisor makes: above any the manager hands out (it counts up from

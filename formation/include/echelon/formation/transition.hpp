@@ -53,7 +53,28 @@ struct TransitionParams {
   // samples; an agent that has not heard every robot's within this limit switches at once (at
   // a switch) or keeps its plan (a replan).
   double input_timeout_s = 2.0;
-  Footprint footprint;
+  Footprint footprint;  // the robot model's
+
+  // Its keys under `transition:` in the controllers (services/common/src/yaml_fields.hpp).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("max_speed_mps", max_speed_mps);
+    f.positive("max_accel_mps2", max_accel_mps2);
+    f.positive("brake_mps2", brake_mps2);
+    f.positive("max_yaw_rate_radps", max_yaw_rate_radps);
+    f.positive("max_yaw_accel_radps2", max_yaw_accel_radps2);
+    f.positive("merge_time_s", merge_time_s);
+    f.non_negative("clearance_m", clearance_m);
+    f.positive("at_slot_m", at_slot_m);
+    f.positive("at_slot_heading_rad", at_slot_heading_rad);
+    f.non_negative("min_clearance_m", min_clearance_m);
+    f.positive("grid_s", grid_s);
+    f.positive("horizon_s", horizon_s);
+    f.positive("check_step_s", check_step_s);
+    f.positive("replan_error_m", replan_error_m);
+    f.positive("replan_interval_s", replan_interval_s);
+    f.positive("input_timeout_s", input_timeout_s);
+  }
 };
 
 struct Transition;

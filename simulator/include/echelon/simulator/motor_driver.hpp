@@ -17,6 +17,13 @@ struct WatchdogParams {
   double timeout_s = 0.1;          // no valid command for this long: brake
   double deceleration_mps2 = 1.0;  // of the platform while the brake torque saturates
   double settle_speed_mps = 0.05;  // wheel rim speed below which the brake is linear
+  // Its keys under the robot model's `watchdog:` (services/common/src/yaml_fields.hpp).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("timeout_s", timeout_s);
+    f.positive("deceleration_mps2", deceleration_mps2);
+    f.positive("settle_speed_mps", settle_speed_mps);
+  }
 };
 
 class MotorDriver {

@@ -40,6 +40,21 @@ struct RobotParams {
 
   // Every problem at once, one message each naming the parameter; empty when valid.
   std::vector<std::string> validate() const;
+
+  // Its keys in a robot model file (services/common/src/yaml_fields.hpp).
+  template <class Fields>
+  void fields(Fields& f) {
+    f.positive("half_track_m", half_track_m);
+    f.non_negative("com_offset_m", com_offset_m);
+    f.positive("platform_mass_kg", platform_mass_kg);
+    f.non_negative("wheel_mass_kg", wheel_mass_kg);
+    f.positive("platform_inertia_kgm2", platform_inertia_kgm2);
+    f.non_negative("wheel_spin_inertia_kgm2", wheel_spin_inertia_kgm2);
+    f.non_negative("wheel_yaw_inertia_kgm2", wheel_yaw_inertia_kgm2);
+    f.positive("wheel_radius_m", wheel_radius_m);
+    f.positive("max_torque_nm", max_torque_nm);
+    f.non_negative("wheel_viscous_nms", wheel_viscous_nms, /*optional=*/true);
+  }
 };
 
 // Constants of the reduced equations in (u, w): u = forward speed of p0, w = yaw rate.

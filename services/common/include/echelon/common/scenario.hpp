@@ -43,6 +43,18 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
 // a plan, endpoints.hpp), or nullopt. In process it can.
 std::optional<std::string> too_large_for_dds(const Scenario& sc);
 
+// The scenario keys that parameter structs declare (their `fields` member,
+// services/common/src/yaml_fields.hpp): what each must be and its default ("" when it must be
+// given). `echelon keys` prints them; docs/scenario-keys.md is that list.
+struct ScenarioKey {
+  std::string key;  // as a scenario spells it, "controllers.follower.brake_speed_gain"
+  std::string range;
+  std::string fallback;
+  // Its default is another key's value: a resolved scenario states it only if the scenario did.
+  bool derived = false;
+};
+std::vector<ScenarioKey> scenario_keys();
+
 // Formation shape files (config/formations/*.yaml); throws InputError.
 formation::Shape load_shape(const std::string& path);
 std::map<std::string, formation::Shape> load_shapes(const std::string& folder);
