@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # In-process speed and memory against the fleet size (issue 16, docs/results.md "A large
 # fleet"): for each N, scenarios/grid-40.yaml with N followers and DURATION s of sim, run once
-# in process; prints robots, wall seconds, speed against real time and peak resident memory.
+# in process; prints robots, wall seconds, speed against real time and peak resident memory,
+# and appends them to OUT/scale-inproc.csv (tools/plot_scale.py draws docs/images/scale.png).
 #   tools/scale_in_process.sh OUT DURATION N...     e.g. tools/scale_in_process.sh /tmp/scale 10 100 250
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -9,6 +10,8 @@ out=${1:?usage: scale_in_process.sh OUT DURATION N...} duration=${2:?duration in
 shift 2
 echelon=${ECHELON:-$root/build/services/echelon}
 mkdir -p "$out"
+csv=$out/scale-inproc.csv
+[ -f "$csv" ] || echo "robots,seconds,wall_s,speed,memory_mb" > "$csv"
 echo "| robots | wall (s) | x real time | peak memory (MB) |"
 echo "| --- | --- | --- | --- |"
 for n in "$@"; do
@@ -23,6 +26,7 @@ for n in "$@"; do
   /usr/bin/time -f "%e %M" -o "$out/time-$n" "$echelon" --log-level warn run "$file" --in-process \
     --out "$out/run-$n" > /dev/null
   read -r wall kb < "$out/time-$n"
-  awk -v n=$((n + 1)) -v w="$wall" -v d="$duration" -v kb="$kb" \
-    'BEGIN { printf "| %d | %.1f | %.2f | %.0f |\n", n, w, d / w, kb / 1024 }'
+  awk -v n=$((n + 1)) -v w="$wall" -v d="$duration" -v kb="$kb" -v csv="$csv" 'BEGIN {
+    printf "| %d | %.1f | %.2f | %.0f |\n", n, w, d / w, kb / 1024
+    printf "%d,%s,%s,%.3f,%.0f\n", n, d, w, d / w, kb / 1024 >> csv }'
 done

@@ -209,6 +209,10 @@ void add_services(CLI::App& app) {
                   "robots' agents per process (echelon robots; default 1: a process per robot)")
       ->capture_default_str()
       ->check(CLI::Range(1, service::kMaxAgentsPerProcess));
+  run->add_option("--startup-timeout", r->startup_timeout_s,
+                  "s each service waits for the others to be discovered (default 30; a large "
+                  "fleet on few cores needs more)")
+      ->check(seconds(false));
   run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)")
       ->check(seconds(true));
   run->add_option("--seed", r->seed, "replace the scenario's seed (initial poses, link noise)")

@@ -225,6 +225,8 @@ int run(const Options& given) {
               "--scenario", resolved,
               "--domain",   std::to_string(domain),
               "--qos",      host ? host_qos.at(host->name) : qos};
+    if (o.startup_timeout_s > 0)
+      c.args.insert(c.args.end(), {"--startup-timeout", std::to_string(o.startup_timeout_s)});
     if (host) {
       c.prefix = host->exec;
       c.host = host->name;
@@ -301,7 +303,10 @@ int run(const Options& given) {
   start("sim", sim);
 
   // The run ends when the simulator and the recorder have exited; the others follow.
-  const double limit = o.timeout_s > 0 ? o.timeout_s : 120.0 + 10.0 * sc.run.duration_s;
+  // (A longer start-up wait than the services' 30 s is added to it.)
+  const double limit = o.timeout_s > 0 ? o.timeout_s
+                                       : 120.0 + std::max(0.0, o.startup_timeout_s - 30.0) +
+                                             10.0 * sc.run.duration_s;
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(limit * 1000));
   bool interrupted = false, timed_out = false;

@@ -21,6 +21,8 @@ struct Options {
   double timeout_s = 0.0;      // 0: duration-based
   int robots_per_process = 1;  // agents per robot process (echelon robots), never across hosts
   std::optional<std::uint64_t> seed;  // replaces the scenario's
+  // Each service's wait for the others (discovery): 0 keeps the services' default (30 s).
+  double startup_timeout_s = 0.0;
 };
 
 // Exit status of a run stopped at its --timeout (as timeout(1)); an interrupt exits 130.
