@@ -22,10 +22,14 @@ echelon_gtest(test_controllers controllers/test_fuzzy.cpp controllers/test_follo
 target_link_libraries(test_controllers PRIVATE echelon_controllers echelon_simulator)
 target_compile_definitions(test_controllers PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
-echelon_gtest(test_formation formation/test_run.cpp formation/test_reference_filter.cpp
+echelon_gtest(test_formation formation/test_plan.cpp formation/test_reference_filter.cpp
               formation/test_transition.cpp formation/test_network.cpp formation/test_safety.cpp)
-target_link_libraries(test_formation PRIVATE echelon_experiment)
+target_link_libraries(test_formation PRIVATE echelon_formation echelon_simulator)  # closed loops
 target_compile_definitions(test_formation PRIVATE ECHELON_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# The experiment around the agents: its metrics (its runs are tested with scenarios, common/).
+echelon_gtest(test_experiment experiment/test_metrics.cpp)
+target_link_libraries(test_experiment PRIVATE echelon_experiment)
 
 # The ns-3 radio channel on its own: range, contention, determinism.
 echelon_gtest(test_channels channels/test_ns3_channel.cpp)

@@ -1,18 +1,14 @@
-// The formation core's bookkeeping: outline clearance (collision checks) and plans in force.
+// The formation core's bookkeeping: outline clearance (collision checks), plans in force and
+// the shapes' patterns.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "echelon/experiment/run.hpp"
+#include "echelon/formation/footprint.hpp"
 #include "echelon/formation/plan.hpp"
 
 namespace echelon::formation {
 namespace {
-
-using experiment::Closest;
-using experiment::closest_approach;
-using experiment::smallest_clearance;
-using experiment::TrajectoryRow;
 
 const Footprint kTable1{2.0, 1.5};  // 2 m long, 1.5 m wide, centred on the axle midpoint
 
@@ -48,23 +44,6 @@ TEST(FootprintClearance, OverlapIsZeroAndTheMeasureIsSymmetric) {
     EXPECT_LE(ab, d - 2 * 0.75 + 1e-12);
     EXPECT_GE(ab, d - 2 * 1.25 - 1e-12);
   }
-}
-
-TEST(SmallestClearance, FindsTheTickAndThePair) {
-  // Robot 2 drives past robot 1, closest abeam at t = 0.5 s (0.5 m gap); robot 3 stays away.
-  std::vector<TrajectoryRow> rows;
-  for (std::uint64_t k = 0; k <= 10; ++k) {
-    const double t = 0.1 * static_cast<double>(k);
-    rows.push_back({k, t, 1, 0, 0, 0});
-    rows.push_back({k, t, 2, -5.0 + 10.0 * t, 2.0 + (t - 0.5) * (t - 0.5), 0});
-    rows.push_back({k, t, 3, 50, 50, 0});
-  }
-  const Closest c = smallest_clearance(rows, kTable1);
-  EXPECT_NEAR(c.distance_m, 0.5, 1e-12);
-  EXPECT_NEAR(c.t_s, 0.5, 1e-12);
-  EXPECT_EQ(c.a, 1u);
-  EXPECT_EQ(c.b, 2u);
-  EXPECT_NEAR(closest_approach(rows).distance_m, 2.0, 1e-12);
 }
 
 TEST(PlanAt, TheLatestStartedPlanHoldsAndALaterEpochWinsATie) {
