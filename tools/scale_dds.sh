@@ -26,15 +26,23 @@ for n in "$@"; do
   start=$(date +%H:%M:%S.%3N)
   "$echelon" --log-level info run "$scenario" --out "$out/run-$n-k$k" --domain 96 \
     --robots-per-process "$k" --startup-timeout 120 > "$log" 2>&1 || { echo "| $n | $k | failed: $log |"; continue; }
-  up=$(grep -m1 "robots up" "$log" | cut -c1-14)
-  up_s=$(awk -v a="$(to_s "$start")" -v b="$(to_s "$up")" 'BEGIN { printf "%.1f", b - a }')
-  read -r median p99 < <(sed -n 's/.*control loop.*median \([0-9.]*\) us, p99 \([0-9.]*\) us.*/\1 \2/p' "$log")
-  speed=$(sed -n 's/.*done: \([0-9.]*\) s simulated in \([0-9.]*\) s.*/\1 \2/p' "$log" |
-    awk '{printf "%.3g", $1 / $2}')
-  # Every robot process's "robot(s) ...: peak resident memory M MB, CPU S s".
+  # From the launch (its first 1.5 s probe the domain) until the simulator has every robot;
+  # across midnight a day later.
+  up=$(grep -m1 "robots up" "$log" | cut -c1-14 || true)
+  up_s=$(awk -v a="$(to_s "$start")" -v b="$(to_s "$up")" \
+    'BEGIN { d = b - a; if (d < 0) d += 86400; printf "%.1f", d }')
+  # The loop's summary (none for a run of ten ticks or fewer) and the last "done" (a
+  # restarted simulator says it again); the speed from the times it prints.
+  loop=$(sed -n 's/.*control loop.*median \([0-9.]*\) us, p99 \([0-9.]*\) us.*/\1 \2/p' "$log" | tail -1)
+  median=${loop% *} p99=${loop#* }
+  speed=$(sed -n 's/.*done: \([0-9.]*\) s simulated in \([0-9.]*\) s.*/\1 \2/p' "$log" | tail -1 |
+    awk '{printf "%.3g\n", '"$seconds"' / $2}')
+  # Each robot process's last "robot(s) ...: peak resident memory M MB, CPU S s" (a restarted
+  # one says it twice).
   read -r mb cpu < <(grep "peak resident" "$log" | grep -E "\] robots? " |
-    sed 's/.*memory \([0-9.]*\) MB, CPU \([0-9.]*\) s.*/\1 \2/' |
-    awk '{m += $1; c += $2} END {printf "%.0f %.1f\n", m, c}')
+    sed 's/.*\] \(robots\{0,1\} [^:]*\): peak resident memory \([0-9.]*\) MB, CPU \([0-9.]*\) s.*/\1|\2 \3/' |
+    awk -F'|' '{last[$1] = $2} END {for (w in last) {split(last[w], v, " "); m += v[1]; c += v[2]}
+      printf "%.0f %.1f\n", m, c}')
   per=$(awk -v m="$mb" -v n="$n" 'BEGIN { printf "%.1f", m / n }')
   echo "| $n | $k | $up_s | $median | $p99 | $speed | $mb | $per | $cpu |"
   echo "$n,$k,$seconds,$up_s,$median,$p99,$speed,$mb,$per,$cpu" >> "$csv"

@@ -50,7 +50,9 @@ std::array<double, 6> LinkModel::draw(double (&noise)[5]) {
 Delivery LinkModel::next(std::uint64_t tick) {
   Delivery d;
   // A perfect link delivers every sample at the next tick, whatever it would draw: it draws
-  // nothing (in a large fleet the draws were most of the cost), and owes them.
+  // nothing (in a large fleet the draws were most of the cost), and owes them. (So a sample
+  // decided on a perfect link and read after noise was switched on, which only real time can
+  // do, is read without noise; the draws owed are made in the tick the link changes.)
   if (impairment_.perfect()) {
     ++owed_;
     d.usable_tick = tick + 1;

@@ -212,7 +212,7 @@ void add_services(CLI::App& app) {
   run->add_option("--startup-timeout", r->startup_timeout_s,
                   "s each service waits for the others to be discovered (default 30; a large "
                   "fleet on few cores needs more)")
-      ->check(seconds(false));
+      ->check(CLI::Range(1.0, 86400.0));
   run->add_option("--timeout", r->timeout_s, "s before the run is stopped (default from duration)")
       ->check(seconds(true));
   run->add_option("--seed", r->seed, "replace the scenario's seed (initial poses, link noise)")

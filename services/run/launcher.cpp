@@ -303,9 +303,10 @@ int run(const Options& given) {
   start("sim", sim);
 
   // The run ends when the simulator and the recorder have exited; the others follow.
-  // (A longer start-up wait than the services' 30 s is added to it.)
+  // A longer start-up wait than the services' 30 s adds three such waits (a service waits for
+  // several things in turn).
   const double limit = o.timeout_s > 0 ? o.timeout_s
-                                       : 120.0 + std::max(0.0, o.startup_timeout_s - 30.0) +
+                                       : 120.0 + 3.0 * std::max(0.0, o.startup_timeout_s - 30.0) +
                                              10.0 * sc.run.duration_s;
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(limit * 1000));
