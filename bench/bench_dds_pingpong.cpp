@@ -3,9 +3,13 @@
 // WheelTorque straight from their listener, and the round trip (world written -> all N
 // answers held) is timed per tick. Same types, sizes and profiles as `echelon sim/robot`, none
 // of echelon's code between them. Run inside a private network namespace
-// (scripts/netns-run); prints median and p99.
+// (scripts/netns-run); prints median and p99. --bystanders adds the readers of echelon's
+// recorder and manager; --poses the robot-to-robot pose exchange: each echo also writes its
+// RobotPose each tick and reads every robot's (N (N - 1) samples a tick, reliable as in
+// lockstep), without waiting for them (echelon's robots wait for their peers' poses of the
+// tick before: the load, not the dependency).
 //
-//   bench_dds_pingpong PROFILES.xml DOMAIN ROBOTS TICKS
+//   bench_dds_pingpong PROFILES.xml DOMAIN ROBOTS TICKS [--bystanders] [--poses]
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,7 +37,8 @@ namespace {
 // Echo of a world-state sample (every robot in one sample): answers with its robot's torque.
 class WorldEcho : public edds::fdds::DataReaderListener {
  public:
-  WorldEcho(std::uint32_t id, edds::fdds::DataWriter* w) : id_(id), writer_(w) {}
+  WorldEcho(std::uint32_t id, edds::fdds::DataWriter* w, edds::fdds::DataWriter* poses)
+      : id_(id), writer_(w), poses_(poses) {}
   void on_data_available(edds::fdds::DataReader* reader) override {
     edds::fdds::SampleInfo info;
     while (reader->take_next_sample(&world_, &info) == edds::ReturnCode::RETCODE_OK) {
@@ -42,6 +47,12 @@ class WorldEcho : public edds::fdds::DataReaderListener {
       t.robot_id(id_);
       t.tick(world_.tick());
       writer_->write(&t);
+      if (poses_) {
+        pose_.robot_id(id_);
+        pose_.tick(world_.tick());
+        pose_.seq(world_.tick());
+        poses_->write(&pose_);
+      }
       last_ = world_.tick();
     }
   }
@@ -50,26 +61,13 @@ class WorldEcho : public edds::fdds::DataReaderListener {
  private:
   std::uint32_t id_;
   edds::fdds::DataWriter* writer_;
+  edds::fdds::DataWriter* poses_;  // --poses, else null
   msg::WorldState world_;
+  msg::RobotPose pose_;
   std::uint64_t last_ = 0;
 };
 
-int echo(const char* profiles, std::uint32_t domain, std::uint32_t id, std::uint64_t ticks) {
-  edds::Participant p(domain, profiles, "pingpong.echo");
-  auto* st = p.topic<msg::WorldStatePubSubType>(edds::kWorld.topic);
-  auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorque.topic);
-  auto* w = p.writer(tt, edds::profile(edds::kTorque, edds::Mode::kLockstep));
-  WorldEcho e(id, w);
-  p.reader(st, edds::profile(edds::kWorld, edds::Mode::kLockstep), &e);
-  const auto end = Clock::now() + std::chrono::seconds(120);
-  while (e.last() + 1 < ticks && Clock::now() < end)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  return 0;
-}
-
-// A bystander with the readers of echelon's recorder (world reliable, torques) or manager
-// (world best effort): it takes every sample and does nothing with it.
+// Takes every sample and does nothing with it (bystanders, the echoes' pose readers).
 template <class T>
 class Drain : public edds::fdds::DataReaderListener {
  public:
@@ -83,6 +81,30 @@ class Drain : public edds::fdds::DataReaderListener {
   T sample_;
 };
 
+int echo(const char* profiles, std::uint32_t domain, std::uint32_t id, std::uint64_t ticks,
+         bool poses) {
+  Drain<msg::RobotPose> peers;
+  edds::Participant p(domain, profiles, "pingpong.echo");
+  auto* st = p.topic<msg::WorldStatePubSubType>(edds::kWorld.topic);
+  auto* tt = p.topic<msg::WheelTorquePubSubType>(edds::kTorque.topic);
+  auto* w = p.writer(tt, edds::profile(edds::kTorque, edds::Mode::kLockstep));
+  edds::fdds::DataWriter* pw = nullptr;
+  if (poses) {
+    auto* pt = p.topic<msg::RobotPosePubSubType>(edds::kPose.topic);
+    pw = p.writer(pt, edds::profile(edds::kPose, edds::Mode::kLockstep));
+    p.reader(pt, edds::profile(edds::kPose, edds::Mode::kLockstep), &peers);
+  }
+  WorldEcho e(id, w, pw);
+  p.reader(st, edds::profile(edds::kWorld, edds::Mode::kLockstep), &e);
+  const auto end = Clock::now() + std::chrono::seconds(120);
+  while (e.last() + 1 < ticks && Clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  return 0;
+}
+
+// A bystander with the readers of echelon's recorder (world reliable, torques) or manager
+// (world best effort): it takes every sample and does nothing with it.
 int observe(const char* profiles, std::uint32_t domain, bool recorder, std::uint64_t ticks) {
   Drain<msg::WorldState> worlds;
   Drain<msg::WheelTorque> torques;
@@ -103,12 +125,18 @@ int observe(const char* profiles, std::uint32_t domain, bool recorder, std::uint
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5 && !(argc == 6 && std::string(argv[5]) == "--bystanders")) {
-    std::fprintf(stderr, "usage: %s PROFILES.xml DOMAIN ROBOTS TICKS [--bystanders]\n", argv[0]);
+  bool bystanders = false, poses = false, usage = argc < 5;
+  for (int i = 5; i < argc; ++i) {
+    const std::string flag = argv[i];
+    bystanders = bystanders || flag == "--bystanders";
+    poses = poses || flag == "--poses";
+    usage = usage || (flag != "--bystanders" && flag != "--poses");
+  }
+  if (usage) {
+    std::fprintf(stderr, "usage: %s PROFILES.xml DOMAIN ROBOTS TICKS [--bystanders] [--poses]\n",
+                 argv[0]);
     return 2;
   }
-  // --bystanders: also the readers echelon's recorder and manager add to the loop's topics.
-  const bool bystanders = argc == 6;
   const char* profiles = argv[1];
   const auto domain = static_cast<std::uint32_t>(std::atoi(argv[2]));
   const auto n = static_cast<std::uint32_t>(std::atoi(argv[3]));
@@ -116,7 +144,7 @@ int main(int argc, char** argv) {
   std::vector<pid_t> children;
   for (std::uint32_t i = 0; i < n; ++i) {
     const pid_t pid = fork();
-    if (pid == 0) _exit(echo(profiles, domain, i, ticks));
+    if (pid == 0) _exit(echo(profiles, domain, i, ticks, poses));
     children.push_back(pid);
   }
   for (int b = 0; bystanders && b < 2; ++b) {
@@ -180,8 +208,8 @@ int main(int argc, char** argv) {
   const auto at = [&](double q) {
     return rtt_us[static_cast<std::size_t>(q * (rtt_us.size() - 1))];
   };
-  std::printf("raw Fast DDS ping-pong%s, %u robots, %zu ticks: median %.1f us, p99 %.1f us\n",
-              bystanders ? " with recorder and manager bystanders" : "", n, rtt_us.size(), at(0.5),
-              at(0.99));
+  std::printf("raw Fast DDS ping-pong%s%s, %u robots, %zu ticks: median %.1f us, p99 %.1f us\n",
+              bystanders ? " with recorder and manager bystanders" : "",
+              poses ? " and the pose exchange" : "", n, rtt_us.size(), at(0.5), at(0.99));
   return 0;
 }
