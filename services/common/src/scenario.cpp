@@ -315,13 +315,6 @@ namespace {
 // (4 + 224; tests/common checks it against the generated type).
 constexpr std::uint32_t kPoseOnAirBytes = 20 + 12 + 24 + 24 + 4 + 224;
 
-// Written back by FieldWriter when the resolved scenario is made.
-template <class T>
-void write_fields(YAML::Node map, T& fields) {
-  yaml::FieldWriter w(std::move(map));
-  fields.fields(w);
-}
-
 // `timing:`.
 struct Timing {
   // Resolved once the mode is known: 1 in real time, 0 (no ceiling) in lockstep.
@@ -378,15 +371,6 @@ struct Controllers {
     f.section("velocity_loop", tracker.loop, Absent::kMissing);
     f.section("chain", chain, Absent::kMissing);
     f.section("transition", transition);
-  }
-};
-
-// `faults:` beside its list of silent agents.
-struct Faults {
-  formation::SupervisorParams& supervisor;
-  template <class Fields>
-  void fields(Fields& f) {
-    supervisor.fields(f);
   }
 };
 
@@ -763,8 +747,7 @@ std::map<std::uint32_t, std::vector<sim::Disturbance>> read_disturbances(
 void read_faults(Reader& r, const YAML::Node& root, const std::set<std::uint32_t>& ids,
                  Scenario& sc) {
   const YAML::Node faults = r.child(root, "", "faults", false);
-  Faults f{sc.run.supervisor};
-  yaml::read_fields(r, faults, "faults", Absent::kKeepsDefault, f, {"silent"});
+  yaml::read_fields(r, faults, "faults", Absent::kKeepsDefault, sc.run.supervisor, {"silent"});
   const YAML::Node silent = r.child(faults, "faults", "silent", false);
   const bool listed = silent.IsDefined() && silent.IsSequence();  // (a missing key: no Type())
   if (silent.IsDefined() && !listed)
@@ -1025,11 +1008,11 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   // out), files inlined, folders absolute, starts explicit.
   YAML::Node resolved = YAML::Clone(root);
   resolved["seed"] = sc.seed;
-  write_fields(resolved["timing"], timing);
+  yaml::write_fields(resolved["timing"], timing);
   resolved["robot_model"] = YAML::Node(YAML::NodeType::Map);
-  write_fields(resolved["robot_model"], robot);
+  yaml::write_fields(resolved["robot_model"], robot);
   resolved["controllers"] = YAML::Node(YAML::NodeType::Map);
-  write_fields(resolved["controllers"], controllers);
+  yaml::write_fields(resolved["controllers"], controllers);
   resolved["formation"]["shapes_dir"] = shapes_dir;
   resolved.remove("initial_poses");
   resolved["leader"]["start"] = start_node(leader_start);
@@ -1038,22 +1021,21 @@ Scenario load_checked(const std::string& path, std::optional<std::uint64_t> seed
   if (YAML::Node net = resolved["network"]; net.IsMap()) {
     for (std::size_t i = 0; net["links"].IsSequence() && i < net["links"].size(); ++i) {
       formation::LinkImpairment& im = sc.run.network.links[i].impairment;
-      write_fields(net["links"][i], im);
+      yaml::write_fields(net["links"][i], im);
       if (im.burst) {
         net["links"][i].remove("loss");  // given with burst: the burst decides
-        write_fields(net["links"][i]["burst"], *im.burst);
+        yaml::write_fields(net["links"][i]["burst"], *im.burst);
       }
-      if (net["links"][i]["noise"]) write_fields(net["links"][i]["noise"], im.noise);
+      if (net["links"][i]["noise"]) yaml::write_fields(net["links"][i]["noise"], im.noise);
     }
-    if (network.filter) write_fields(net["filter"], *network.filter);
-    if (network.compensation) write_fields(net["compensation"], *network.compensation);
-    if (sc.run.network.radio) write_fields(net["radio"], *sc.run.network.radio);
+    if (network.filter) yaml::write_fields(net["filter"], *network.filter);
+    if (network.compensation) yaml::write_fields(net["compensation"], *network.compensation);
+    if (sc.run.network.radio) yaml::write_fields(net["radio"], *sc.run.network.radio);
   }
-  write_fields(resolved["metrics"], sc.metrics);
-  Faults faults{sc.run.supervisor};
-  write_fields(resolved["faults"], faults);
+  yaml::write_fields(resolved["metrics"], sc.metrics);
+  yaml::write_fields(resolved["faults"], sc.run.supervisor);
   formation::SafetyParams safety_keys = safety;
-  write_fields(resolved["safety"], safety_keys);
+  yaml::write_fields(resolved["safety"], safety_keys);
   YAML::Node given = YAML::Clone(root);
   given["controllers"] = YAML::Clone(controllers.source);
   keep_derived(given, resolved);
@@ -1082,8 +1064,7 @@ std::vector<ScenarioKey> scenario_keys() {
   list("network.compensation", Absent::kMissing, formation::CompensationParams{});
   list("network.radio", Absent::kKeepsDefault, formation::RadioSpec{});
   list("metrics", Absent::kKeepsDefault, experiment::MetricsOptions{});
-  formation::SupervisorParams supervisor;
-  list("faults", Absent::kKeepsDefault, Faults{supervisor});
+  list("faults", Absent::kKeepsDefault, formation::SupervisorParams{});
   list("safety", Absent::kKeepsDefault, formation::SafetyParams{});
   std::vector<ScenarioKey> keys;
   for (yaml::KeyRow& row : rows) {

@@ -94,7 +94,7 @@ class FieldReader {
   template <class Int>
   void whole(const char* key, Int& f, Int lo, Int hi, bool optional = false) {
     const auto max = static_cast<double>(hi), min = static_cast<double>(lo);
-    if (absent_ == Absent::kMissing && !optional)
+    if (required(optional))
       f = static_cast<Int>(r_.whole(map_, prefix_, note(key), max, std::nullopt, min));
     else
       f = static_cast<Int>(
@@ -102,7 +102,7 @@ class FieldReader {
   }
   void flag(const char* key, bool& f, bool optional = false) {
     f = r_.flag(map_, prefix_, note(key),
-                absent_ == Absent::kMissing && !optional ? std::nullopt : std::optional<bool>(f));
+                required(optional) ? std::nullopt : std::optional<bool>(f));
   }
   // A word out of a list: a std::string field, or an enum with its words.
   void one_of(const char* key, std::string& f, std::initializer_list<const char*> words,
@@ -159,14 +159,15 @@ class FieldReader {
     keys_.push_back(key);
     return key;
   }
+  // Whether the key must be given: every key of a kMissing section but the optional ones.
+  bool required(bool optional) const { return absent_ == Absent::kMissing && !optional; }
   std::optional<double> fallback(double f, bool optional) const {
-    if (absent_ == Absent::kMissing && !optional) return std::nullopt;
+    if (required(optional)) return std::nullopt;
     return f;
   }
   std::string read_text(const char* key, const std::string& current, bool optional) {
     return r_.text(map_, prefix_, note(key),
-                   absent_ == Absent::kMissing && !optional ? std::nullopt
-                                                            : std::optional<std::string>(current));
+                   required(optional) ? std::nullopt : std::optional<std::string>(current));
   }
   template <class Words>
   static std::string list(const Words& words) {
@@ -300,6 +301,13 @@ class FieldLister {
   std::string prefix_;
   Absent absent_;
 };
+
+// Writes `fields` into a map of the resolved scenario.
+template <class T>
+void write_fields(YAML::Node map, T& fields) {
+  FieldWriter writer(std::move(map));
+  fields.fields(writer);
+}
 
 // Reads `fields` of a section, then reports its unknown keys (`more`: read by hand).
 template <class T>
