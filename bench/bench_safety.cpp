@@ -40,20 +40,20 @@ void run(benchmark::State& state, const control::RobotMeasurement& own,
 
 void BM_SafetyInFormation(benchmark::State& state) {
   run(state, {0, 0, 0, 0.6, 0.05}, {1.0, 1.1},
-      {{1, {3.5, 0, 0, 0.6, 0.05}, 0.02},
-       {2, {-3.5, 0, 0, 0.6, 0.05}, 0.02},
-       {3, {0, 3.5, 0, 0.6, 0.05}, 0.02}},
+      {{1, {3.5, 0, 0, 0.6, 0.05}, 0.02, {}},
+       {2, {-3.5, 0, 0, 0.6, 0.05}, 0.02, {}},
+       {3, {0, 3.5, 0, 0.6, 0.05}, 0.02, {}}},
       false);
 }
 
 void BM_SafetyPeerInReach(benchmark::State& state) {
   // Side by side, 2.3 m apart (0.8 m between outlines), both at 0.6 m/s: checked, safe.
-  run(state, {0, 0, 0, 0.6, 0.0}, {0.5, 0.5}, {{1, {0, 2.3, 0, 0.6, 0.0}, 0.02}}, false);
+  run(state, {0, 0, 0, 0.6, 0.0}, {0.5, 0.5}, {{1, {0, 2.3, 0, 0.6, 0.0}, 0.02, {}}}, false);
 }
 
 void BM_SafetyChangesTheCommand(benchmark::State& state) {
   // Head on, 3.2 m apart at 1 m/s each, the command still accelerating: the search.
-  run(state, {0, 0, 0, 1.0, 0.0}, {2.0, 2.0}, {{1, {3.2, 0.1, M_PI, 1.0, 0.0}, 0.02}}, true);
+  run(state, {0, 0, 0, 1.0, 0.0}, {2.0, 2.0}, {{1, {3.2, 0.1, M_PI, 1.0, 0.0}, 0.02, {}}}, true);
 }
 
 void BM_FollowerUpdate(benchmark::State& state) {

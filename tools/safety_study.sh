@@ -41,7 +41,7 @@ done
 import json, os, statistics as st, sys
 out, first, last, files = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4:]
 seeds = range(first, last + 1)
-rows = ["| scenario | filter | contacts | smallest gap (m) | median smallest gap (m) | followers' RMS after the window, mean (m) | median RMS ratio on/off over seeds | seeds within 10 % of the RMS without it | worst settling (s) | seeds with a changed command | changed ticks per seed, mean | seeds braking with no safe pair |",
+rows = ["| scenario | filter | contacts | smallest gap (m) | median smallest gap (m) | followers' RMS after the window, mean (m) | median RMS ratio on/off over seeds | seeds within 10 % of the RMS without it | worst settling (s) | seeds it acted in | robot-ticks acted on per seed, mean | seeds with a tick below the clearance whatever the torque |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 def follower_rms(x):
     return st.mean(r["rms_error_after_window_m"] for r in x["robots"]

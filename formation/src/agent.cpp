@@ -227,7 +227,7 @@ void RobotAgent::apply_safety(std::uint64_t tick, double t, double dt,
     if (id == spec_.id) continue;
     if (const PoseSample* s = peers.latest(id))
       safety_peers_.push_back(
-          {id, s->state, static_cast<double>(tick - std::min(tick, s->tick)) * dt});
+          {id, s->state, static_cast<double>(tick - std::min(tick, s->tick)) * dt, s->command});
   }
   const SafetyParams& p = safety_->params();
   // Giving way: straight back, whatever the controller asked (see SafetyParams).
@@ -241,7 +241,7 @@ void RobotAgent::apply_safety(std::uint64_t tick, double t, double dt,
     yielding_until_ = t + p.yield_for_s;
     held_s_ = 0.0;
   }
-  if (!r.filtered) return;
+  if (!r.filtered && !r.fallback) return;
   d.torque = r.torque;
   d.safety = r.fallback ? Safety::kBraking : Safety::kFiltered;
   d.safety_change_nm = r.change_nm;
@@ -266,6 +266,10 @@ Decision RobotAgent::decide(std::uint64_t tick, double t, double dt,
     d.pose.input_tick = input_tick_;
     d.pose.input_state = input_state_;
     d.pose.switch_state = switch_state_;
+    // What the drivers will apply (the simulator refuses a command beyond the limit).
+    const double limit = spec_.loop.max_torque_nm;
+    if (std::abs(d.torque.left_nm) <= limit && std::abs(d.torque.right_nm) <= limit)
+      d.pose.command = d.torque;
     return d;
   };
   auto brake = [&](control::CommandStatus status) -> Decision& {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "echelon/formation/network.hpp"
 
@@ -16,6 +17,7 @@ constexpr int kSubsteps = 4;        // of the reduced model per control period
 constexpr int kGrid = 11;           // the coarse search: kGrid x kGrid torque pairs
 constexpr int kRefinements = 6;     // halvings of the pattern search's step
 constexpr std::size_t kStarts = 4;  // of the pattern search
+constexpr int kMaxTicks = 2000;     // of any rollout (40 s at 50 Hz)
 
 double distance(const control::WheelTorqueCommand& a, const control::WheelTorqueCommand& b) {
   return std::hypot(a.left_nm - b.left_nm, a.right_nm - b.right_nm);
@@ -36,6 +38,7 @@ std::vector<std::string> SafetyParams::validate() const {
   positive(problems, "peer_decel_mps2", peer_decel_mps2);
   positive(problems, "peer_silent_after_s", peer_silent_after_s);
   positive(problems, "watchdog_timeout_s", watchdog_timeout_s);
+  positive(problems, "watchdog_settle_mps", watchdog_settle_mps);
   if (!std::isfinite(model_margin_m) || model_margin_m < 0.0)
     problems.push_back("model_margin_m must be >= 0");
   if (!std::isfinite(yield_after_s) || yield_after_s < 0.0)
@@ -57,7 +60,21 @@ SafetyFilter::SafetyFilter(const SafetyParams& params, const control::VelocityLo
       // The most the motors can do: both wheels at the limit, forward or turning.
       max_accel_mps2_(2.0 * model.max_torque_nm / (model.wheel_radius_m * model.mass_u_kg)),
       max_yaw_accel_radps2_(2.0 * model.max_torque_nm * model.half_track_m /
-                            (model.wheel_radius_m * model.inertia_w_kgm2)) {}
+                            (model.wheel_radius_m * model.inertia_w_kgm2)),
+      drivers_brake_nm_(std::min(model.max_torque_nm, params.peer_decel_mps2 * model.mass_u_kg *
+                                                          model.wheel_radius_m / 2.0)),
+      drivers_gain_nms_(drivers_brake_nm_ * model.wheel_radius_m /
+                        std::max(params.watchdog_settle_mps, 1e-6)) {}
+
+control::WheelTorqueCommand SafetyFilter::drivers_brake(const control::RobotMeasurement& s) const {
+  // Each wheel against its own turning: a robot that turns has its yaw braked first.
+  const double wl = (s.speed_mps - m_.half_track_m * s.yaw_rate_radps) / m_.wheel_radius_m;
+  const double wr = (s.speed_mps + m_.half_track_m * s.yaw_rate_radps) / m_.wheel_radius_m;
+  const auto brake = [&](double w) {
+    return std::clamp(-drivers_gain_nms_ * w, -drivers_brake_nm_, drivers_brake_nm_);
+  };
+  return {brake(wl), brake(wr)};
+}
 
 control::RobotMeasurement SafetyFilter::step(const control::RobotMeasurement& s0,
                                              const control::WheelTorqueCommand& tq) const {
@@ -100,23 +117,25 @@ control::WheelTorqueCommand SafetyFilter::brake(const control::RobotMeasurement&
 
 SafetyFilter::Region SafetyFilter::stopping_region(control::RobotMeasurement s,
                                                    const control::WheelTorqueCommand* first,
-                                                   double decel, double yaw_decel) const {
+                                                   double decel, double yaw_decel,
+                                                   double lengthen_m, bool drivers) const {
   Region r;
   if (first) s = step(s, *first);
+  const Footprint shape{f_.length_m + 2.0 * lengthen_m, f_.width_m};
   const auto keep = [&] {
     r.poses.push_back({s.x_m, s.y_m, s.heading_rad});
-    r.outlines.push_back(place(f_, s.x_m, s.y_m, s.heading_rad));
+    r.outlines.push_back(place(shape, s.x_m, s.y_m, s.heading_rad));
   };
   keep();
   // Long enough for any speed the motors allow to come to rest (with slack for the limit);
   // bounded before the cast (a forged pose may say anything finite).
   const double needed = std::ceil(
       (std::abs(s.speed_mps) / decel + std::abs(s.yaw_rate_radps) / yaw_decel) * 2.0 / dt_);
-  const int max_ticks = 5 + static_cast<int>(std::min(needed, 2000.0));
+  const int max_ticks = 5 + static_cast<int>(std::min(needed, double{kMaxTicks}));
   for (int k = 0; k < max_ticks; ++k) {
     if (std::abs(s.speed_mps) < kAtRest && std::abs(s.yaw_rate_radps) < kAtRest) break;
     const Pose before{s.x_m, s.y_m, s.heading_rad};
-    s = step(s, brake_at(m_, dt_, s, decel, yaw_decel));
+    s = step(s, drivers ? drivers_brake(s) : brake_at(m_, dt_, s, decel, yaw_decel));
     // Any point of the outline between two poses is within half its travel of one of them.
     r.step_m = std::max(r.step_m, 0.5 * (std::hypot(s.x_m - before.x, s.y_m - before.y) +
                                          std::abs(s.heading_rad - before.phi) * radius_m_));
@@ -130,21 +149,36 @@ std::vector<SafetyFilter::Pose> SafetyFilter::stopping_path(const control::Robot
   return stopping_region(s, nullptr, decel, p_.brake_yaw_decel_radps2).poses;
 }
 
-double SafetyFilter::growth_m(const control::RobotMeasurement& peer, double window_s) const {
+SafetyFilter::Growth SafetyFilter::growth(const control::RobotMeasurement& peer,
+                                          double window_s) const {
   // Any torque within the limit for the window: speed and yaw rate off by at most du, dw,
   // heading by dphi, the axle midpoint by the acceleration's half T^2 along and the heading
-  // error times the way across; braking from there stops (2|u| du + du^2) / (2 a) further and
-  // turns (2|w| dw + dw^2) / (2 alpha) more, which rotates the rest of the region (out to the
-  // stopping distance plus the outline's radius) by that angle.
+  // error times the way across. Braking from there stops (2|u| du + du^2) / (2 a) further or
+  // sooner, along the path; and turns (2|w| dw + dw^2) / (2 alpha) more, which rotates the rest
+  // of the region (out to the stopping distance plus the outline's radius) by that angle. A
+  // rotation moves a point across the radius mostly; its part along the heading there is the
+  // chord's (1 - cos) and, on a path that turns while it brakes, the heading's swing from the
+  // radius' direction (sin). The same swing turns part of a shift along the path across.
+  // The path it is compared with already brakes over the window's last period: the speed and
+  // yaw rate can differ by that braking too.
   const double T = window_s, u = std::abs(peer.speed_mps), w = std::abs(peer.yaw_rate_radps);
-  const double du = max_accel_mps2_ * T, dw = max_yaw_accel_radps2_ * T;
-  const double dphi = 0.5 * max_yaw_accel_radps2_ * T * T;
+  const double brake = std::max(p_.brake_decel_mps2, p_.peer_decel_mps2);
+  const double du = max_accel_mps2_ * T + brake * dt_;
+  const double dw = max_yaw_accel_radps2_ * T + p_.brake_yaw_decel_radps2 * dt_;
+  const double dphi = 0.5 * (max_yaw_accel_radps2_ * T * T + p_.brake_yaw_decel_radps2 * dt_ * dt_);
   const double stop_max = (u + du) * (u + du) / (2.0 * p_.peer_decel_mps2);
-  const double turn = dphi + (2.0 * w * dw + dw * dw) / (2.0 * p_.brake_yaw_decel_radps2);
+  const double turn =
+      std::min(dphi + (2.0 * w * dw + dw * dw) / (2.0 * p_.brake_yaw_decel_radps2), 2.0);
+  const double swing = std::min(dphi + (w + dw) * (w + dw) / (2.0 * p_.brake_yaw_decel_radps2),
+                                std::numbers::pi / 2);
   const double arm = stop_max + radius_m_;
-  return 0.5 * max_accel_mps2_ * T * T + u * T * dphi +
-         (2.0 * u * du + du * du) / (2.0 * p_.peer_decel_mps2) +
-         std::min(turn, 2.0) * arm;  // a chord never exceeds twice the arm (about 2 rad)
+  const double rotation = turn * arm;  // a chord never exceeds twice the arm (about 2 rad)
+  const double shift =
+      0.5 * max_accel_mps2_ * T * T + (2.0 * u * du + du * du) / (2.0 * p_.peer_decel_mps2);
+  Growth g;
+  g.along_m = shift + arm * (1.0 - std::cos(turn)) + rotation * std::sin(swing);
+  g.across_m = u * T * dphi + rotation + shift * std::sin(swing);
+  return g;
 }
 
 std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
@@ -156,22 +190,47 @@ std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
   for (const SafetyPeer& peer : peers) {
     if (!control::finite(peer.state)) continue;
     const bool silent = peer.age_s > p_.peer_silent_after_s;
-    // Alive: it may have done anything since its sample (and will this tick). Silent: it held
-    // its last command until its drivers' watchdog, then they braked it.
-    const double window = silent ? p_.watchdog_timeout_s + dt_ : std::max(0.0, peer.age_s) + dt_;
-    const control::RobotMeasurement now =
-        predict(peer.state, silent ? p_.watchdog_timeout_s : std::max(0.0, peer.age_s));
-    const double growth = growth_m(now, window);
+    const double age = std::max(0.0, peer.age_s);
+    const bool known = peer.command && std::isfinite(peer.command->left_nm) &&
+                       std::isfinite(peer.command->right_nm) && age >= dt_ - 1e-9;
+    // Where it is now, and over how long a window it may have done anything since.
+    //  Alive: the period after its sample went as its command says (stepped, when the sample
+    //  carries it), since then it may have done anything, and will this tick.
+    //  Silent: that period, then its drivers coasted it (no torque) to their watchdog and braked
+    //  it at peer_decel; what is left open is a command it may have sent unheard (without its
+    //  command: any command until the watchdog).
+    double window = known ? age : age + dt_;
+    control::RobotMeasurement now = known ? step(peer.state, *peer.command) : peer.state;
+    if (!silent) {
+      now = predict(now, known ? age - dt_ : age);
+    } else {
+      window = known ? dt_ : p_.watchdog_timeout_s + dt_;
+      double t = known ? dt_ : 0.0;
+      if (known)
+        for (int k = 0; t < dt_ + p_.watchdog_timeout_s - 1e-9 && k < kMaxTicks; t += dt_, ++k)
+          now = step(now, {0.0, 0.0});
+      else
+        now = predict(now, p_.watchdog_timeout_s), t = p_.watchdog_timeout_s;
+      // Braking since, up to now: its region starts where it is now, not where it stopped
+      // being heard (bounded: a forged pose may say anything finite).
+      for (int k = 0; t < age - 1e-9 && k < kMaxTicks; t += dt_, ++k) {
+        if (std::abs(now.speed_mps) < kAtRest && std::abs(now.yaw_rate_radps) < kAtRest) break;
+        now = step(now, drivers_brake(now));
+      }
+    }
+    const Growth g = growth(now, window);
     const double u = std::abs(now.speed_mps);
     const double peer_reach =
         u * dt_ + u * u / (2.0 * std::min(p_.peer_decel_mps2, p_.brake_decel_mps2)) + 0.1;
     const double apart = std::hypot(now.x_m - own.x_m, now.y_m - own.y_m);
-    if (apart - own_reach - peer_reach - 2.0 * radius_m_ - growth - p_.model_margin_m >
-        p_.clearance_m)
+    // (A silent peer is not culled: its drivers may brake its yaw before its speed.)
+    if (!silent && apart - own_reach - peer_reach - 2.0 * radius_m_ - g.along_m - g.across_m -
+                           p_.model_margin_m >
+                       p_.clearance_m)
       continue;
     out.push_back({stopping_region(now, nullptr, silent ? p_.peer_decel_mps2 : p_.brake_decel_mps2,
-                                   p_.brake_yaw_decel_radps2),
-                   growth, peer.id});
+                                   p_.brake_yaw_decel_radps2, g.along_m, silent),
+                   g, peer.id});
   }
   return out;
 }
@@ -182,7 +241,8 @@ double SafetyFilter::gap(const Region& own, const std::vector<PeerRegion>& peers
   // a peer's now. Past the end of a rollout the robot stays where it came to rest.
   double best = kInf;
   for (const PeerRegion& peer : peers) {
-    const double less = own.step_m + peer.region.step_m + peer.growth_m + p_.model_margin_m;
+    const double less = own.step_m + peer.region.step_m + peer.growth.across_m + p_.model_margin_m;
+    const double circles = 2.0 * radius_m_ + peer.growth.along_m;  // holding the two outlines
     const std::size_t n = std::max(own.poses.size(), peer.region.poses.size() - 1);
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t i = std::min(k, own.poses.size() - 1);
@@ -190,7 +250,7 @@ double SafetyFilter::gap(const Region& own, const std::vector<PeerRegion>& peers
       const Pose& a = own.poses[i];
       const Pose& b = peer.region.poses[j];
       // Outlines whose circles are further apart than the best so far cannot beat it.
-      if (std::hypot(a.x - b.x, a.y - b.y) - 2.0 * radius_m_ - less >= best) continue;
+      if (std::hypot(a.x - b.x, a.y - b.y) - circles - less >= best) continue;
       const double g = outline_clearance(own.outlines[i], peer.region.outlines[j]) - less;
       if (g < best) {
         best = g;
@@ -200,6 +260,56 @@ double SafetyFilter::gap(const Region& own, const std::vector<PeerRegion>& peers
     }
   }
   return best;
+}
+
+std::vector<std::vector<double>> SafetyFilter::profile(const Region& own,
+                                                       const std::vector<PeerRegion>& peers) const {
+  // As gap(), every time kept, capped at the clearance (no closer look when it is more).
+  std::vector<std::vector<double>> out;
+  for (const PeerRegion& peer : peers) {
+    const double less = own.step_m + peer.region.step_m + peer.growth.across_m + p_.model_margin_m;
+    const double circles = 2.0 * radius_m_ + peer.growth.along_m;
+    const std::size_t n = std::max(own.poses.size(), peer.region.poses.size() - 1);
+    auto& gaps = out.emplace_back(n, p_.clearance_m);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = std::min(k, own.poses.size() - 1);
+      const std::size_t j = std::min(k + 1, peer.region.poses.size() - 1);
+      const Pose& a = own.poses[i];
+      const Pose& b = peer.region.poses[j];
+      if (std::hypot(a.x - b.x, a.y - b.y) - circles - less >= p_.clearance_m) continue;
+      gaps[k] = std::min(p_.clearance_m,
+                         outline_clearance(own.outlines[i], peer.region.outlines[j]) - less);
+    }
+  }
+  return out;
+}
+
+bool SafetyFilter::keeps(const Region& own, const std::vector<PeerRegion>& peers,
+                         const std::vector<std::vector<double>>* floors,
+                         std::uint32_t* nearest) const {
+  for (std::size_t p = 0; p < peers.size(); ++p) {
+    const PeerRegion& peer = peers[p];
+    const double less = own.step_m + peer.region.step_m + peer.growth.across_m + p_.model_margin_m;
+    const double circles = 2.0 * radius_m_ + peer.growth.along_m;
+    const std::size_t n = std::max(own.poses.size(), peer.region.poses.size() - 1);
+    for (std::size_t k = 0; k < n; ++k) {
+      // Past the end of the brake's profile, the brake is at rest and so is its gap.
+      const double need =
+          floors
+              ? std::min(p_.clearance_m, (*floors)[p][std::min(k, (*floors)[p].size() - 1)]) - 1e-9
+              : p_.clearance_m;
+      const std::size_t i = std::min(k, own.poses.size() - 1);
+      const std::size_t j = std::min(k + 1, peer.region.poses.size() - 1);
+      const Pose& a = own.poses[i];
+      const Pose& b = peer.region.poses[j];
+      if (std::hypot(a.x - b.x, a.y - b.y) - circles - less >= need) continue;
+      if (outline_clearance(own.outlines[i], peer.region.outlines[j]) - less < need) {
+        if (nearest) *nearest = peer.id;
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 double SafetyFilter::gap_after(const control::RobotMeasurement& own,
@@ -218,11 +328,26 @@ SafetyResult SafetyFilter::filter(const control::RobotMeasurement& own,
   if (!p_.enabled || !control::finite(own)) return out;
   const auto regions = peer_regions(own, peers);
   if (regions.empty()) return out;  // nobody within reach: the common case
-  const auto safe = [&](const control::WheelTorqueCommand& tq, std::uint32_t* nearest) {
-    const Region r = stopping_region(own, &tq, p_.brake_decel_mps2, p_.brake_yaw_decel_radps2);
-    return gap(r, regions, p_.clearance_m, nearest) >= p_.clearance_m;
+  // A command is safe when its stopping region keeps the clearance from every peer's at every
+  // time; or, where even braking leaves less (a push, a start that close, a margin the peers
+  // did not use up), when it is no worse than braking, time by time. Braking alone would hold
+  // a robot there for good, below the clearance whatever it does, while its peers stay put.
+  const auto region = [&](const control::WheelTorqueCommand& tq) {
+    return stopping_region(own, &tq, p_.brake_decel_mps2, p_.brake_yaw_decel_radps2);
   };
-  if (safe(nominal, &out.nearest_peer)) return out;  // bit for bit
+  if (keeps(region(nominal), regions, nullptr, &out.nearest_peer)) return out;  // bit for bit
+  const control::WheelTorqueCommand braking = brake(own);
+  const auto floors = profile(region(braking), regions);
+  for (std::size_t p = 0; p < floors.size(); ++p)
+    if (*std::min_element(floors[p].begin(), floors[p].end()) < p_.clearance_m) {
+      out.fallback = true;
+      out.nearest_peer = regions[p].id;
+    }
+  const auto* floor = out.fallback ? &floors : nullptr;
+  const auto safe = [&](const control::WheelTorqueCommand& tq, std::uint32_t* nearest) {
+    return keeps(region(tq), regions, floor, nearest);
+  };
+  if (out.fallback && safe(nominal, nullptr)) return out;  // unchanged, but below the clearance
 
   // The safe pair nearest the nominal one: the coarse grid in order of distance (the first
   // safe one is the nearest of the grid), then a pattern search toward the nominal pair.
@@ -232,7 +357,7 @@ SafetyResult SafetyFilter::filter(const control::RobotMeasurement& own,
   for (int i = 0; i < kGrid; ++i)
     for (int j = 0; j < kGrid; ++j)
       grid.push_back({-T + 2.0 * T * i / (kGrid - 1), -T + 2.0 * T * j / (kGrid - 1)});
-  grid.push_back(brake(own));
+  grid.push_back(braking);
   std::sort(grid.begin(), grid.end(), [&](const auto& a, const auto& b) {
     return distance(a, nominal) < distance(b, nominal);
   });
@@ -247,9 +372,9 @@ SafetyResult SafetyFilter::filter(const control::RobotMeasurement& own,
     if (starts.size() == kStarts) break;
   }
   out.filtered = true;
-  if (starts.empty()) {
+  if (starts.empty()) {  // only by rounding: the brake itself is in the grid
     out.fallback = true;
-    out.torque = brake(own);
+    out.torque = braking;
     out.change_nm = distance(out.torque, nominal);
     return out;
   }

@@ -16,6 +16,7 @@
 #include "echelon/formation/footprint.hpp"
 #include "echelon/formation/network.hpp"
 #include "echelon/formation/safety.hpp"
+#include "echelon/simulator/motor_driver.hpp"
 
 namespace echelon::formation {
 namespace {
@@ -57,22 +58,27 @@ struct Crossing {
 };
 
 // N robots, each driven toward its goal; each filters its command against the others' states
-// `age_ticks` old (as the pose topic delivers them), or not at all.
+// `age_ticks` old (as the pose topic delivers them), or not at all; with `commands`, each
+// sample carries the torques its robot applied after it.
 Crossing cross(const std::vector<sim::RobotState>& starts,
                const std::vector<std::pair<double, double>>& goals, bool filtered, int age_ticks,
-               double duration_s, double speed = 1.0) {
+               double duration_s, double speed = 1.0, bool commands = false) {
   const auto& m = test::robot();
   sim::World world(std::vector<sim::RobotModel>(starts.size(), m), starts, sim::InputMode::kTorque);
   const SafetyFilter filter = make_filter();
-  std::deque<std::vector<control::RobotMeasurement>> history;
+  struct Sample {
+    std::vector<control::RobotMeasurement> states;
+    std::vector<control::WheelTorqueCommand> torques;
+  };
+  std::deque<Sample> history;
   Crossing out;
   const int steps = static_cast<int>(duration_s / kDt);
   for (int k = 0; k <= steps; ++k) {
     std::vector<control::RobotMeasurement> now;
     for (std::size_t i = 0; i < world.size(); ++i) now.push_back(test::measure(world.state(i)));
-    history.push_back(now);
+    history.push_back({now, std::vector<control::WheelTorqueCommand>(world.size())});
     if (history.size() > static_cast<std::size_t>(age_ticks) + 1) history.pop_front();
-    const auto& seen = history.front();
+    const auto& seen = history.front().states;
     const double age = static_cast<double>(history.size() - 1) * kDt;
     for (std::size_t i = 0; i < world.size(); ++i)
       for (std::size_t j = i + 1; j < world.size(); ++j)
@@ -85,7 +91,10 @@ Crossing cross(const std::vector<sim::RobotState>& starts,
       if (filtered) {
         std::vector<SafetyPeer> peers;
         for (std::size_t j = 0; j < world.size(); ++j)
-          if (j != i) peers.push_back({static_cast<std::uint32_t>(j), seen[j], age});
+          if (j != i)
+            peers.push_back(
+                {static_cast<std::uint32_t>(j), seen[j], age,
+                 commands && age > 0 ? std::optional(history.front().torques[j]) : std::nullopt});
         const SafetyResult r = filter.filter(now[i], tq, peers);
         tq = r.torque;
         out.filtered_ticks += r.filtered;
@@ -94,6 +103,7 @@ Crossing cross(const std::vector<sim::RobotState>& starts,
         EXPECT_LE(std::abs(tq.right_nm), m.max_torque_nm() + 1e-12);
       }
       world.set_torque(i, {tq.left_nm, tq.right_nm});
+      history.back().torques[i] = tq;
     }
     for (int s = 0; s < kSub; ++s) world.step(kDt / kSub);
   }
@@ -109,16 +119,16 @@ TEST(SafetyFilter, LeavesTheCommandAloneWhenNobodyIsNear) {
   const control::RobotMeasurement own{0, 0, 0, 1.0, 0.2};
   const control::WheelTorqueCommand nominal{1.2345678901, -0.98765432};
   // Column neighbours 3.5 m ahead and behind, a line neighbour 3.5 m to the side.
-  const std::vector<SafetyPeer> peers = {{1, {3.5, 0, 0, 1.0, 0.2}, 0.02},
-                                         {2, {-3.5, 0, 0, 1.0, 0.2}, 0.02},
-                                         {3, {0, 3.5, 0, 1.0, 0.2}, 0.02}};
+  const std::vector<SafetyPeer> peers = {{1, {3.5, 0, 0, 1.0, 0.2}, 0.02, {}},
+                                         {2, {-3.5, 0, 0, 1.0, 0.2}, 0.02, {}},
+                                         {3, {0, 3.5, 0, 1.0, 0.2}, 0.02, {}}};
   const SafetyResult r = f.filter(own, nominal, peers);
   EXPECT_FALSE(r.filtered);
   EXPECT_EQ(r.torque.left_nm, nominal.left_nm);  // bit for bit
   EXPECT_EQ(r.torque.right_nm, nominal.right_nm);
   SafetyParams off;
   const SafetyResult disabled =
-      make_filter(off).filter(own, nominal, {{{1, {1.0, 0, 0, 0, 0}, 0}}});
+      make_filter(off).filter(own, nominal, {{{1, {1.0, 0, 0, 0, 0}, 0, {}}}});
   EXPECT_FALSE(disabled.filtered);
   EXPECT_EQ(disabled.torque.left_nm, nominal.left_nm);
 }
@@ -144,7 +154,7 @@ TEST(SafetyFilter, ARobotDrivenIntoOneAtRestStopsAtTheClearance) {
 
 // Random crossings of five robots through a common centre, over seeds not used for tuning
 // (the filter's parameters are physical: the clearance, the brakes, the motor limit).
-void random_crossings(int age_ticks, int first_seed, int seeds) {
+void random_crossings(int age_ticks, int first_seed, int seeds, bool commands = false) {
   int contacts_without = 0, fallbacks = 0, fallback_ticks = 0, filtered_ticks = 0;
   double worst = 1e9;
   for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
@@ -163,7 +173,7 @@ void random_crossings(int age_ticks, int first_seed, int seeds) {
     }
     const Crossing without = cross(starts, goals, false, age_ticks, 25.0);
     contacts_without += without.smallest_clearance_m <= 0.0;
-    const Crossing with = cross(starts, goals, true, age_ticks, 25.0);
+    const Crossing with = cross(starts, goals, true, age_ticks, 25.0, 1.0, commands);
     worst = std::min(worst, with.smallest_clearance_m);
     fallbacks += with.fallback_ticks > 0;
     fallback_ticks += with.fallback_ticks;
@@ -173,10 +183,11 @@ void random_crossings(int age_ticks, int first_seed, int seeds) {
   // Without the filter the same crossings touch: the test is not vacuous.
   EXPECT_GT(contacts_without, seeds / 2);
   std::printf(
-      "age %d ticks: %d of %d seeds touch without the filter; with it the smallest gap is "
-      "%.3f m; %d ticks filtered, %d of them braking because no torque pair was safe (in "
+      "age %d ticks%s: %d of %d seeds touch without the filter; with it the smallest gap is "
+      "%.3f m; %d ticks filtered, %d of them below the clearance whatever the torque (in "
       "%d seeds)\n",
-      age_ticks, contacts_without, seeds, worst, filtered_ticks, fallback_ticks, fallbacks);
+      age_ticks, commands ? ", commands known" : "", contacts_without, seeds, worst, filtered_ticks,
+      fallback_ticks, fallbacks);
 }
 
 // Under the sanitizers, three seeds each (sanitized.hpp).
@@ -185,6 +196,69 @@ TEST(SafetyFilter, RandomCrossingsKeepTheClearance) {
 }
 TEST(SafetyFilter, RandomCrossingsKeepTheClearanceWithDelayedPoses) {
   random_crossings(5, 2001, echelon::test::kSanitized ? 3 : 5);
+}
+// The poses carry their robots' commands: a peer's first period is stepped, not bounded.
+TEST(SafetyFilter, RandomCrossingsKeepTheClearanceWithCommandsKnown) {
+  random_crossings(1, 3001, echelon::test::kSanitized ? 3 : 8, true);
+  random_crossings(5, 4001, echelon::test::kSanitized ? 2 : 5, true);
+}
+
+// Robot 1 drives along y = 0 (turning at `yaw` rad/s) and dies at 2 s (its drivers coast it to
+// their watchdog, then brake each wheel: a turning robot has its yaw braked first); robot 0
+// drives along y = `lane`. Robot 0 filters against robot 1's last pose, older every tick.
+struct Passing {
+  double smallest_clearance_m = 1e9;
+  double robot0_x_m = 0.0;  // where robot 0 is at the end
+};
+Passing pass_a_dead_robot(double lane, bool commands, double yaw = 0.0) {
+  const auto& m = test::robot();
+  sim::World world({m, m}, {at(-6, lane, 0), at(0, 0, 0)}, sim::InputMode::kTorque);
+  sim::MotorDriver driver(m, sim::WatchdogParams{});
+  const SafetyFilter filter = make_filter();
+  std::optional<SafetyPeer> heard;
+  Passing out;
+  for (int k = 0; k <= static_cast<int>(20.0 / kDt); ++k) {
+    const auto own = test::measure(world.state(0)), peer = test::measure(world.state(1));
+    out.smallest_clearance_m = std::min(
+        out.smallest_clearance_m, footprint_clearance(kTable1, own.x_m, own.y_m, own.heading_rad,
+                                                      peer.x_m, peer.y_m, peer.heading_rad));
+    if (heard) heard->age_s += kDt;
+    const auto tq = toward(own, 30.0, lane, 1.0);
+    const SafetyResult r =
+        filter.filter(own, tq, heard ? std::vector<SafetyPeer>{*heard} : std::vector<SafetyPeer>{});
+    world.set_torque(0, {r.torque.left_nm, r.torque.right_nm});
+    std::optional<sim::WheelTorque> command;
+    if (k * kDt < 2.0) {
+      const auto c = control::velocity_loop(test::velocity_loop_params(), peer, {1.2, yaw, 0, 0});
+      command = sim::WheelTorque{c.left_nm, c.right_nm};
+      // Its pose of this tick, heard from the next one on (age one period then).
+      heard = SafetyPeer{1, peer, 0.0, commands ? std::optional(c) : std::nullopt};
+    }
+    world.set_torque(1, driver.apply(command, world.state(1), kDt));
+    for (int sub = 0; sub < kSub; ++sub) world.step(kDt / kSub);
+  }
+  out.robot0_x_m = world.state(0).x0_m;
+  return out;
+}
+
+TEST(SafetyFilter, APeerThatDiesIsPassedOnceItsPathIsKnown) {
+  // Beside where robot 1 stops, 0.42 m between the outlines: with its last command known its
+  // path is stepped, and robot 0 goes past; bounded as any command until the watchdog, it is
+  // grown by about a third of a metre and robot 0 waits behind it for good.
+  const Passing known = pass_a_dead_robot(1.5 + 0.42, true);
+  EXPECT_GE(known.smallest_clearance_m, 0.3 - 1e-3);
+  EXPECT_GT(known.robot0_x_m, 8.0) << "robot 0 went past";
+  const Passing bounded = pass_a_dead_robot(1.5 + 0.42, false);
+  EXPECT_GE(bounded.smallest_clearance_m, 0.3 - 1e-3);
+  EXPECT_LT(bounded.robot0_x_m, 2.0) << "held behind it";
+  // Driven into its path instead (the lane through it), robot 0 still keeps the clearance.
+  EXPECT_GE(pass_a_dead_robot(0.0, true).smallest_clearance_m, 0.3 - 1e-3);
+  EXPECT_GE(pass_a_dead_robot(0.8, true).smallest_clearance_m, 0.3 - 1e-3);
+  for (double yaw : {-0.6, 0.3, 0.6}) {
+    const Passing turning = pass_a_dead_robot(1.5 + 0.42, true, yaw);
+    EXPECT_GE(turning.smallest_clearance_m, 0.3 - 1e-3) << "turning at " << yaw;
+    EXPECT_GE(pass_a_dead_robot(0.8, true, yaw).smallest_clearance_m, 0.3 - 1e-3) << yaw;
+  }
 }
 
 TEST(SafetyFilter, FindsTheNearestSafeTorquePairThatABruteForceGridFinds) {
@@ -197,7 +271,7 @@ TEST(SafetyFilter, FindsTheNearestSafeTorquePairThatABruteForceGridFinds) {
     const control::RobotMeasurement own{0, 0, 0, sp(rng), yaw(rng)};
     const double a = ang(rng) * 0.5, d = pos(rng);
     const std::vector<SafetyPeer> peers = {
-        {1, {d * std::cos(a), d * std::sin(a), ang(rng), sp(rng) * 0.5, 0.0}, 0.02}};
+        {1, {d * std::cos(a), d * std::sin(a), ang(rng), sp(rng) * 0.5, 0.0}, 0.02, {}}};
     const control::WheelTorqueCommand nominal{tq(rng), tq(rng)};
     const SafetyResult r = f.filter(own, nominal, peers);
     if (!r.filtered || r.fallback) continue;
@@ -219,15 +293,16 @@ TEST(SafetyFilter, FindsTheNearestSafeTorquePairThatABruteForceGridFinds) {
 TEST(SafetyFilter, TheGrowthBoundCoversAnyTorqueOverTheWindow) {
   // A peer sampled `age` ago may have applied any torque within the limit since, and will this
   // tick: its braking path from where that leaves it (on the simulator) lies within the growth
-  // bound of the path the filter computes from the sample: at every time, the two poses are
-  // that close (axle midpoint, plus the heading difference times the outline's radius).
+  // bound of the path the filter computes from the sample: at every time, the actual axle
+  // midpoint is within `along` of the assumed one along the assumed heading, and its offset
+  // across that heading plus the heading difference times the outline's radius within `across`.
   const SafetyFilter f = make_filter();
   const auto& m = test::robot();
   const double radius = 0.5 * std::hypot(2.0, 1.5);
   const double decel = f.params().brake_decel_mps2;  // a live peer brakes as this robot does
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> sp(-0.5, 1.5), yaw(-0.8, 0.8), tq(-5.0, 5.0);
-  double worst_ratio = 0.0;
+  double worst_along = 0.0, worst_across = 0.0;
   for (int trial = 0; trial < 400; ++trial) {
     const int age_ticks = trial % 6;  // windows of 20 to 120 ms
     const double window = (age_ticks + 1) * kDt;
@@ -254,19 +329,25 @@ TEST(SafetyFilter, TheGrowthBoundCoversAnyTorqueOverTheWindow) {
     // Pose against pose at the same time (the actual path starts one period after "now"; a
     // path that has ended stays at rest), as the filter compares them.
     const auto actual = f.stopping_path(test::measure(world.state(0)), decel);
-    double farthest = 0.0;
+    double along = 0.0, across = 0.0;
     for (std::size_t k = 0; k < std::max(actual.size(), assumed.size() - 1); ++k) {
       const auto& p = actual[std::min(k, actual.size() - 1)];
       const auto& q = assumed[std::min(k + 1, assumed.size() - 1)];
-      farthest = std::max(farthest, std::hypot(p.x - q.x, p.y - q.y) +
-                                        std::abs(control::wrap_angle(p.phi - q.phi)) * radius);
+      const double dx = p.x - q.x, dy = p.y - q.y, c = std::cos(q.phi), s = std::sin(q.phi);
+      along = std::max(along, std::abs(dx * c + dy * s));
+      across = std::max(across, std::abs(dy * c - dx * s) +
+                                    std::abs(control::wrap_angle(p.phi - q.phi)) * radius);
     }
-    const double bound = f.growth_m(predicted, window);
-    worst_ratio = std::max(worst_ratio, farthest / bound);
-    EXPECT_LE(farthest, bound) << "trial " << trial << ": u " << sample.speed_mps << ", w "
-                               << sample.yaw_rate_radps << ", window " << window;
+    const auto bound = f.growth(predicted, window);
+    worst_along = std::max(worst_along, along / bound.along_m);
+    worst_across = std::max(worst_across, across / bound.across_m);
+    EXPECT_LE(along, bound.along_m) << "trial " << trial << ": u " << sample.speed_mps << ", w "
+                                    << sample.yaw_rate_radps << ", window " << window;
+    EXPECT_LE(across, bound.across_m) << "trial " << trial << ": u " << sample.speed_mps << ", w "
+                                      << sample.yaw_rate_radps << ", window " << window;
   }
-  std::printf("the growth bound: the worst case used %.0f %% of it\n", 100.0 * worst_ratio);
+  std::printf("the growth bound: the worst case used %.0f %% of it along, %.0f %% across\n",
+              100.0 * worst_along, 100.0 * worst_across);
 }
 
 TEST(SafetyFilter, AbsurdPeerDataGivesAFiniteCommandWithinTheLimit) {
@@ -275,9 +356,9 @@ TEST(SafetyFilter, AbsurdPeerDataGivesAFiniteCommandWithinTheLimit) {
   const control::RobotMeasurement own{0, 0, 0, 0.8, 0.1};
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<std::vector<SafetyPeer>> cases = {
-      {{1, {2.5, 0, M_PI, 1e9, 1e9}, 0.02}},
-      {{1, {1e12, -1e12, 1e6, -1e6, 3.0}, 1e9}},
-      {{1, {nan, 0, 0, 0, 0}, 0.02}, {2, {2.6, 0.5, 0, 0, 0}, -5.0}},
+      {{1, {2.5, 0, M_PI, 1e9, 1e9}, 0.02, {}}},
+      {{1, {1e12, -1e12, 1e6, -1e6, 3.0}, 1e9, {}}},
+      {{1, {nan, 0, 0, 0, 0}, 0.02, {}}, {2, {2.6, 0.5, 0, 0, 0}, -5.0, {}}},
   };
   for (const auto& peers : cases) {
     const SafetyResult r = f.filter(own, {4.0, 4.0}, peers);

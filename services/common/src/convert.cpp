@@ -91,6 +91,11 @@ msg::RobotPose to_msg(const formation::PoseSample& pose, double t, std::int64_t 
   m.switch_state(to_pose(pose.switch_state));
   m.input_tick(pose.input_tick);
   m.input_state(to_pose(pose.input_state));
+  m.has_command(pose.command.has_value());
+  if (pose.command) {
+    m.command_l(pose.command->left_nm);
+    m.command_r(pose.command->right_nm);
+  }
   return m;
 }
 
@@ -105,6 +110,7 @@ formation::PoseSample from_msg(const msg::RobotPose& m) {
   s.switch_state = from_pose(m.switch_state());
   s.input_tick = m.input_tick();
   s.input_state = from_pose(m.input_state());
+  if (m.has_command()) s.command = control::WheelTorqueCommand{m.command_l(), m.command_r()};
   return s;
 }
 

@@ -75,6 +75,12 @@ std::optional<std::string> check(const msg::RobotPose& m, const Bounds& b) {
     if (auto p = pose_problem("station", m.station())) return p;
   if (auto p = pose_problem("switch state", m.switch_state())) return p;
   if (auto p = pose_problem("input state", m.input_state())) return p;
+  if (m.has_command()) {
+    const double limit = b.max_torque_nm.at(m.robot_id()) * (1.0 + 1e-9);
+    if (!std::isfinite(m.command_l()) || !std::isfinite(m.command_r()) ||
+        std::abs(m.command_l()) > limit || std::abs(m.command_r()) > limit)
+      return "command not finite or beyond the motor limit";
+  }
   return std::nullopt;
 }
 

@@ -312,8 +312,8 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
 namespace {
 // The pose sample on the air above UDP: its RTPS message (header 20 bytes, INFO_TS 12, the
 // DATA submessage's header 24 and its key hash in inline QoS 24) with the serialized RobotPose
-// (4 + 224; tests/common checks it against the generated type).
-constexpr std::uint32_t kPoseOnAirBytes = 20 + 12 + 24 + 24 + 4 + 224;
+// (4 + 248; tests/common checks it against the generated type).
+constexpr std::uint32_t kPoseOnAirBytes = 20 + 12 + 24 + 24 + 4 + 248;
 
 // `timing:`.
 struct Timing {
@@ -778,6 +778,7 @@ formation::SafetyParams read_safety(Reader& r, const YAML::Node& root, const Sce
   safety.peer_decel_mps2 = watchdog.deceleration_mps2;
   safety.peer_silent_after_s = sc.run.supervisor.loss_after_s;
   safety.watchdog_timeout_s = watchdog.timeout_s;
+  safety.watchdog_settle_mps = watchdog.settle_speed_mps;
   const YAML::Node n = r.child(root, "", "safety", false);
   yaml::read_fields(r, n, "safety", Absent::kKeepsDefault, safety);
   // The brakes must be within what the motors can do at cruise: both wheels' torque for

@@ -46,14 +46,17 @@ struct RobotMetrics {
   double rms_error_after_m = 0;  // from window_start_s
   double max_error_after_m = 0;
   double final_error_m = 0;
-  double settling_time_s = 0;               // last time the error exceeded the threshold
-  double control_effort = 0;                // integral of tau_l^2 + tau_r^2, N^2 m^2 s
-  double energy_j = 0;                      // integral of |tau_l wl| + |tau_r wr|
-  double max_torque_nm = 0;                 // largest |tau_l| or |tau_r| commanded
-  std::uint64_t braking_ticks = 0;          // its agent braked (invalid or stale input)
-  std::uint64_t silent_ticks = 0;           // no command from its agent arrived (status 255)
-  std::uint64_t safety_filtered_ticks = 0;  // the safety filter changed its command
-  std::uint64_t safety_braking_ticks = 0;   // of those, braking: no torque pair was safe
+  double settling_time_s = 0;       // last time the error exceeded the threshold
+  double control_effort = 0;        // integral of tau_l^2 + tau_r^2, N^2 m^2 s
+  double energy_j = 0;              // integral of |tau_l wl| + |tau_r wr|
+  double max_torque_nm = 0;         // largest |tau_l| or |tau_r| commanded
+  std::uint64_t braking_ticks = 0;  // its agent braked (invalid or stale input)
+  std::uint64_t silent_ticks = 0;   // no command from its agent arrived (status 255)
+  // The safety filter changed its command, or found even braking below the clearance.
+  std::uint64_t safety_filtered_ticks = 0;
+  // Of those, below the clearance whatever the torque: no worse than braking (the name is the
+  // first version's, in which the filter braked then).
+  std::uint64_t safety_braking_ticks = 0;
   double max_safety_change_nm = 0;
 };
 

@@ -79,7 +79,9 @@ struct AgentSpec {
   std::vector<std::uint32_t> fleet;
 };
 
-// What the safety filter did to a decision's torque.
+// What the safety filter did to a decision's torque: passed it (it keeps the clearance),
+// changed it to keep the clearance, or found that even braking keeps less (SafetyResult's
+// fallback: the command, changed or not, is no worse than braking).
 enum class Safety : std::uint8_t { kPassed = 0, kFiltered = 1, kBraking = 2 };
 
 enum class Role : std::uint8_t { kLeader, kFollower, kUnassigned };

@@ -40,6 +40,9 @@ struct PoseSample {
   control::RobotMeasurement switch_state;
   std::uint64_t input_tick = 0;
   control::RobotMeasurement input_state;
+  // The torques it commanded for the period after `tick` (its safety filter's output): the
+  // others' safety filters step it forward exactly.
+  std::optional<control::WheelTorqueCommand> command;
 };
 
 // Gaussian noise on a received sample's state (one draw per sample and link).

@@ -10,13 +10,16 @@
 // command is safe when, after it has been applied for one tick, the robot's stopping region
 // keeps the clearance from every peer's stopping region, each peer's grown by what any torque
 // within the motor limit could have changed of it since the sample the robot has (the sample's
-// age plus this tick). The filter passes a safe command through unchanged, bit for bit; else
-// it gives the safe torque pair nearest to it (a search of the torque box); when no torque
-// pair is safe, it brakes, which keeps the region shrinking along its own path.
+// age plus this tick): along the peer's heading (how far it gets, its outline lengthened) and
+// across it (how much it turns, the gap reduced). The filter passes a safe command through
+// unchanged, bit for bit; else it gives the safe torque pair nearest to it (a search of the torque
+// box); when no torque pair is safe, it brakes, which keeps the region shrinking along its own
+// path.
 #pragma once
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -38,7 +41,11 @@ struct SafetyParams {
   // A peer not heard of for longer than this is taken as silent: its drivers have braked it
   // (their watchdog acts after watchdog_timeout_s), as the supervisor takes it for lost.
   double peer_silent_after_s = 0.5;
+  // The drivers' watchdog (the robot model's, docs/dynamics.md): after timeout_s without a
+  // command no torque, then each wheel braked, the torque saturating (at peer_decel_mps2 for
+  // the platform) above the rim speed watchdog_settle_mps and linear below it.
   double watchdog_timeout_s = 0.1;
+  double watchdog_settle_mps = 0.05;
   // The rollouts integrate the reduced model at the control period: what they leave out
   // (the simulator's finer steps) is covered by this.
   double model_margin_m = 0.02;
@@ -67,18 +74,22 @@ struct SafetyParams {
   }
 };
 
-// A peer as this robot has it: its newest sample, `age_s` old.
+// A peer as this robot has it: its newest sample, `age_s` old, and the torques it commanded
+// for the period after it, when the sample says.
 struct SafetyPeer {
   std::uint32_t id = 0;
   control::RobotMeasurement state;
   double age_s = 0.0;
+  std::optional<control::WheelTorqueCommand> command;
 };
 
 struct SafetyResult {
   control::WheelTorqueCommand torque;
-  bool filtered = false;   // the command was changed
-  bool fallback = false;   // no torque pair was safe: braking (the peers must keep their side)
-  double change_nm = 0.0;  // |torque - nominal|, the Euclidean norm over the two wheels
+  bool filtered = false;  // the command was changed
+  // Even braking keeps less than the clearance from some peer at some time: the command is the
+  // nearest that keeps no less than braking does, time by time (the nominal one if it does).
+  bool fallback = false;
+  double change_nm = 0.0;          // |torque - nominal|, the Euclidean norm over the two wheels
   std::uint32_t nearest_peer = 0;  // the peer whose constraint bound (when filtered)
 };
 
@@ -97,8 +108,14 @@ class SafetyFilter {
   // rest without overshoot.
   control::WheelTorqueCommand brake(const control::RobotMeasurement& own) const;
   // How far any torque within the limit, held for `window_s`, can move a peer's stopping
-  // region from the one computed from its sample (m).
-  double growth_m(const control::RobotMeasurement& peer, double window_s) const;
+  // region from the one computed from its sample, at every time: its axle midpoint by at most
+  // `along_m` along the heading it has there, and the rest (the midpoint across that heading,
+  // plus the heading's change times the outline's radius) by at most `across_m`. So the peer's
+  // outline lies within its outline lengthened by along_m at each end, widened by across_m.
+  struct Growth {
+    double along_m = 0.0, across_m = 0.0;
+  };
+  Growth growth(const control::RobotMeasurement& peer, double window_s) const;
   // The smallest gap between this robot's stopping region after `torque` and the peers'
   // regions with their growth (m; +inf without peers in reach). The command is safe when it
   // is at least the clearance.
@@ -123,19 +140,31 @@ class SafetyFilter {
     double step_m = 0.0;
   };
   struct PeerRegion {
-    Region region;
-    double growth_m = 0.0;
+    Region region;  // its outlines lengthened by growth.along_m
+    Growth growth;
     std::uint32_t id = 0;
   };
-  // One period with `torque` (reduced model), then braking; `decel` the braking used.
+  // One period with `torque` (reduced model), then braking (at `decel` and `yaw_decel`, or, with
+  // `drivers`, by its drivers' watchdog brake); the outlines `lengthen_m` longer at each end
+  // than the robot's.
   Region stopping_region(control::RobotMeasurement s, const control::WheelTorqueCommand* first,
-                         double decel, double yaw_decel) const;
+                         double decel, double yaw_decel, double lengthen_m = 0.0,
+                         bool drivers = false) const;
+  // The drivers' watchdog brake (SafetyParams), wheel by wheel.
+  control::WheelTorqueCommand drivers_brake(const control::RobotMeasurement& s) const;
   control::RobotMeasurement step(const control::RobotMeasurement& s,
                                  const control::WheelTorqueCommand& torque) const;
   std::vector<PeerRegion> peer_regions(const control::RobotMeasurement& own,
                                        std::span<const SafetyPeer> peers) const;
   double gap(const Region& own, const std::vector<PeerRegion>& peers, double enough,
              std::uint32_t* nearest) const;
+  // Each peer's gap at each time (capped at the clearance).
+  std::vector<std::vector<double>> profile(const Region& own,
+                                           const std::vector<PeerRegion>& peers) const;
+  // Whether `own` keeps the clearance from every peer at every time, or, given `floors` (a
+  // profile), no less than the floor there where the floor is below the clearance.
+  bool keeps(const Region& own, const std::vector<PeerRegion>& peers,
+             const std::vector<std::vector<double>>* floors, std::uint32_t* nearest) const;
 
   SafetyParams p_;
   control::VelocityLoopParams m_;
@@ -143,6 +172,7 @@ class SafetyFilter {
   double dt_;
   double radius_m_;  // of the circle around the axle midpoint that holds the outline
   double max_accel_mps2_, max_yaw_accel_radps2_;
+  double drivers_brake_nm_, drivers_gain_nms_;  // the watchdog brake's saturation and slope
 };
 
 }  // namespace echelon::formation
