@@ -122,23 +122,26 @@ SafetyFilter::Region SafetyFilter::stopping_region(control::RobotMeasurement s,
   Region r;
   if (first) s = step(s, *first);
   const Footprint shape{f_.length_m + 2.0 * lengthen_m, f_.width_m};
+  const double shape_radius = 0.5 * std::hypot(shape.length_m, shape.width_m);
   const auto keep = [&] {
     r.poses.push_back({s.x_m, s.y_m, s.heading_rad});
     r.outlines.push_back(place(shape, s.x_m, s.y_m, s.heading_rad));
   };
   keep();
   // Long enough for any speed the motors allow to come to rest (with slack for the limit);
-  // bounded before the cast (a forged pose may say anything finite).
+  // bounded before the cast (a forged pose may say anything finite, and stepped on it may
+  // overflow: NaN takes the bound too).
   const double needed = std::ceil(
       (std::abs(s.speed_mps) / decel + std::abs(s.yaw_rate_radps) / yaw_decel) * 2.0 / dt_);
-  const int max_ticks = 5 + static_cast<int>(std::min(needed, double{kMaxTicks}));
+  const int max_ticks =
+      5 + static_cast<int>(needed < double{kMaxTicks} ? needed : double{kMaxTicks});
   for (int k = 0; k < max_ticks; ++k) {
     if (std::abs(s.speed_mps) < kAtRest && std::abs(s.yaw_rate_radps) < kAtRest) break;
     const Pose before{s.x_m, s.y_m, s.heading_rad};
     s = step(s, drivers ? drivers_brake(s) : brake_at(m_, dt_, s, decel, yaw_decel));
     // Any point of the outline between two poses is within half its travel of one of them.
     r.step_m = std::max(r.step_m, 0.5 * (std::hypot(s.x_m - before.x, s.y_m - before.y) +
-                                         std::abs(s.heading_rad - before.phi) * radius_m_));
+                                         std::abs(s.heading_rad - before.phi) * shape_radius));
     keep();
   }
   return r;
@@ -201,16 +204,25 @@ std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
     //  command: any command until the watchdog).
     double window = known ? age : age + dt_;
     control::RobotMeasurement now = known ? step(peer.state, *peer.command) : peer.state;
+    // The growth is taken at the speed the open window starts from (a silent peer has braked
+    // since; its unheard command acted at the speed it had then).
+    control::RobotMeasurement opening = now;
     if (!silent) {
       now = predict(now, known ? age - dt_ : age);
+      opening = now;
     } else {
       window = known ? dt_ : p_.watchdog_timeout_s + dt_;
       double t = known ? dt_ : 0.0;
-      if (known)
-        for (int k = 0; t < dt_ + p_.watchdog_timeout_s - 1e-9 && k < kMaxTicks; t += dt_, ++k)
-          now = step(now, {0.0, 0.0});
-      else
+      if (known) {
+        // As many periods without torque as the drivers give (MotorDriver::apply), and never
+        // past now.
+        const int coast = static_cast<int>(std::min(std::floor(p_.watchdog_timeout_s / dt_ + 1e-9),
+                                                    static_cast<double>(kMaxTicks)));
+        for (int k = 0; k < coast && t < age - 1e-9; t += dt_, ++k) now = step(now, {0.0, 0.0});
+      } else {
         now = predict(now, p_.watchdog_timeout_s), t = p_.watchdog_timeout_s;
+        opening = now;
+      }
       // Braking since, up to now: its region starts where it is now, not where it stopped
       // being heard (bounded: a forged pose may say anything finite).
       for (int k = 0; t < age - 1e-9 && k < kMaxTicks; t += dt_, ++k) {
@@ -218,7 +230,14 @@ std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
         now = step(now, drivers_brake(now));
       }
     }
-    const Growth g = growth(now, window);
+    control::RobotMeasurement fastest = now;
+    fastest.speed_mps = std::max(std::abs(now.speed_mps), std::abs(opening.speed_mps));
+    fastest.yaw_rate_radps =
+        std::max(std::abs(now.yaw_rate_radps), std::abs(opening.yaw_rate_radps));
+    // Stepped from a forged pose, the prediction may overflow: such a peer is skipped, as one
+    // whose sample is not a number.
+    if (!control::finite(now)) continue;
+    const Growth g = growth(fastest, window);
     const double u = std::abs(now.speed_mps);
     const double peer_reach =
         u * dt_ + u * u / (2.0 * std::min(p_.peer_decel_mps2, p_.brake_decel_mps2)) + 0.1;

@@ -210,7 +210,9 @@ struct Passing {
   double smallest_clearance_m = 1e9;
   double robot0_x_m = 0.0;  // where robot 0 is at the end
 };
-Passing pass_a_dead_robot(double lane, bool commands, double yaw = 0.0) {
+// With `unheard`, its last pose is lost: the last one heard is a period older, and its last
+// command (both wheels at the limit) is not known.
+Passing pass_a_dead_robot(double lane, bool commands, double yaw = 0.0, bool unheard = false) {
   const auto& m = test::robot();
   sim::World world({m, m}, {at(-6, lane, 0), at(0, 0, 0)}, sim::InputMode::kTorque);
   sim::MotorDriver driver(m, sim::WatchdogParams{});
@@ -229,10 +231,13 @@ Passing pass_a_dead_robot(double lane, bool commands, double yaw = 0.0) {
     world.set_torque(0, {r.torque.left_nm, r.torque.right_nm});
     std::optional<sim::WheelTorque> command;
     if (k * kDt < 2.0) {
-      const auto c = control::velocity_loop(test::velocity_loop_params(), peer, {1.2, yaw, 0, 0});
+      const bool last = k + 1 >= static_cast<int>(std::lround(2.0 / kDt));
+      auto c = control::velocity_loop(test::velocity_loop_params(), peer, {1.2, yaw, 0, 0});
+      if (unheard && last) c = {5.0, 5.0};
       command = sim::WheelTorque{c.left_nm, c.right_nm};
       // Its pose of this tick, heard from the next one on (age one period then).
-      heard = SafetyPeer{1, peer, 0.0, commands ? std::optional(c) : std::nullopt};
+      if (!(unheard && last))
+        heard = SafetyPeer{1, peer, 0.0, commands ? std::optional(c) : std::nullopt};
     }
     world.set_torque(1, driver.apply(command, world.state(1), kDt));
     for (int sub = 0; sub < kSub; ++sub) world.step(kDt / kSub);
@@ -254,6 +259,9 @@ TEST(SafetyFilter, APeerThatDiesIsPassedOnceItsPathIsKnown) {
   // Driven into its path instead (the lane through it), robot 0 still keeps the clearance.
   EXPECT_GE(pass_a_dead_robot(0.0, true).smallest_clearance_m, 0.3 - 1e-3);
   EXPECT_GE(pass_a_dead_robot(0.8, true).smallest_clearance_m, 0.3 - 1e-3);
+  // Its last pose lost, its last command the motors' most: one unheard command is covered.
+  EXPECT_GE(pass_a_dead_robot(0.8, true, 0.0, true).smallest_clearance_m, 0.3 - 1e-3);
+  EXPECT_GE(pass_a_dead_robot(1.5 + 0.42, true, 0.4, true).smallest_clearance_m, 0.3 - 1e-3);
   for (double yaw : {-0.6, 0.3, 0.6}) {
     const Passing turning = pass_a_dead_robot(1.5 + 0.42, true, yaw);
     EXPECT_GE(turning.smallest_clearance_m, 0.3 - 1e-3) << "turning at " << yaw;

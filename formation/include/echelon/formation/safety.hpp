@@ -13,8 +13,8 @@
 // age plus this tick): along the peer's heading (how far it gets, its outline lengthened) and
 // across it (how much it turns, the gap reduced). The filter passes a safe command through
 // unchanged, bit for bit; else it gives the safe torque pair nearest to it (a search of the torque
-// box); when no torque pair is safe, it brakes, which keeps the region shrinking along its own
-// path.
+// box). Where even braking keeps less than the clearance, the nearest pair that keeps, time by
+// time, no less than braking does.
 #pragma once
 
 #include <cstdint>
