@@ -204,12 +204,11 @@ std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
     //  command: any command until the watchdog).
     double window = known ? age : age + dt_;
     control::RobotMeasurement now = known ? step(peer.state, *peer.command) : peer.state;
-    // The growth is taken at the speed the open window starts from (a silent peer has braked
-    // since; its unheard command acted at the speed it had then).
-    control::RobotMeasurement opening = now;
+    // The growth is taken at the speed the open window starts from: a silent peer has braked
+    // since, but its unheard command acted at the speed it had then (prediction keeps speeds).
+    const double opening_u = std::abs(now.speed_mps), opening_w = std::abs(now.yaw_rate_radps);
     if (!silent) {
       now = predict(now, known ? age - dt_ : age);
-      opening = now;
     } else {
       window = known ? dt_ : p_.watchdog_timeout_s + dt_;
       double t = known ? dt_ : 0.0;
@@ -221,7 +220,6 @@ std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
         for (int k = 0; k < coast && t < age - 1e-9; t += dt_, ++k) now = step(now, {0.0, 0.0});
       } else {
         now = predict(now, p_.watchdog_timeout_s), t = p_.watchdog_timeout_s;
-        opening = now;
       }
       // Braking since, up to now: its region starts where it is now, not where it stopped
       // being heard (bounded: a forged pose may say anything finite).
@@ -231,9 +229,8 @@ std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
       }
     }
     control::RobotMeasurement fastest = now;
-    fastest.speed_mps = std::max(std::abs(now.speed_mps), std::abs(opening.speed_mps));
-    fastest.yaw_rate_radps =
-        std::max(std::abs(now.yaw_rate_radps), std::abs(opening.yaw_rate_radps));
+    fastest.speed_mps = std::max(std::abs(now.speed_mps), opening_u);
+    fastest.yaw_rate_radps = std::max(std::abs(now.yaw_rate_radps), opening_w);
     // Stepped from a forged pose, the prediction may overflow: such a peer is skipped, as one
     // whose sample is not a number.
     if (!control::finite(now)) continue;
@@ -254,51 +251,57 @@ std::vector<SafetyFilter::PeerRegion> SafetyFilter::peer_regions(
   return out;
 }
 
+template <class Cutoff, class Visit>
+bool SafetyFilter::scan(const Region& own, const PeerRegion& peer, Cutoff cutoff,
+                        Visit visit) const {
+  // Pose against pose at the same time: its own poses start one period on (after the command),
+  // a peer's now. Past the end of a rollout the robot stays where it came to rest. visit(k, gap)
+  // sees each time whose gap may be below cutoff(k) (the two outlines' circles no further
+  // apart), and ends the scan by returning false.
+  const double less = own.step_m + peer.region.step_m + peer.growth.across_m + p_.model_margin_m;
+  const double circles = 2.0 * radius_m_ + peer.growth.along_m;  // holding the two outlines
+  const std::size_t n = std::max(own.poses.size(), peer.region.poses.size() - 1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = std::min(k, own.poses.size() - 1);
+    const std::size_t j = std::min(k + 1, peer.region.poses.size() - 1);
+    const Pose& a = own.poses[i];
+    const Pose& b = peer.region.poses[j];
+    if (std::hypot(a.x - b.x, a.y - b.y) - circles - less >= cutoff(k)) continue;
+    if (!visit(k, outline_clearance(own.outlines[i], peer.region.outlines[j]) - less)) return false;
+  }
+  return true;
+}
+
 double SafetyFilter::gap(const Region& own, const std::vector<PeerRegion>& peers, double enough,
                          std::uint32_t* nearest) const {
-  // Pose against pose at the same time: its own poses start one period on (after the command),
-  // a peer's now. Past the end of a rollout the robot stays where it came to rest.
   double best = kInf;
   for (const PeerRegion& peer : peers) {
-    const double less = own.step_m + peer.region.step_m + peer.growth.across_m + p_.model_margin_m;
-    const double circles = 2.0 * radius_m_ + peer.growth.along_m;  // holding the two outlines
-    const std::size_t n = std::max(own.poses.size(), peer.region.poses.size() - 1);
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t i = std::min(k, own.poses.size() - 1);
-      const std::size_t j = std::min(k + 1, peer.region.poses.size() - 1);
-      const Pose& a = own.poses[i];
-      const Pose& b = peer.region.poses[j];
-      // Outlines whose circles are further apart than the best so far cannot beat it.
-      if (std::hypot(a.x - b.x, a.y - b.y) - circles - less >= best) continue;
-      const double g = outline_clearance(own.outlines[i], peer.region.outlines[j]) - less;
-      if (g < best) {
-        best = g;
-        if (nearest) *nearest = peer.id;
-        if (best < enough) return best;  // a verdict is all that is asked
-      }
-    }
+    const bool go_on = scan(
+        own, peer, [&](std::size_t) { return best; },
+        [&](std::size_t, double g) {
+          if (g >= best) return true;
+          best = g;
+          if (nearest) *nearest = peer.id;
+          return best >= enough;  // a verdict is all that is asked
+        });
+    if (!go_on) break;
   }
   return best;
 }
 
 std::vector<std::vector<double>> SafetyFilter::profile(const Region& own,
                                                        const std::vector<PeerRegion>& peers) const {
-  // As gap(), every time kept, capped at the clearance (no closer look when it is more).
+  // Every time kept, capped at the clearance (no closer look when it is more).
   std::vector<std::vector<double>> out;
   for (const PeerRegion& peer : peers) {
-    const double less = own.step_m + peer.region.step_m + peer.growth.across_m + p_.model_margin_m;
-    const double circles = 2.0 * radius_m_ + peer.growth.along_m;
-    const std::size_t n = std::max(own.poses.size(), peer.region.poses.size() - 1);
-    auto& gaps = out.emplace_back(n, p_.clearance_m);
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t i = std::min(k, own.poses.size() - 1);
-      const std::size_t j = std::min(k + 1, peer.region.poses.size() - 1);
-      const Pose& a = own.poses[i];
-      const Pose& b = peer.region.poses[j];
-      if (std::hypot(a.x - b.x, a.y - b.y) - circles - less >= p_.clearance_m) continue;
-      gaps[k] = std::min(p_.clearance_m,
-                         outline_clearance(own.outlines[i], peer.region.outlines[j]) - less);
-    }
+    auto& gaps =
+        out.emplace_back(std::max(own.poses.size(), peer.region.poses.size() - 1), p_.clearance_m);
+    scan(
+        own, peer, [&](std::size_t) { return p_.clearance_m; },
+        [&](std::size_t k, double g) {
+          gaps[k] = std::min(p_.clearance_m, g);
+          return true;
+        });
   }
   return out;
 }
@@ -307,25 +310,15 @@ bool SafetyFilter::keeps(const Region& own, const std::vector<PeerRegion>& peers
                          const std::vector<std::vector<double>>* floors,
                          std::uint32_t* nearest) const {
   for (std::size_t p = 0; p < peers.size(); ++p) {
-    const PeerRegion& peer = peers[p];
-    const double less = own.step_m + peer.region.step_m + peer.growth.across_m + p_.model_margin_m;
-    const double circles = 2.0 * radius_m_ + peer.growth.along_m;
-    const std::size_t n = std::max(own.poses.size(), peer.region.poses.size() - 1);
-    for (std::size_t k = 0; k < n; ++k) {
-      // Past the end of the brake's profile, the brake is at rest and so is its gap.
-      const double need =
-          floors
-              ? std::min(p_.clearance_m, (*floors)[p][std::min(k, (*floors)[p].size() - 1)]) - 1e-9
-              : p_.clearance_m;
-      const std::size_t i = std::min(k, own.poses.size() - 1);
-      const std::size_t j = std::min(k + 1, peer.region.poses.size() - 1);
-      const Pose& a = own.poses[i];
-      const Pose& b = peer.region.poses[j];
-      if (std::hypot(a.x - b.x, a.y - b.y) - circles - less >= need) continue;
-      if (outline_clearance(own.outlines[i], peer.region.outlines[j]) - less < need) {
-        if (nearest) *nearest = peer.id;
-        return false;
-      }
+    // Past the end of the brake's profile, the brake is at rest and so is its gap.
+    const auto need = [&](std::size_t k) {
+      if (!floors) return p_.clearance_m;
+      const auto& f = (*floors)[p];
+      return std::min(p_.clearance_m, f[std::min(k, f.size() - 1)]) - 1e-9;
+    };
+    if (!scan(own, peers[p], need, [&](std::size_t k, double g) { return g >= need(k); })) {
+      if (nearest) *nearest = peers[p].id;
+      return false;
     }
   }
   return true;

@@ -156,6 +156,9 @@ class SafetyFilter {
                                  const control::WheelTorqueCommand& torque) const;
   std::vector<PeerRegion> peer_regions(const control::RobotMeasurement& own,
                                        std::span<const SafetyPeer> peers) const;
+  // The pair's poses at equal times, each gap that may be below cutoff(k) given to visit.
+  template <class Cutoff, class Visit>
+  bool scan(const Region& own, const PeerRegion& peer, Cutoff cutoff, Visit visit) const;
   double gap(const Region& own, const std::vector<PeerRegion>& peers, double enough,
              std::uint32_t* nearest) const;
   // Each peer's gap at each time (capped at the clearance).
